@@ -64,7 +64,9 @@ pub use follow::{
     FollowSpec, SplineInfo,
 };
 pub use inspect::{Inspection, PathInfo, inspect};
-pub use io::{Asset, ChannelData, SaveOptions, load, load_bytes, write_bytes as write_file};
+pub use io::{
+    Access, Asset, ChannelData, SaveOptions, load, load_bytes, write_bytes as write_file,
+};
 pub use measure::{Deviation, deviation, deviation_along};
 pub use plot::{AFTER_COLOR, BEFORE_COLOR, PLOT_SIZE, plot};
 pub use reparam::{

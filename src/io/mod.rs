@@ -5,6 +5,7 @@
 //! extras, key order and the text of every number. Only animations, accessors, buffer views and
 //! buffers are ever edited.
 
+pub(crate) mod access;
 pub(crate) mod accessor;
 pub(crate) mod buffer;
 pub(crate) mod edit;
@@ -20,6 +21,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
+pub use access::Access;
 pub use load::{load, load_bytes};
 pub use save::{SaveOptions, write_bytes};
 
