@@ -86,6 +86,14 @@ pub enum ErrorKind {
         /// What is wrong.
         problem: String,
     },
+    /// An image URI is refused (outside the folders allowed, or not a regular file).
+    #[error("image {index}: {problem}")]
+    Image {
+        /// Image index.
+        index: usize,
+        /// What is wrong.
+        problem: String,
+    },
     /// A buffer view is malformed.
     #[error("bufferView {index}: {problem}")]
     BufferView {

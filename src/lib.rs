@@ -65,7 +65,8 @@ pub use follow::{
 };
 pub use inspect::{Inspection, PathInfo, inspect};
 pub use io::{
-    Access, Asset, ChannelData, SaveOptions, load, load_bytes, write_bytes as write_file,
+    Access, Asset, ChannelData, SaveOptions, load, load_bytes, load_bytes_with, load_with,
+    write_bytes as write_file,
 };
 pub use measure::{Deviation, deviation, deviation_along};
 pub use plot::{AFTER_COLOR, BEFORE_COLOR, PLOT_SIZE, plot};

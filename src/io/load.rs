@@ -1,28 +1,49 @@
 //! Loading a `.gltf` (with `.bin` files or `data:` URIs) or a `.glb` into an [`Asset`].
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde_json::Value;
 
+use super::access::{self, Access};
 use super::buffer::{Buffer, Bytes};
-use super::uri::{self, Uri};
+use super::external::Files;
+use super::uri;
 use super::{Asset, glb, json};
 use crate::error::{Error, ErrorKind, Result};
 
-/// Reads a glTF 2.0 file and the buffers it references (images are left alone).
+/// Reads a glTF 2.0 file and the buffers it references (images are checked, not read), with
+/// the root of a file given by name ([`Access::for_file`]): the current folder when the file
+/// lies under it, else the file's own folder.
 ///
 /// The container is recognised by content, not by extension: a file that starts with `glTF` is
 /// read as GLB, anything else as JSON.
 ///
 /// # Errors
 ///
-/// An [`Error`] naming `path` when the file cannot be read, the container or JSON is malformed,
-/// the document is not glTF 2.0, or a buffer is missing, unreadable or shorter than its
-/// `byteLength`.
+/// An [`Error`] naming `path` when the file cannot be read or is not a regular file, the
+/// container or JSON is malformed, the document is not glTF 2.0, or a buffer is missing,
+/// unreadable or shorter than its `byteLength`, or a buffer or image URI is refused by the
+/// access rules (see [`load_with`]).
 pub fn load(path: impl AsRef<Path>) -> Result<Asset> {
     let path = path.as_ref();
-    let bytes = std::fs::read(path).map_err(|e| Error::new(path, ErrorKind::Read(e)))?;
-    load_bytes(bytes, path)
+    load_with(path, &Access::for_file(path))
+}
+
+/// [`load`] with the folders the file's URIs may reach: `access`'s root and allowed folders.
+///
+/// A buffer or image URI that is absolute, climbs out of them (`../`, also percent-encoded) or
+/// resolves through a symbolic link to a place outside them is refused, and so is one that
+/// names a FIFO, socket, device or folder; a missing image is not an error. A buffer file is
+/// read once, however many buffers name it, and only up to the longest `byteLength` they
+/// declare; a longer file adds a note ([`Asset::notes`]).
+///
+/// # Errors
+///
+/// As [`load`].
+pub fn load_with(path: impl AsRef<Path>, access: &Access) -> Result<Asset> {
+    let path = path.as_ref();
+    let bytes = access::read_regular(path).map_err(|e| Error::new(path, ErrorKind::Read(e)))?;
+    load_bytes_with(bytes, path, access)
 }
 
 /// Reads a glTF 2.0 file from its bytes, as [`load`] does: `path` names it in errors, and
@@ -32,6 +53,16 @@ pub fn load(path: impl AsRef<Path>) -> Result<Asset> {
 ///
 /// As [`load`].
 pub fn load_bytes(bytes: Vec<u8>, path: impl AsRef<Path>) -> Result<Asset> {
+    let path = path.as_ref();
+    load_bytes_with(bytes, path, &Access::for_file(path))
+}
+
+/// [`load_bytes`] with the folders the file's URIs may reach, as [`load_with`].
+///
+/// # Errors
+///
+/// As [`load`].
+pub fn load_bytes_with(bytes: Vec<u8>, path: impl AsRef<Path>, access: &Access) -> Result<Asset> {
     let path = path.as_ref();
     let fail = |kind: ErrorKind| Error::new(path, kind);
     if bytes.is_empty() {
@@ -62,7 +93,10 @@ pub fn load_bytes(bytes: Vec<u8>, path: impl AsRef<Path>) -> Result<Asset> {
         serde_json::from_slice(text).map_err(|e| fail(ErrorKind::Json(e.to_string())))?;
     check_document(&doc).map_err(|m| fail(ErrorKind::NotGltf(m)))?;
     let base = uri::normalize(path.parent().unwrap_or(Path::new(".")));
-    let buffers = load_buffers(&doc, bin, looks_glb, &base).map_err(fail)?;
+    let mut files = Files::new(&doc, &base, access);
+    let buffers = load_buffers(&doc, bin, looks_glb, &mut files).map_err(fail)?;
+    files.check_images(&doc).map_err(fail)?;
+    let notes = std::mem::take(&mut files.notes);
     super::validate::structure(&doc, &buffers).map_err(fail)?;
     Ok(Asset {
         doc,
@@ -72,6 +106,8 @@ pub fn load_bytes(bytes: Vec<u8>, path: impl AsRef<Path>) -> Result<Asset> {
         base,
         extra_chunks,
         source_size: size,
+        access: access.clone(),
+        notes,
     })
 }
 
@@ -111,7 +147,7 @@ fn load_buffers(
     doc: &Value,
     bin: Option<Bytes>,
     glb: bool,
-    base: &Path,
+    files: &mut Files<'_>,
 ) -> Result<Vec<Option<Buffer>>, ErrorKind> {
     let mut out = Vec::new();
     for (index, b) in json::array(doc, "buffers").iter().enumerate() {
@@ -135,32 +171,10 @@ fn load_buffers(
                 }
             },
             None => None,
-            Some(Value::String(u)) => Some(read_uri(u, length, base).map_err(fail)?),
+            Some(Value::String(u)) => Some(files.buffer(u, length).map_err(fail)?),
             Some(_) => return Err(fail("uri is not a string".into())),
         };
         out.push(data.map(Buffer::from_bytes));
     }
     Ok(out)
-}
-
-fn read_uri(u: &str, length: u64, base: &Path) -> Result<Bytes, String> {
-    let (bytes, what) = match uri::parse(u)? {
-        Uri::Data(d) => (d, "the data URI".to_string()),
-        Uri::Absolute(a) => return Err(format!("remote URI {a:?} is not supported")),
-        Uri::Relative(p) => {
-            let file: PathBuf = base.join(&p);
-            let d = std::fs::read(&file)
-                .map_err(|e| format!("cannot read '{}': {e}", file.display()))?;
-            (d, format!("'{}'", file.display()))
-        }
-    };
-    if (bytes.len() as u64) < length {
-        return Err(format!(
-            "{what} has {} bytes, but byteLength says {length}",
-            bytes.len()
-        ));
-    }
-    let mut bytes = bytes;
-    bytes.truncate(length as usize);
-    Ok(Bytes::new(bytes))
 }

@@ -9,6 +9,7 @@ pub(crate) mod access;
 pub(crate) mod accessor;
 pub(crate) mod buffer;
 pub(crate) mod edit;
+mod external;
 mod glb;
 pub(crate) mod json;
 mod load;
@@ -22,7 +23,7 @@ use std::path::{Path, PathBuf};
 use serde_json::Value;
 
 pub use access::Access;
-pub use load::{load, load_bytes};
+pub use load::{load, load_bytes, load_bytes_with, load_with};
 pub use save::{SaveOptions, write_bytes};
 
 use buffer::{Buffer, Bytes};
@@ -54,6 +55,10 @@ pub struct Asset {
     /// GLB chunks of unknown type, kept for GLB output.
     pub(crate) extra_chunks: Vec<(u32, Bytes)>,
     pub(crate) source_size: u64,
+    /// The folders its URIs (and the speed tables it names) may reach.
+    pub(crate) access: access::Access,
+    /// What loading noticed but did not refuse.
+    pub(crate) notes: Vec<String>,
 }
 
 impl Asset {
@@ -82,6 +87,12 @@ impl Asset {
     /// The bytes of buffer `index`, if it has data.
     pub fn buffer_bytes(&self, index: usize) -> Option<Vec<u8>> {
         self.buffers.get(index)?.as_ref().map(Buffer::to_vec)
+    }
+
+    /// What loading noticed but did not refuse, e.g. a buffer file longer than its
+    /// `byteLength` (of which only that much was read).
+    pub fn notes(&self) -> &[String] {
+        &self.notes
     }
 
     /// Size of the file the asset was loaded from, in bytes.

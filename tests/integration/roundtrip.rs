@@ -5,7 +5,9 @@ use crate::util::{corpus, gltf_files, out_dir, samples};
 fn roundtrip(input: &std::path::Path, out: &std::path::Path) {
     let asset = arcbake::load(input).unwrap();
     asset.save(out, &arcbake::SaveOptions::default()).unwrap();
-    let back = arcbake::load(out).unwrap();
+    // Images stay where they were: the output's URIs lead back to the input's folder.
+    let back =
+        arcbake::load_with(out, &arcbake::Access::for_file(out).allow(input.parent())).unwrap();
     let (a, b) = (asset.json(), back.json());
     let same_dir = input.parent().map(std::path::absolute).transpose().ok()
         == out.parent().map(std::path::absolute).transpose().ok();

@@ -181,7 +181,10 @@ fn translation_tracks(asset: &Asset) -> Vec<(ChannelInfo, Option<Track>)> {
 ///   (CUBICSPLINE), while staying on the path.
 pub(crate) fn check_bake(input: &Path, output: &Path, expect: &Expect) -> Checked {
     let a = arcbake::load(input).expect("input loads");
-    let b = arcbake::load(output).unwrap_or_else(|e| panic!("output does not re-read: {e}"));
+    // The output's relative URIs lead back to the input's folder when it is elsewhere.
+    let access = arcbake::Access::for_file(output).allow(input.parent());
+    let b = arcbake::load_with(output, &access)
+        .unwrap_or_else(|e| panic!("output does not re-read: {e}"));
     reread_with_gltf_crate(output);
     let (ja, jb) = (a.json(), b.json());
     let same_dir = input.parent().map(std::path::absolute).transpose().ok()
@@ -358,7 +361,11 @@ fn view_bytes(asset: &Asset, acc: &Value) -> Option<Vec<u8>> {
 /// skipped: those with `extensionsRequired` outside its short list or with
 /// `KHR_animation_pointer` channels (design.md §2).
 pub(crate) fn reread_with_gltf_crate(path: &Path) {
-    let doc = arcbake::load(path).expect("loads").json().clone();
+    // Only the document is wanted: any URI may lead anywhere.
+    let doc = arcbake::load_with(path, &arcbake::Access::new("/"))
+        .expect("loads")
+        .json()
+        .clone();
     let required = doc["extensionsRequired"]
         .as_array()
         .is_some_and(|r| !r.is_empty());
