@@ -1,4 +1,7 @@
 //! A user's speed-control curve: `(τ, S)` keys joined by monotone cubic interpolation.
+//!
+//! Error messages name keys by index and never quote the table's text or numbers: a table may
+//! be a file the user did not write, and its contents must not leak into logs.
 
 /// Why a speed table is not usable.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -13,9 +16,7 @@ pub enum TableError {
     #[error("key {0} is not finite")]
     NonFinite(usize),
     /// The first key is not `(0, 0)` or the last not `(1, 1)`.
-    #[error(
-        "must start at [0, 0] and end at [1, 1]; found start [{start_t}, {start_s}] and end [{end_t}, {end_s}]"
-    )]
+    #[error("must start at [0, 0] and end at [1, 1]")]
     Ends {
         /// τ of the first key.
         start_t: f64,
@@ -27,7 +28,7 @@ pub enum TableError {
         end_s: f64,
     },
     /// τ does not increase strictly.
-    #[error("times must increase: key {index} has t = {t} after {previous}")]
+    #[error("times must increase: key {index} is not after key {}", .index.saturating_sub(1))]
     TimeNotIncreasing {
         /// Key index.
         index: usize,
@@ -37,7 +38,7 @@ pub enum TableError {
         previous: f64,
     },
     /// S decreases.
-    #[error("distance must never decrease: key {index} has s = {s} after {previous}")]
+    #[error("distance must never decrease: key {index} is below key {}", .index.saturating_sub(1))]
     Decreasing {
         /// Key index.
         index: usize,
@@ -252,6 +253,37 @@ mod tests {
             SpeedTable::from_json("{"),
             Err(TableError::Syntax(_))
         ));
+    }
+
+    #[test]
+    fn messages_never_quote_the_table() {
+        let texts = [
+            "root:x:0:0:root:/root:/bin/bash\nSECRET=hunter2\n",
+            "[[0, 0],\n [0.123456, 0.654321],\n [0.111111, 0.987654],\n [1, 1]]",
+            "[[0, 0],\n [0.5, 0.777777],\n [0.6, 0.333333],\n [1, 1]]",
+            "[[0, 0.252525],\n [1, 0.757575]]",
+            "[[0, 0], [\"hunter2\", 1]]",
+            "{\"$serde_json::private::Number\": \"hunter2\"}",
+            "[[0, 0], [1e999, 1]]",
+            "\"hunter2\"",
+            "[[0,0],[1,1]] hunter2",
+            "[[0,0],[1,1],\n hunter2]",
+            "[[0,0],[1,1],\n \"hunter2\\q\"]",
+            "[[0,0],[1,1], {\"hunter2\": 1}]",
+            "[[0, 0], [0.4242, 0.4242]]",
+        ];
+        for text in texts {
+            let err = SpeedTable::from_json(text).unwrap_err().to_string();
+            for line in text.lines().map(str::trim).filter(|l| !l.is_empty()) {
+                assert!(!err.contains(line), "{err:?} quotes {line:?}");
+            }
+            for word in [
+                "hunter2", "root", "SECRET", "123456", "654321", "111111", "987654", "777777",
+                "333333", "252525", "757575", "1e999", "4242",
+            ] {
+                assert!(!err.contains(word), "{err:?} quotes {word:?}");
+            }
+        }
     }
 
     #[test]
