@@ -12,6 +12,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::config::{CONFIG_FILE, Config};
+use crate::io::access::{self, Access};
 use crate::io::{Asset, uri};
 use crate::report::{Report, Status, VERSION};
 use crate::settings::Settings;
@@ -92,6 +93,9 @@ pub struct Found {
     pub input: PathBuf,
     /// Its path below the input argument it was found under (its name, for a file argument).
     pub relative: PathBuf,
+    /// Its input root (canonical): the folder argument it was found under; for a file argument,
+    /// the current folder when the file lies under it, else the file's folder.
+    pub root: PathBuf,
     config: Option<Arc<Config>>,
 }
 
@@ -102,6 +106,12 @@ impl Found {
             Some(c) => c.settings_for(&self.relative).then(cli),
             None => cli.clone(),
         }
+    }
+
+    /// The folders its URIs and speed tables may reach: its root and the `allow-outside`
+    /// folders of `settings` (its [`Found::settings`]).
+    pub fn access(&self, settings: &Settings) -> Access {
+        Access::new(&self.root).allow(settings.allowed_folders())
     }
 }
 
@@ -205,8 +215,18 @@ fn is_gltf(p: &Path) -> bool {
         .is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"))
 }
 
-/// Files under `dir`, sorted, skipping hidden entries and the `skip` folders.
-fn walk(dir: &Path, skip: &[PathBuf], out: &mut Vec<PathBuf>) -> Result<(), String> {
+/// Files under `dir`, sorted, skipping hidden entries and the `skip` folders. Symbolic links
+/// to folders are followed, but no folder is walked twice (`visited` holds canonical paths), so
+/// a link loop ends.
+fn walk(
+    dir: &Path,
+    skip: &[PathBuf],
+    visited: &mut std::collections::HashSet<PathBuf>,
+    out: &mut Vec<PathBuf>,
+) -> Result<(), String> {
+    if !visited.insert(access::locate(dir)) {
+        return Ok(());
+    }
     let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
         .map_err(|e| format!("cannot read folder '{}': {e}", dir.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
@@ -221,7 +241,7 @@ fn walk(dir: &Path, skip: &[PathBuf], out: &mut Vec<PathBuf>) -> Result<(), Stri
             continue;
         }
         if p.is_dir() {
-            walk(&p, skip, out)?;
+            walk(&p, skip, visited, out)?;
         } else if is_gltf(&p) {
             out.push(p);
         }
@@ -243,23 +263,47 @@ pub fn discover(
     config: Option<&Path>,
     skip: &[PathBuf],
 ) -> Result<Vec<Found>, String> {
+    discover_with(inputs, config, skip, &[])
+}
+
+/// [`discover`], with the folders `allow_outside` (from the command line) allowed to the speed
+/// tables of the configs besides their input roots.
+///
+/// A file is found once however many paths lead to it (they are compared canonically), and a
+/// file argument that is not a folder is found whatever it is: reading it refuses what is not
+/// a regular file.
+///
+/// # Errors
+///
+/// As [`discover`].
+pub fn discover_with(
+    inputs: &[PathBuf],
+    config: Option<&Path>,
+    skip: &[PathBuf],
+    allow_outside: &[PathBuf],
+) -> Result<Vec<Found>, String> {
     let skip: Vec<PathBuf> = skip.iter().map(|p| uri::normalize(p)).collect();
     let forced = match config {
-        Some(c) => Some(Arc::new(Config::load(c)?)),
+        Some(c) => Some(Arc::new(Config::load_in(
+            c,
+            &Access::for_file(c).allow(allow_outside),
+        )?)),
         None => None,
     };
     let mut configs: BTreeMap<PathBuf, Option<Arc<Config>>> = BTreeMap::new();
-    let mut config_at = |root: &Path| -> Result<Option<Arc<Config>>, String> {
+    let mut config_at = |dir: &Path, root: &Path| -> Result<Option<Arc<Config>>, String> {
         if let Some(f) = &forced {
             return Ok(Some(Arc::clone(f)));
         }
-        let key = uri::normalize(root);
+        let key = uri::normalize(dir);
         if let Some(c) = configs.get(&key) {
             return Ok(c.clone());
         }
-        let file = root.join(CONFIG_FILE);
-        let c = if file.is_file() {
-            Some(Arc::new(Config::load(&file)?))
+        let file = dir.join(CONFIG_FILE);
+        // Anything by that name is read, so that a FIFO or a device is refused, not skipped.
+        let c = if std::fs::metadata(&file).is_ok() {
+            let access = Access::new(root).allow(allow_outside);
+            Some(Arc::new(Config::load_in(&file, &access)?))
         } else {
             None
         };
@@ -271,29 +315,33 @@ pub fn discover(
     for input in inputs {
         if input.is_dir() {
             let mut files = Vec::new();
-            walk(input, &skip, &mut files)?;
-            let config = config_at(input)?;
+            walk(input, &skip, &mut Default::default(), &mut files)?;
+            let root = access::locate(input);
+            let config = config_at(input, &root)?;
             for f in files {
                 let relative = f.strip_prefix(input).unwrap_or(&f).to_path_buf();
-                if seen.insert(uri::normalize(&f)) {
+                if seen.insert(access::locate(&f)) {
                     out.push(Found {
                         input: f,
                         relative,
+                        root: root.clone(),
                         config: config.clone(),
                     });
                 }
             }
-        } else if input.is_file() {
+        } else if std::fs::metadata(input).is_ok() {
             let parent = input
                 .parent()
                 .filter(|p| !p.as_os_str().is_empty())
                 .unwrap_or(Path::new("."));
             let relative = PathBuf::from(input.file_name().unwrap_or_default());
-            if seen.insert(uri::normalize(input)) {
+            let root = Access::for_file(input).root().to_path_buf();
+            if seen.insert(access::locate(input)) {
                 out.push(Found {
                     input: input.clone(),
                     relative,
-                    config: config_at(parent)?,
+                    config: config_at(parent, &root)?,
+                    root,
                 });
             }
         } else {
@@ -326,7 +374,12 @@ pub fn plan_files(options: &BatchOptions) -> Result<Vec<Job>, String> {
     if let Some(p) = &options.plot {
         skip.push(p.clone());
     }
-    let found = discover(&options.inputs, options.config.as_deref(), &skip)?;
+    let found = discover_with(
+        &options.inputs,
+        options.config.as_deref(),
+        &skip,
+        &options.settings.allowed_folders(),
+    )?;
     if let Output::File(_) = options.output {
         if found.len() > 1 {
             return Err(format!(
@@ -407,7 +460,7 @@ fn cache_key(asset: &Asset, settings: &Settings, output: &Path, plot: Option<&Pa
         .as_deref()
         .and_then(|s| s.strip_prefix("table:"))
     {
-        h.update(&std::fs::read(file).unwrap_or_default());
+        h.update(&access::read_regular(Path::new(file)).unwrap_or_default());
         h.update(&[0]);
     }
     h.update(uri::normalize(output).to_string_lossy().as_bytes());
@@ -439,7 +492,7 @@ pub fn bake_files(
             .map_err(|e| format!("cannot create cache folder '{}': {e}", d.display()))?;
     }
     let manifest: Manifest = match &manifest_path {
-        Some(p) if p.is_file() => std::fs::read_to_string(p)
+        Some(p) if p.is_file() => access::read_regular_text(p)
             .ok()
             .and_then(|t| serde_json::from_str(&t).ok())
             .unwrap_or_default(),
@@ -528,7 +581,8 @@ fn bake_one(
         let (bake, mut save) = settings
             .options()
             .map_err(|e| format!("{}: {e}", input.display()))?;
-        let mut asset = crate::load(input).map_err(|e| e.to_string())?;
+        let access = job.found.access(&settings);
+        let mut asset = crate::load_with(input, &access).map_err(|e| e.to_string())?;
         // A .gltf written from an embedded .gltf stays embedded.
         save.embed = settings.embed.unwrap_or_else(|| asset.is_embedded());
         let plot = options.plot.as_ref().map(|d| plot_file(d, job));
@@ -542,7 +596,9 @@ fn bake_one(
             }
         }
         let before = plot.as_ref().map(|_| asset.clone());
-        let report = crate::bake(&mut asset, &bake).map_err(|e| e.to_string())?;
+        let mut report = crate::bake(&mut asset, &bake).map_err(|e| e.to_string())?;
+        // What loading noticed comes first among the notes.
+        report.notes.splice(0..0, asset.notes().iter().cloned());
         if matches!(options.output, Output::Dir(_)) {
             if let Some(parent) = job.output.parent().filter(|p| !p.as_os_str().is_empty()) {
                 std::fs::create_dir_all(parent)
@@ -563,9 +619,9 @@ fn bake_one(
         outcome.report = Some(report);
         // In place, the next run reads what was just written: remember that.
         let key = match (&key, &options.output) {
-            (Some(_), Output::InPlace) => {
-                Some(key_of(&crate::load(input).map_err(|e| e.to_string())?))
-            }
+            (Some(_), Output::InPlace) => Some(key_of(
+                &crate::load_with(input, &access).map_err(|e| e.to_string())?,
+            )),
             _ => key,
         };
         Ok(key.map(|key| CacheEntry {

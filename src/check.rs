@@ -143,7 +143,8 @@ pub fn check(asset: &Asset, speed: Option<&SpeedCurve>, max_cv: f64) -> Result<V
 pub struct CheckOptions {
     /// Files and folders (folders searched recursively for `*.gltf` and `*.glb`).
     pub inputs: Vec<PathBuf>,
-    /// Settings from the command line (only `speed` matters), over `arcbake.toml`'s.
+    /// Settings from the command line (only `speed` and `allow-outside` matter), over
+    /// `arcbake.toml`'s.
     pub settings: Settings,
     /// A config file for every input, instead of the `arcbake.toml` at each input's root.
     pub config: Option<PathBuf>,
@@ -208,7 +209,12 @@ impl CheckReport {
 /// a file that cannot be read is an error in its [`FileCheck`].
 pub fn check_files(options: &CheckOptions) -> std::result::Result<CheckReport, String> {
     let started = Instant::now();
-    let found = crate::batch::discover(&options.inputs, options.config.as_deref(), &[])?;
+    let found = crate::batch::discover_with(
+        &options.inputs,
+        options.config.as_deref(),
+        &[],
+        &options.settings.allowed_folders(),
+    )?;
     let pool = crate::batch::pool(options.jobs, found.len())?;
     let files: Vec<FileCheck> = pool.install(|| {
         found
@@ -227,7 +233,8 @@ pub fn check_files(options: &CheckOptions) -> std::result::Result<CheckReport, S
                     .transpose()
                     .map_err(|e| format!("{}: {e}", f.input.display()))
                     .and_then(|speed| {
-                        let asset = crate::load(&f.input).map_err(|e| e.to_string())?;
+                        let asset = crate::load_with(&f.input, &f.access(&settings))
+                            .map_err(|e| e.to_string())?;
                         check(&asset, speed.as_ref(), options.max_cv).map_err(|e| e.to_string())
                     });
                 match result {

@@ -12,16 +12,18 @@
 //! ```
 //!
 //! Keys are the `bake` flags (`speed`, `fps`, `interpolation`, `duration`, `velocity`, `start`,
-//! `accuracy`, `method`, `keep-original`, `embed`, `animation`, `node`, `follow`); globs match the
-//! file's path below the input folder it was found in, with `/` separators (`*` within a folder,
-//! `**` across folders). `table:FILE` speed curves are relative to the config's folder. Unknown
-//! keys are an error that gives the line.
+//! `accuracy`, `method`, `keep-original`, `embed`, `animation`, `node`, `follow`,
+//! `allow-outside`); globs match the file's path below the input folder it was found in, with `/`
+//! separators (`*` within a folder, `**` across folders). `table:FILE` speed curves and
+//! `allow-outside` folders are relative to the config's folder; a table must lie inside the
+//! config's input root or a folder allowed. Unknown keys are an error that gives the line.
 
 use std::path::{Path, PathBuf};
 
 use globset::{Glob, GlobMatcher};
 use serde::Deserialize;
 
+use crate::io::access::{self, Access};
 use crate::settings::Settings;
 
 /// The file name looked for at the root of the inputs.
@@ -46,6 +48,7 @@ macro_rules! settings_struct {
             animation: Option<Vec<String>>,
             node: Option<Vec<String>>,
             follow: Option<Vec<String>>,
+            allow_outside: Option<Vec<String>>,
         }
 
         impl $name {
@@ -64,6 +67,7 @@ macro_rules! settings_struct {
                     animation: self.animation.clone(),
                     node: self.node.clone(),
                     follow: self.follow.clone(),
+                    allow_outside: self.allow_outside.clone(),
                 }
             }
         }
@@ -88,14 +92,26 @@ pub struct Config {
 }
 
 impl Config {
-    /// Reads `path`.
+    /// Reads `path`, with the root of a file given by name ([`Access::for_file`]) for its
+    /// speed tables.
+    ///
+    /// # Errors
+    ///
+    /// As [`Config::load_in`].
+    pub fn load(path: &Path) -> Result<Config, String> {
+        Config::load_in(path, &Access::for_file(path))
+    }
+
+    /// Reads `path` (a regular file), whose `table:` speed curves must lead inside `access`'s
+    /// folders or the config's own `allow-outside` folders.
     ///
     /// # Errors
     ///
     /// A message naming the file, with the line and column of a syntax error or unknown key,
-    /// or the glob that does not parse.
-    pub fn load(path: &Path) -> Result<Config, String> {
-        let text = std::fs::read_to_string(path)
+    /// the glob that does not parse, an `allow-outside` entry that is not a folder, or a speed
+    /// table outside the folders allowed.
+    pub fn load_in(path: &Path, access: &Access) -> Result<Config, String> {
+        let text = access::read_regular_text(path)
             .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
         let file: FileSettings = toml::from_str(&text)
             .map_err(|e| format!("{}: {}", path.display(), e.to_string().trim_end()))?;
@@ -109,9 +125,20 @@ impl Config {
                 .compile_matcher();
             rules.push((r.glob.clone(), matcher, r.settings().resolve_paths(&root)));
         }
+        let defaults = file.settings().resolve_paths(&root);
+        let allowed = access.clone().allow(
+            std::iter::once(&defaults)
+                .chain(rules.iter().map(|r| &r.2))
+                .flat_map(Settings::allowed_folders)
+                .filter(|f| f.is_dir()),
+        );
+        for s in std::iter::once(&defaults).chain(rules.iter().map(|r| &r.2)) {
+            s.check_paths(&allowed)
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+        }
         Ok(Config {
             path: path.to_path_buf(),
-            defaults: file.settings().resolve_paths(&root),
+            defaults,
             rules,
             root,
         })

@@ -597,7 +597,8 @@ pub(crate) fn bindings(
             Some(Value::String(s)) => s.clone(),
             Some(v) => return Err(fail(format!("speed {v} is not a speed curve"))),
         };
-        let speed = crate::settings::parse_speed_in(&speed_text, &asset.base).map_err(&fail)?;
+        let speed = crate::settings::parse_speed_in(&speed_text, &asset.base, Some(&asset.access))
+            .map_err(&fail)?;
         let animation = match spec.get("animation") {
             None => DEFAULT_FOLLOW_ANIMATION.to_string(),
             Some(Value::String(s)) => s.clone(),

@@ -1,7 +1,7 @@
 //! Bake settings as layers: library defaults, then `arcbake.toml` (its defaults, then every rule
 //! whose glob matches the file), then the command line. A later layer wins field by field.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
@@ -9,6 +9,7 @@ use crate::arclen::Method;
 use crate::bake::BakeOptions;
 use crate::follow::{FollowOverrides, FollowSpec};
 use crate::io::SaveOptions;
+use crate::io::access::{self, Access};
 use crate::reparam::{OutputInterpolation, Timing};
 use crate::speed::SpeedCurve;
 
@@ -44,6 +45,9 @@ pub struct Settings {
     pub node: Option<Vec<String>>,
     /// `--follow PATH=MOVER` bindings.
     pub follow: Option<Vec<String>>,
+    /// `--allow-outside`: folders a file's URIs and speed tables may reach besides its input
+    /// root (already resolved); the folders of every layer add up.
+    pub allow_outside: Option<Vec<String>>,
 }
 
 impl Settings {
@@ -72,6 +76,14 @@ impl Settings {
             animation: pick(&self.animation, &over.animation),
             node: pick(&self.node, &over.node),
             follow: pick(&self.follow, &over.follow),
+            allow_outside: match (&self.allow_outside, &over.allow_outside) {
+                (Some(a), Some(b)) => {
+                    let mut all = a.clone();
+                    all.extend(b.iter().filter(|f| !a.contains(f)).cloned());
+                    Some(all)
+                }
+                (a, b) => pick(a, b),
+            },
         }
     }
 
@@ -92,18 +104,52 @@ impl Settings {
             animation: Some(Vec::new()),
             node: Some(Vec::new()),
             follow: Some(Vec::new()),
+            allow_outside: Some(Vec::new()),
         };
         defaults.then(self)
     }
 
-    /// Makes the `table:FILE` of `speed` relative to `base` (for settings read from a file in
-    /// that folder).
+    /// Makes the `table:FILE` of `speed` and the `allow-outside` folders relative to `base`
+    /// (for settings read from a file in that folder).
     pub fn resolve_paths(mut self, base: &Path) -> Settings {
         if let Some(file) = self.speed.as_deref().and_then(|s| s.strip_prefix("table:")) {
             let p = base.join(file);
             self.speed = Some(format!("table:{}", p.display()));
         }
+        for f in self.allow_outside.iter_mut().flatten() {
+            *f = base.join(&*f).display().to_string();
+        }
         self
+    }
+
+    /// The `allow-outside` folders, as paths.
+    pub fn allowed_folders(&self) -> Vec<PathBuf> {
+        self.allow_outside
+            .iter()
+            .flatten()
+            .map(PathBuf::from)
+            .collect()
+    }
+
+    /// Checks the paths of settings read from a file: every `allow-outside` entry is a folder,
+    /// and a `table:FILE` leads inside `access`'s folders (widened by those entries).
+    ///
+    /// # Errors
+    ///
+    /// A message naming the entry or the table at fault.
+    pub(crate) fn check_paths(&self, access: &Access) -> Result<(), String> {
+        for f in self.allowed_folders() {
+            if !f.is_dir() {
+                return Err(format!("allow-outside '{}' is not a folder", f.display()));
+            }
+        }
+        if let Some(file) = self.speed.as_deref().and_then(|s| s.strip_prefix("table:")) {
+            let access = access.clone().allow(self.allowed_folders());
+            access
+                .resolve(Path::new(file))
+                .map_err(|e| format!("speed table '{file}' {e}"))?;
+        }
+        Ok(())
     }
 
     /// The bake and save options these settings mean (library defaults where unset).
@@ -192,20 +238,30 @@ impl Settings {
     }
 }
 
-/// A `--speed` spec, reading `table:FILE` (relative to the working folder).
+/// A `--speed` spec, reading `table:FILE` (relative to the working folder; a regular file).
 ///
 /// # Errors
 ///
-/// The parse error, or the table file's problem, as a message naming it.
+/// The parse error, or the table file's problem, as a message naming it (never quoting it).
 pub fn parse_speed(spec: &str) -> Result<SpeedCurve, String> {
-    parse_speed_in(spec, Path::new(""))
+    parse_speed_in(spec, Path::new(""), None)
 }
 
-/// [`parse_speed`] with `table:FILE` relative to `base`.
-pub(crate) fn parse_speed_in(spec: &str, base: &Path) -> Result<SpeedCurve, String> {
+/// [`parse_speed`] with `table:FILE` relative to `base`, and, with `access`, refused unless it
+/// leads inside its folders (a table named in a glTF).
+pub(crate) fn parse_speed_in(
+    spec: &str,
+    base: &Path,
+    access: Option<&Access>,
+) -> Result<SpeedCurve, String> {
     if let Some(file) = spec.strip_prefix("table:") {
-        let path = base.join(file);
-        let text = std::fs::read_to_string(&path)
+        let mut path = base.join(file);
+        if let Some(a) = access {
+            path = a
+                .resolve(&path)
+                .map_err(|e| format!("speed table '{file}' {e}"))?;
+        }
+        let text = access::read_regular_text(&path)
             .map_err(|e| format!("cannot read speed table '{}': {e}", path.display()))?;
         return SpeedCurve::table(&text)
             .map_err(|e| format!("speed table '{}': {e}", path.display()));

@@ -153,7 +153,13 @@ fn the_corpus_bakes_as_one_batch_and_passes_the_gate() {
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
     assert!(v["totals"]["channels_baked"].as_u64().unwrap() >= 13);
-    let gate = run_ok(["check", out.to_str().unwrap()]);
+    // The baked tree's images are the corpus's: reading them from there is allowed on purpose.
+    let gate = run_ok([
+        "check",
+        out.to_str().unwrap(),
+        "--allow-outside",
+        dir.to_str().unwrap(),
+    ]);
     assert!(
         gate.stdout.contains(&format!("checked {models} files")),
         "{}",

@@ -58,6 +58,9 @@ pub(crate) struct BakeArgs {
     #[command(flatten)]
     pub motion: MotionArgs,
 
+    #[command(flatten)]
+    pub access: AccessArgs,
+
     /// Files baked at once [default: the number of cores].
     #[arg(short, long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..),
           help_heading = "Batch")]
@@ -191,7 +194,33 @@ impl MotionArgs {
             animation: list(&self.animations),
             node: list(&self.nodes),
             follow: list(&self.follow),
+            allow_outside: None,
         }
+    }
+}
+
+/// Where a file's URIs may lead: the flag of every command, and the key of arcbake.toml.
+#[derive(Debug, Args)]
+pub(crate) struct AccessArgs {
+    /// Let buffer and image URIs and speed tables reach into DIR too; repeatable.
+    ///
+    /// Otherwise they must stay inside the file's input root: the folder given for the files
+    /// found in it; for a file given by name, the current folder when the file lies under it,
+    /// else the file's own folder.
+    #[arg(long = "allow-outside", value_name = "DIR", value_parser = folder,
+          help_heading = "Input")]
+    pub allow_outside: Vec<PathBuf>,
+}
+
+impl AccessArgs {
+    /// The folders, as the `allow-outside` setting (unset when none is given).
+    pub(crate) fn setting(&self) -> Option<Vec<String>> {
+        (!self.allow_outside.is_empty()).then(|| {
+            self.allow_outside
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect()
+        })
     }
 }
 
@@ -220,6 +249,9 @@ pub(crate) struct CheckArgs {
     /// Files read at once [default: the number of cores].
     #[arg(short, long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
     pub jobs: Option<u16>,
+
+    #[command(flatten)]
+    pub access: AccessArgs,
 
     /// Print JSON (every file and channel) instead of text.
     #[arg(long)]
@@ -250,6 +282,9 @@ pub(crate) struct PlotArgs {
 
     #[command(flatten)]
     pub motion: MotionArgs,
+
+    #[command(flatten)]
+    pub access: AccessArgs,
 }
 
 #[derive(Debug, Args)]
@@ -257,6 +292,9 @@ pub(crate) struct InspectArgs {
     /// The glTF file to read (.gltf or .glb).
     #[arg(value_name = "INPUT")]
     pub input: PathBuf,
+
+    #[command(flatten)]
+    pub access: AccessArgs,
 
     /// Print JSON instead of a table.
     #[arg(long)]
@@ -294,6 +332,15 @@ fn parse_method(s: &str) -> Result<String, String> {
 
 fn parse_shard(s: &str) -> Result<Shard, String> {
     s.parse()
+}
+
+fn folder(s: &str) -> Result<PathBuf, String> {
+    let p = PathBuf::from(s);
+    if p.is_dir() {
+        Ok(p)
+    } else {
+        Err(format!("'{s}' is not a folder"))
+    }
 }
 
 fn finite(s: &str) -> Result<f64, String> {

@@ -11,8 +11,8 @@ use std::time::Duration;
 
 use anyhow::Context;
 use arcbake::{
-    BatchOptions, BatchReport, CheckOptions, FileOutcome, FileStatus, Output, Progress, Settings,
-    Status, Verdict,
+    Access, BatchOptions, BatchReport, CheckOptions, FileOutcome, FileStatus, Output, Progress,
+    Settings, Status, Verdict,
 };
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -79,6 +79,7 @@ fn bake(args: &BakeArgs) -> anyhow::Result<ExitCode> {
     if args.embed {
         settings.embed = Some(true);
     }
+    settings.allow_outside = args.access.setting();
     let options = BatchOptions {
         inputs: args.inputs.clone(),
         output,
@@ -295,6 +296,7 @@ fn check(args: &CheckArgs) -> anyhow::Result<ExitCode> {
         inputs: args.inputs.clone(),
         settings: Settings {
             speed: args.speed.clone(),
+            allow_outside: args.access.setting(),
             ..Settings::default()
         },
         config: args.config.clone(),
@@ -383,22 +385,37 @@ fn check(args: &CheckArgs) -> anyhow::Result<ExitCode> {
 }
 
 fn plot(args: &PlotArgs) -> anyhow::Result<ExitCode> {
-    let found = arcbake::discover(
+    let allowed = &args.access.allow_outside;
+    let found = arcbake::discover_with(
         std::slice::from_ref(&args.input),
         args.config.as_deref(),
         &[],
+        allowed,
     )
     .map_err(anyhow::Error::msg)?;
-    let settings = found.first().map_or_else(
-        || args.motion.settings(),
-        |f| f.settings(&args.motion.settings()),
-    );
+    let cli = Settings {
+        allow_outside: args.access.setting(),
+        ..args.motion.settings()
+    };
+    let settings = found
+        .first()
+        .map_or_else(|| cli.clone(), |f| f.settings(&cli));
     let (options, _) = settings
         .options()
         .map_err(|e| anyhow::anyhow!("{}: {e}", args.input.display()))?;
-    let before = arcbake::load(&args.input)?;
+    let access = found
+        .first()
+        .map_or_else(|| Access::for_file(&args.input), |f| f.access(&settings));
+    let before = arcbake::load_with(&args.input, &access)?;
+    warn_notes(&args.input, &before)?;
     let after = match &args.baked {
-        Some(path) => arcbake::load(path)?,
+        Some(path) => {
+            // A baked file's URIs may lead back to where INPUT's lead.
+            let reach = Access::for_file(path).allow(allowed).allow([access.root()]);
+            let after = arcbake::load_with(path, &reach)?;
+            warn_notes(path, &after)?;
+            after
+        }
         None => {
             let mut after = before.clone();
             arcbake::bake(&mut after, &options)?;
@@ -420,8 +437,19 @@ struct InspectJson<'a> {
     inspection: &'a arcbake::Inspection,
 }
 
+/// Prints what loading `path` noticed, as `warning:` lines.
+fn warn_notes(path: &Path, asset: &arcbake::Asset) -> anyhow::Result<()> {
+    let mut err = std::io::stderr().lock();
+    for note in asset.notes() {
+        writeln!(err, "warning: {}: {note}", path.display())?;
+    }
+    Ok(())
+}
+
 fn inspect(args: &InspectArgs) -> anyhow::Result<ExitCode> {
-    let asset = arcbake::load(&args.input)?;
+    let access = Access::for_file(&args.input).allow(&args.access.allow_outside);
+    let asset = arcbake::load_with(&args.input, &access)?;
+    warn_notes(&args.input, &asset)?;
     let inspection = arcbake::inspect(&asset)?;
     let mut out = std::io::stdout().lock();
     if args.json {
