@@ -10,6 +10,7 @@
 //! - `invalid`: the validator's own negative cases never crash arcbake nor get worse.
 //! - `mutation`: thousands of damaged files end in a value or a clean error, deterministically.
 //! - `regressions`: one test per bug found, named after what broke.
+//! - `trust_reads`: a file reads only what it may reach: URIs in its root, regular files, bounded.
 //! - `roundtrip`: load then save without baking changes nothing.
 //! - `writing`: what the writer does with shared data, filters, copies, folders and buffers.
 //! - `splines`: movers bound to every kind of spline node, checked in world space; three.js.
@@ -35,5 +36,6 @@ mod regressions;
 mod roundtrip;
 mod samples;
 mod splines;
+mod trust_reads;
 mod util;
 mod writing;
