@@ -143,3 +143,68 @@ impl<'a> Files<'a> {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    #[test]
+    fn a_file_is_read_once_up_to_the_longest_buffer() {
+        let dir = tempfile::tempdir().unwrap();
+        let base = access::locate(dir.path());
+        std::fs::write(base.join("d.bin"), (0u8..20).collect::<Vec<_>>()).unwrap();
+        let doc = json!({ "buffers": [
+            { "byteLength": 8, "uri": "d.bin" },
+            { "byteLength": 16, "uri": "./d.bin" },
+        ] });
+        let access = Access::new(&base);
+        let mut files = Files::new(&doc, &base, &access);
+        assert_eq!(
+            &*files.buffer("d.bin", 8).unwrap(),
+            &(0u8..8).collect::<Vec<_>>()[..]
+        );
+        // The first read took the 16 bytes the second buffer needs: the file is not read again.
+        std::fs::remove_file(base.join("d.bin")).unwrap();
+        assert_eq!(files.buffer("./d.bin", 16).unwrap().len(), 16);
+        assert_eq!(
+            files.notes.len(),
+            1,
+            "20 bytes, 16 declared: {:?}",
+            files.notes
+        );
+        let err = files.buffer("../d.bin", 4).unwrap_err();
+        assert!(err.starts_with("URI \"../d.bin\" leads to"), "{err}");
+    }
+
+    #[test]
+    fn images_are_checked_not_read() {
+        let dir = tempfile::tempdir().unwrap();
+        let base = access::locate(dir.path());
+        let access = Access::new(&base);
+        let files = Files::new(&json!({}), &base, &access);
+        let ok = json!({ "images": [
+            { "uri": "missing.png" }, { "uri": "https://example.com/t.png" },
+            { "uri": "data:image/png;base64,AAAA" }, { "bufferView": 0 },
+        ] });
+        assert!(files.check_images(&ok).is_ok());
+        for (uri, problem) in [
+            ("../x.png", "outside the input root"),
+            ("/etc/x.png", "outside the input root"),
+            ("%2E%2E/x.png", "outside the input root"),
+            ("file:///etc/passwd", "absolute file: URI"),
+            ("", "is a folder"),
+        ] {
+            let doc = json!({ "images": [{ "uri": "a.png" }, { "uri": uri }] });
+            match files.check_images(&doc) {
+                Err(ErrorKind::Image {
+                    index: 1,
+                    problem: p,
+                }) => {
+                    assert!(p.contains(problem), "{uri}: {p}")
+                }
+                other => panic!("{uri}: {other:?}"),
+            }
+        }
+    }
+}

@@ -19,13 +19,19 @@ use crate::util::{Run, file_report, out_dir, scratch};
 /// 20 s and failing the test if it had to.
 fn cli<S: AsRef<std::ffi::OsStr>>(args: &[S], cwd: Option<&Path>) -> Run {
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_arcbake"));
-    cmd.args(args)
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped());
+    cmd.args(args);
     if let Some(d) = cwd {
         cmd.current_dir(d);
     }
+    finish(cmd)
+}
+
+/// Runs `cmd` (the binary, set up by the caller), killing it after 20 s and failing the test
+/// if it had to.
+fn finish(mut cmd: Command) -> Run {
+    cmd.stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
     let mut child = cmd.spawn().expect("the binary runs");
     let drain = |mut pipe: Box<dyn Read + Send>| {
         std::thread::spawn(move || {
@@ -44,10 +50,7 @@ fn cli<S: AsRef<std::ffi::OsStr>>(args: &[S], cwd: Option<&Path>) -> Run {
         if started.elapsed() > Duration::from_secs(20) {
             let _ = child.kill();
             let _ = child.wait();
-            panic!(
-                "arcbake {:?} did not end within 20 s",
-                args.iter().map(|a| a.as_ref()).collect::<Vec<_>>()
-            );
+            panic!("{cmd:?} did not end within 20 s");
         }
         std::thread::sleep(Duration::from_millis(20));
     };
@@ -152,15 +155,13 @@ fn proc_self_environ_was_copied_into_the_output() {
     let input = dir.join("env.gltf");
     std::fs::write(&input, doc.to_string()).unwrap();
     let out = dir.join("env.glb");
-    let r = Command::new(env!("CARGO_BIN_EXE_arcbake"))
-        .args(["bake", s(&input), "-o", s(&out)])
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_arcbake"));
+    cmd.args(["bake", s(&input), "-o", s(&out)])
         .env_clear()
-        .env("ARCBAKE_SECRET", "hunter2hunter2hunter2")
-        .stdin(Stdio::null())
-        .output()
-        .unwrap();
-    let stderr = String::from_utf8_lossy(&r.stderr);
-    assert_eq!(r.status.code(), Some(1), "{stderr}");
+        .env("ARCBAKE_SECRET", "hunter2hunter2hunter2");
+    let r = finish(cmd);
+    let stderr = &r.stderr;
+    assert_eq!(r.code, 1, "{stderr}");
     assert!(
         stderr.contains("buffer 0: URI \"/proc/self/environ\"") && stderr.contains("outside"),
         "{stderr}"
@@ -480,6 +481,19 @@ fn fifo_input_blocked_forever() {
     assert_refused(&r, "x.glb", &["is a FIFO"]);
     let r = cli(&["check", s(&fifo)], None);
     assert_refused(&r, "x.glb", &["is a FIFO"]);
+}
+
+/// A Unix socket given as the input was called "no such file or folder". Now it is refused as
+/// what it is.
+#[test]
+fn socket_input_was_called_missing() {
+    let dir = scratch("trust_socket_input");
+    let sock = dir.join("s.glb");
+    let _listener = std::os::unix::net::UnixListener::bind(&sock).unwrap();
+    let out = dir.join("out.glb");
+    let r = cli(&["bake", s(&sock), "-o", s(&out)], None);
+    assert_refused(&r, "s.glb", &["is a socket"]);
+    assert!(!out.exists());
 }
 
 /// A buffer URI naming a FIFO blocked forever. Now it is refused at once.
