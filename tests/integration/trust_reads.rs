@@ -3,7 +3,8 @@
 //! make arcbake read what it must not, named after what broke.
 //!
 //! Every run here has a time limit, so that a read that blocks fails the test instead of hanging
-//! the suite.
+//! the suite. FIFOs, sockets and symbolic links make these tests Unix-only.
+#![cfg(unix)]
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
