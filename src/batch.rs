@@ -485,7 +485,7 @@ pub fn bake_files(
     if let Some(p) = &manifest_path {
         manifest.version = 1;
         let text = serde_json::to_string_pretty(&manifest).expect("manifest serializes");
-        crate::io::save::write_bytes(p, text.as_bytes())
+        crate::io::atomic::write_bytes(p, text.as_bytes())
             .map_err(|e| format!("cannot write the cache manifest '{}': {e}", p.display()))?;
     }
     totals.seconds = started.elapsed().as_secs_f64();

@@ -6,6 +6,7 @@
 //! buffers are ever edited.
 
 pub(crate) mod accessor;
+pub(crate) mod atomic;
 pub(crate) mod buffer;
 pub(crate) mod edit;
 mod glb;
@@ -21,7 +22,8 @@ use std::path::{Path, PathBuf};
 use serde_json::Value;
 
 pub use load::{load, load_bytes};
-pub use save::{SaveOptions, write_bytes};
+pub use atomic::write_bytes;
+pub use save::SaveOptions;
 
 use buffer::{Buffer, Bytes};
 

@@ -10,12 +10,12 @@
 //! so a failure leaves neither a partial output nor a temporary file, and the input is never
 //! touched unless the output names it.
 
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use serde_json::Value;
-use tempfile::NamedTempFile;
 
+use super::atomic::{Pending, prepare};
 use super::buffer::Buffer;
 use super::uri::{self, Uri};
 use super::{Asset, glb, json, refs};
@@ -398,73 +398,5 @@ fn check_sidecar(doc: &Value, sidecar: &Path, out_dir: &Path) -> Result<(), Stri
             }
         }
     }
-    Ok(())
-}
-
-/// Writes `bytes` to `path` through a temporary file in its folder that is renamed over it:
-/// `path` is either as it was or completely written, never partly.
-///
-/// # Errors
-///
-/// The I/O error of creating, writing or renaming the temporary file.
-pub fn write_bytes(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    prepare(path, &dir, |w| w.write_all(bytes))?.commit()
-}
-
-/// A fully written temporary file in the target's folder, waiting to be renamed over it.
-struct Pending {
-    tmp: NamedTempFile,
-    path: PathBuf,
-}
-
-impl Pending {
-    /// Renames the temporary file over the target.
-    fn commit(self) -> std::io::Result<()> {
-        self.tmp.persist(&self.path).map_err(|e| e.error)?;
-        Ok(())
-    }
-}
-
-/// Writes what `write` produces to a temporary file in `dir`, destined for `path`. Dropping
-/// the result without committing removes the temporary file.
-fn prepare(
-    path: &Path,
-    dir: &Path,
-    write: impl FnOnce(&mut BufWriter<&mut NamedTempFile>) -> std::io::Result<()>,
-) -> std::io::Result<Pending> {
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".arcbake-")
-        .suffix(".tmp")
-        .tempfile_in(dir)?;
-    {
-        let mut w = BufWriter::with_capacity(1 << 20, &mut tmp);
-        write(&mut w)?;
-        w.flush()?;
-    }
-    // Keep the permissions a replaced file had, else the usual ones for a new file.
-    match std::fs::metadata(path) {
-        Ok(m) => tmp.as_file().set_permissions(m.permissions())?,
-        Err(_) => set_default_permissions(tmp.as_file())?,
-    }
-    Ok(Pending {
-        tmp,
-        path: path.to_path_buf(),
-    })
-}
-
-#[cfg(unix)]
-fn set_default_permissions(file: &std::fs::File) -> std::io::Result<()> {
-    use std::os::unix::fs::PermissionsExt;
-    // tempfile creates 0600; a new output should be readable like any other file (0644 less
-    // the umask, which cannot be read without changing it: 0644 is the common result).
-    file.set_permissions(std::fs::Permissions::from_mode(0o644))
-}
-
-#[cfg(not(unix))]
-fn set_default_permissions(_file: &std::fs::File) -> std::io::Result<()> {
     Ok(())
 }

@@ -322,7 +322,7 @@ pub(crate) fn render(
                 .map_err(|e| format!("PNG encoding failed: {e}"))?;
             png
         };
-        crate::io::save::write_bytes(path, &bytes)
+        crate::io::atomic::write_bytes(path, &bytes)
             .map_err(|e| format!("'{}': cannot write: {e}", path.display()))?;
     }
     Ok(paths)
