@@ -6,13 +6,15 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::config::{CONFIG_FILE, Config};
-use crate::io::{Asset, uri};
+use crate::io::atomic::Staged;
+use crate::io::{Asset, overwrite, uri};
 use crate::report::{Report, Status, VERSION};
 use crate::settings::Settings;
 
@@ -124,6 +126,8 @@ pub enum FileStatus {
     Skipped,
     /// Not written; see the error.
     Failed,
+    /// Not baked: the run was cancelled (SIGINT, SIGTERM) before it was done.
+    Cancelled,
 }
 
 /// One file's line of the batch report.
@@ -159,6 +163,8 @@ pub struct BatchTotals {
     pub skipped: usize,
     /// Files that failed.
     pub failed: usize,
+    /// Files not baked because the run was cancelled.
+    pub cancelled: usize,
     /// Translation channels baked, over all files.
     pub channels_baked: usize,
     /// Movers baked along spline paths, over all files.
@@ -313,9 +319,24 @@ pub fn discover(
 ///
 /// # Errors
 ///
-/// [`discover`]'s, and a message when `-o` is given more than one file or two inputs would be
-/// written to the same output.
+/// [`discover`]'s, and a message when `-o` is given more than one file, two inputs would be
+/// written to the same output, `--out-dir` is an input folder or inside one, or a file would be
+/// written over a file the run reads (an input, or a buffer or image file of one; `-o` naming
+/// the input and `--in-place` replace the input, and its sidecar its own buffer). Paths are
+/// compared as the files they resolve to, through symlinks.
 pub fn plan_files(options: &BatchOptions) -> Result<Vec<Job>, String> {
+    if let Output::Dir(d) = &options.output {
+        for input in options.inputs.iter().filter(|i| i.is_dir()) {
+            if overwrite::folder_inside(d, input) {
+                return Err(format!(
+                    "{}: the output folder is the input folder '{}' or inside it; \
+                     write the baked tree elsewhere",
+                    d.display(),
+                    input.display()
+                ));
+            }
+        }
+    }
     let mut skip = Vec::new();
     if let Output::Dir(d) = &options.output {
         skip.push(d.clone());
@@ -346,7 +367,7 @@ pub fn plan_files(options: &BatchOptions) -> Result<Vec<Job>, String> {
             Output::Dir(d) => d.join(&f.relative),
             Output::InPlace => f.input.clone(),
         };
-        if let Some(other) = outputs.insert(uri::normalize(&output), f.input.clone()) {
+        if let Some(other) = outputs.insert(overwrite::identity(&output), f.input.clone()) {
             return Err(format!(
                 "'{}' and '{}' would both be written to '{}'",
                 other.display(),
@@ -356,6 +377,32 @@ pub fn plan_files(options: &BatchOptions) -> Result<Vec<Job>, String> {
         }
         jobs.push(Job { found: f, output });
     }
+    let files: Vec<overwrite::JobFiles> = jobs
+        .iter()
+        .map(|job| overwrite::JobFiles {
+            input: job.found.input.clone(),
+            output: job.output.clone(),
+            may_replace_input: !matches!(options.output, Output::Dir(_)),
+            embed: job.found.settings(&options.settings).embed,
+            also: options
+                .plot
+                .iter()
+                .map(|d| overwrite::Write {
+                    path: plot_file(d, job),
+                    label: "picture",
+                })
+                .collect(),
+        })
+        .collect();
+    let manifest: Vec<overwrite::Write> = options
+        .cache
+        .iter()
+        .map(|d| overwrite::Write {
+            path: d.join(MANIFEST),
+            label: "cache manifest",
+        })
+        .collect();
+    overwrite::check_run(&files, &manifest)?;
     Ok(jobs)
 }
 
@@ -431,6 +478,22 @@ pub fn bake_files(
     options: &BatchOptions,
     progress: &(dyn Fn(Progress<'_>) + Sync),
 ) -> Result<BatchReport, String> {
+    bake_files_cancellable(options, progress, &AtomicBool::new(false))
+}
+
+/// [`bake_files`], stopping early once `cancel` is set (e.g. by a signal handler): files not
+/// started, and files whose output is not yet in place, are not written (their temporary files
+/// are removed) and are reported [`FileStatus::Cancelled`]; files already written stay, and the
+/// cache manifest records them.
+///
+/// # Errors
+///
+/// As [`bake_files`].
+pub fn bake_files_cancellable(
+    options: &BatchOptions,
+    progress: &(dyn Fn(Progress<'_>) + Sync),
+    cancel: &AtomicBool,
+) -> Result<BatchReport, String> {
     let started = Instant::now();
     let jobs = plan_files(options)?;
     let manifest_path = options.cache.as_ref().map(|d| d.join(MANIFEST));
@@ -451,7 +514,7 @@ pub fn bake_files(
         jobs.par_iter()
             .map(|job| {
                 progress(Progress::Begin(&job.found.input));
-                let r = bake_one(job, options, &manifest);
+                let r = bake_one(job, options, &manifest, cancel);
                 progress(Progress::Done(&job.found.input, r.0.status));
                 r
             })
@@ -468,6 +531,7 @@ pub fn bake_files(
             FileStatus::Baked => totals.baked += 1,
             FileStatus::Skipped => totals.skipped += 1,
             FileStatus::Failed => totals.failed += 1,
+            FileStatus::Cancelled => totals.cancelled += 1,
         }
         if let Some(r) = &outcome.report {
             totals.channels_baked += r.totals.baked;
@@ -508,6 +572,7 @@ fn bake_one(
     job: &Job,
     options: &BatchOptions,
     manifest: &Manifest,
+    cancel: &AtomicBool,
 ) -> (FileOutcome, Option<CacheEntry>) {
     let started = Instant::now();
     let input = &job.found.input;
@@ -522,6 +587,11 @@ fn bake_one(
         report: None,
     };
     let entry_key = manifest_key(input);
+    let cancelled = || cancel.load(Ordering::SeqCst);
+    if cancelled() {
+        outcome.status = FileStatus::Cancelled;
+        return (outcome, None);
+    }
     let result = (|| -> Result<Option<CacheEntry>, String> {
         let settings = job.found.settings(&options.settings);
         outcome.options = Some(settings.with_defaults());
@@ -549,16 +619,23 @@ fn bake_one(
                     .map_err(|e| format!("'{}': cannot create folder: {e}", parent.display()))?;
             }
         }
-        asset.save(&job.output, &save).map_err(|e| e.to_string())?;
+        // Every file is written in full (the picture drawn) before any is put in place, so a
+        // failure leaves nothing and the outcome says what is on disk.
+        let mut staged = asset.stage(&job.output, &save).map_err(|e| e.to_string())?;
         if let (Some(file), Some(before)) = (&plot, &before) {
             if let Some(p) = file.parent() {
                 std::fs::create_dir_all(p)
                     .map_err(|e| format!("'{}': cannot create folder: {e}", p.display()))?;
             }
-            let pages = crate::plot::plot(before, &asset, &bake.reparam.speed, file)
+            let (pages, pictures) = crate::plot::stage(before, &asset, &bake.reparam.speed, file)
                 .map_err(|e| e.to_string())?;
+            staged.append(pictures);
             outcome.plots = pages.iter().map(|p| p.display().to_string()).collect();
         }
+        if cancelled() {
+            return Err(CANCELLED.into());
+        }
+        commit(staged)?;
         outcome.status = FileStatus::Baked;
         outcome.report = Some(report);
         // In place, the next run reads what was just written: remember that.
@@ -576,6 +653,11 @@ fn bake_one(
     outcome.seconds = started.elapsed().as_secs_f64();
     match result {
         Ok(entry) => (outcome, entry),
+        Err(e) if e == CANCELLED => {
+            outcome.status = FileStatus::Cancelled;
+            outcome.plots.clear();
+            (outcome, None)
+        }
         Err(e) => {
             outcome.status = FileStatus::Failed;
             outcome.error = Some(e);
@@ -584,6 +666,16 @@ fn bake_one(
             (outcome, None)
         }
     }
+}
+
+/// The error of a file whose run was cancelled before its output was put in place.
+const CANCELLED: &str = "cancelled";
+
+/// Puts a file's written files in place.
+fn commit(staged: Staged) -> Result<(), String> {
+    staged
+        .commit()
+        .map_err(|(at, e)| format!("{}: cannot write: {e}", at.display()))
 }
 
 #[cfg(test)]

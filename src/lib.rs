@@ -49,7 +49,7 @@ pub use arclen::{ArclenTable, ChordTable, DEFAULT_ACCURACY, GaussTable, Method};
 pub use bake::{BakeOptions, bake};
 pub use batch::{
     BatchOptions, BatchReport, BatchTotals, FileOutcome, FileStatus, Found, Job, Output, Progress,
-    Shard, bake_files, discover, plan_files,
+    Shard, bake_files, bake_files_cancellable, discover, plan_files,
 };
 pub use check::{
     ChannelCheck, CheckOptions, CheckReport, CheckTotals, DEFAULT_MAX_CV, FileCheck, Verdict,

@@ -12,6 +12,7 @@ pub(crate) mod edit;
 mod glb;
 pub(crate) mod json;
 mod load;
+pub(crate) mod overwrite;
 pub(crate) mod refs;
 pub(crate) mod save;
 pub(crate) mod uri;
@@ -21,8 +22,8 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
-pub use load::{load, load_bytes};
 pub use atomic::write_bytes;
+pub use load::{load, load_bytes};
 pub use save::SaveOptions;
 
 use buffer::{Buffer, Bytes};

@@ -15,10 +15,10 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
-use super::atomic::{Pending, prepare};
+use super::atomic::{self, Staged, prepare};
 use super::buffer::Buffer;
 use super::uri::{self, Uri};
-use super::{Asset, glb, json, refs};
+use super::{Asset, glb, json, overwrite, refs};
 use crate::error::{Error, ErrorKind, Result};
 
 /// How an asset is written. The format comes from the output's extension.
@@ -42,7 +42,24 @@ impl Asset {
     /// An [`Error`] naming `path` when the extension is neither, the folder does not exist or the
     /// path is a folder, a sidecar would overwrite a file the output still references, a GLB
     /// would reach 4 GiB, or writing fails. Nothing is left behind on error.
+    ///
+    /// A symlink is written through: the file it points at is replaced, with its sidecar next
+    /// to it; a target that is not a regular file (a device, a FIFO) is written as it is, not
+    /// atomically. See [`atomic`](super::atomic) for how files are written and their modes.
     pub fn save(&self, path: impl AsRef<Path>, options: &SaveOptions) -> Result<()> {
+        let path = path.as_ref();
+        self.stage(path, options)?
+            .commit()
+            .map_err(|(at, e)| Error::new(at, ErrorKind::Write(e)))
+    }
+
+    /// Writes the files of [`Asset::save`] in full without putting them in place: the caller
+    /// commits them (with other files) or drops them, which leaves nothing behind.
+    ///
+    /// # Errors
+    ///
+    /// As [`Asset::save`], but for putting the files in place.
+    pub(crate) fn stage(&self, path: impl AsRef<Path>, options: &SaveOptions) -> Result<Staged> {
         let path = path.as_ref();
         let fail = |kind: ErrorKind| Error::new(path, kind);
         let output = |m: String| fail(ErrorKind::Output(m));
@@ -59,7 +76,9 @@ impl Asset {
         if path.is_dir() {
             return Err(output("the output is a folder".into()));
         }
-        let dir = match path.parent() {
+        // A symlink is written through: the sidecar goes next to the file it points at.
+        let target = atomic::resolve(path);
+        let dir = match target.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
         };
@@ -95,7 +114,7 @@ impl Asset {
                     json::set(b0, "uri", Value::from(uri::data_uri(&main.to_vec())))
                 }
                 (Format::Gltf, false) => {
-                    let stem = path.file_stem().unwrap_or_default();
+                    let stem = target.file_stem().unwrap_or_default();
                     let name = PathBuf::from(format!("{}.bin", stem.to_string_lossy()));
                     json::set(b0, "uri", Value::from(uri::encode_path(&name)));
                     sidecar = Some(dir.join(name));
@@ -105,39 +124,37 @@ impl Asset {
         if let Some(side) = &sidecar {
             check_sidecar(&doc, side, &out_dir).map_err(output)?;
         }
+        overwrite::check_save(self, &target, sidecar.as_deref())
+            .map_err(|(at, m)| Error::new(at, ErrorKind::Output(m)))?;
 
+        let mut staged = Staged::default();
         match format {
             Format::Glb => {
                 let glb = GlbWriter::new(&Overlay::new(&self.doc, &doc), main, &self.extra_chunks)
                     .map_err(output)?;
-                prepare(path, &dir, |w| glb.write(w))
-                    .and_then(Pending::commit)
-                    .map_err(|e| fail(ErrorKind::Write(e)))?;
+                staged.push(
+                    prepare(&target, |w| glb.write(w)).map_err(|e| fail(ErrorKind::Write(e)))?,
+                );
             }
             Format::Gltf => {
                 let mut text = serde_json::to_vec_pretty(&Overlay::new(&self.doc, &doc))
                     .expect("a JSON value serializes");
                 text.push(b'\n');
-                // Both files are written in full before either is renamed into place; the
-                // sidecar goes first, so that the JSON never points at a missing buffer.
-                let side = match (&sidecar, main) {
-                    (Some(side), Some(main)) => Some(
-                        prepare(side, &dir, |w| main.write_to(w))
+                // Both files are written in full before either is put in place; the sidecar
+                // goes first, so that the JSON never points at a missing buffer.
+                if let (Some(side), Some(main)) = (&sidecar, main) {
+                    staged.push(
+                        prepare(side, |w| main.write_to(w))
                             .map_err(|e| Error::new(side, ErrorKind::Write(e)))?,
-                    ),
-                    _ => None,
-                };
-                let json = prepare(path, &dir, |w| w.write_all(&text))
-                    .map_err(|e| fail(ErrorKind::Write(e)))?;
-                if let Some(side) = side {
-                    let at = side.path.clone();
-                    side.commit()
-                        .map_err(|e| Error::new(at, ErrorKind::Write(e)))?;
+                    );
                 }
-                json.commit().map_err(|e| fail(ErrorKind::Write(e)))?;
+                staged.push(
+                    prepare(&target, |w| w.write_all(&text))
+                        .map_err(|e| fail(ErrorKind::Write(e)))?,
+                );
             }
         }
-        Ok(())
+        Ok(staged)
     }
 
     /// The asset as the bytes of a `.glb` file, as [`Asset::save`] writes it to a `.glb` in the

@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 use crate::anim::Target;
 use crate::error::{Error, ErrorKind, Result};
 use crate::io::Asset;
+use crate::io::atomic::Staged;
 use crate::speed::SpeedCurve;
 use crate::track::Track;
 
@@ -87,6 +88,25 @@ pub fn plot(
     speed: &SpeedCurve,
     file: &Path,
 ) -> Result<Vec<PathBuf>> {
+    let (pages, staged) = stage(before, after, speed, file)?;
+    staged
+        .commit()
+        .map_err(|(at, e)| Error::new(at, ErrorKind::Write(e)))?;
+    Ok(pages)
+}
+
+/// Draws as [`plot`] does, with the pages written in full but not yet in place: the caller
+/// commits them (with other files) or drops them, which leaves nothing behind.
+///
+/// # Errors
+///
+/// As [`plot`], but for putting the files in place.
+pub(crate) fn stage(
+    before: &Asset,
+    after: &Asset,
+    speed: &SpeedCurve,
+    file: &Path,
+) -> Result<(Vec<PathBuf>, Staged)> {
     let ext = file
         .extension()
         .and_then(|e| e.to_str())
@@ -125,5 +145,8 @@ pub fn plot(
             n => format!("{n} channels"),
         }
     );
-    render::render(&heading, &pictures, file).map_err(|m| Error::new(file, ErrorKind::Output(m)))
+    let mut staged = Staged::default();
+    let pages = render::render(&heading, &pictures, file, &mut staged)
+        .map_err(|m| Error::new(file, ErrorKind::Output(m)))?;
+    Ok((pages, staged))
 }

@@ -275,12 +275,13 @@ pub(crate) fn page_paths(file: &Path, pages: usize) -> Vec<PathBuf> {
         .collect()
 }
 
-/// Renders `pictures` into `file` (`.png` or `.svg`), `ROWS` channels a page, and returns the
-/// files written.
+/// Renders `pictures` into `file` (`.png` or `.svg`), `ROWS` channels a page, written in full
+/// into `staged` (to be put in place by the caller), and returns the files.
 pub(crate) fn render(
     heading: &str,
     pictures: &[ChannelPicture],
     file: &Path,
+    staged: &mut crate::io::atomic::Staged,
 ) -> Result<Vec<PathBuf>, String> {
     register_font()?;
     let svg = file
@@ -322,8 +323,9 @@ pub(crate) fn render(
                 .map_err(|e| format!("PNG encoding failed: {e}"))?;
             png
         };
-        crate::io::atomic::write_bytes(path, &bytes)
+        let page = crate::io::atomic::prepare(path, |w| std::io::Write::write_all(w, &bytes))
             .map_err(|e| format!("'{}': cannot write: {e}", path.display()))?;
+        staged.push(page);
     }
     Ok(paths)
 }

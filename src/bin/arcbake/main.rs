@@ -7,6 +7,8 @@ mod cli;
 use std::io::{IsTerminal, Write};
 use std::path::Path;
 use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Duration;
 
 use anyhow::Context;
@@ -102,7 +104,12 @@ fn bake(args: &BakeArgs) -> anyhow::Result<ExitCode> {
             }
         }
     };
-    let result = arcbake::bake_files(&options, &on_progress);
+    let (cancel, signal) = (
+        Arc::new(AtomicBool::new(false)),
+        Arc::new(AtomicUsize::new(0)),
+    );
+    cancel_on_signals(&cancel, &signal).context("cannot install the signal handlers")?;
+    let result = arcbake::bake_files_cancellable(&options, &on_progress, &cancel);
     if let Some(bar) = &bar {
         bar.finish_and_clear();
     }
@@ -112,11 +119,39 @@ fn bake(args: &BakeArgs) -> anyhow::Result<ExitCode> {
             .with_context(|| format!("cannot write report '{}'", path.display()))?;
     }
     print_outcomes(args, &report)?;
+    if let Some(code) = signal_exit_code(signal.load(Ordering::SeqCst)) {
+        eprintln!(
+            "interrupted: {} not baked",
+            plural(report.totals.cancelled, "file", "files")
+        );
+        return Ok(code);
+    }
     Ok(if report.totals.failed > 0 {
         ExitCode::from(1)
     } else {
         ExitCode::SUCCESS
     })
+}
+
+/// SIGINT and SIGTERM set `cancel` (and `signal` to their number): the batch stops starting
+/// files and putting outputs in place, removes its temporary files, and the report and cache
+/// manifest are written for the files that finished. A second one ends the process at once
+/// with the same code (a temporary file it leaves is removed by the next run in its folder).
+fn cancel_on_signals(cancel: &Arc<AtomicBool>, signal: &Arc<AtomicUsize>) -> std::io::Result<()> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    for sig in [SIGINT, SIGTERM] {
+        // In this order: the second signal finds `cancel` set by the first.
+        signal_hook::flag::register_conditional_shutdown(sig, 128 + sig, Arc::clone(cancel))?;
+        signal_hook::flag::register_usize(sig, Arc::clone(signal), sig as usize)?;
+        signal_hook::flag::register(sig, Arc::clone(cancel))?;
+    }
+    Ok(())
+}
+
+/// The exit code after signal `signal` (0: none): 128 + its number, as shells report it
+/// (130 for SIGINT, 143 for SIGTERM).
+fn signal_exit_code(signal: usize) -> Option<ExitCode> {
+    (signal != 0).then(|| ExitCode::from(u8::try_from(128 + signal).unwrap_or(u8::MAX)))
 }
 
 /// Writes `value` as pretty JSON, replacing `path` atomically.
