@@ -367,7 +367,7 @@ pub fn plan_files(options: &BatchOptions) -> Result<Vec<Job>, String> {
             Output::Dir(d) => d.join(&f.relative),
             Output::InPlace => f.input.clone(),
         };
-        if let Some(other) = outputs.insert(overwrite::identity(&output), f.input.clone()) {
+        if let Some(other) = outputs.insert(overwrite::entry(&output), f.input.clone()) {
             return Err(format!(
                 "'{}' and '{}' would both be written to '{}'",
                 other.display(),

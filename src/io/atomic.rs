@@ -5,16 +5,18 @@
 //!   `.arcbake-<pid>-<random>.tmp` in the target's folder, in full, then renamed over it. The
 //!   temporary file is created with mode 0666, so the kernel applies the process umask; a
 //!   replaced file keeps its mode, less the setuid, setgid and sticky bits.
-//! - **A symlink is written through:** the file it resolves to is replaced (in that file's
-//!   folder) and the link stays a link. Its mode is the resolved file's, less the special bits,
-//!   like any replaced file. The checks that refuse overwriting what a run reads compare these
-//!   resolved paths, so they see exactly the file that is replaced.
+//! - **A symlink to a regular file (or to nothing) is replaced** by the new file, which gets
+//!   the mode of a new file; the file it pointed at is left as it was. So the files of one
+//!   output (a `.gltf` and its sidecar) stay together where they were named and read back
+//!   through that path, and nothing is ever written outside the folder named, whatever a link
+//!   planted there points at.
 //! - **A target that exists and is not a regular file** (a character or block device such as
 //!   `/dev/null`, a FIFO, `/dev/stdout` on a pipe or terminal) is opened and written as it is,
-//!   never replaced: no atomicity is possible there. The bytes are held in memory until the
-//!   commit, so that nothing reaches it when an earlier step fails. A path through the
-//!   process's open files (`/dev/stdout`, `/dev/fd/N`, `/proc/self/fd/N`) is always written
-//!   through, appending, also when it leads to a regular file, as a shell redirect expects.
+//!   never replaced, also through a symlink: no atomicity is possible there. The bytes are held
+//!   in memory until the commit, so that nothing reaches it when an earlier step fails. A path
+//!   through the process's open files (`/dev/stdout`, `/dev/fd/N`, `/proc/self/fd/N`) is always
+//!   written through, appending, also when it leads to a regular file, as a shell redirect
+//!   expects.
 //! - **A set of files** ([`Staged`], e.g. a `.gltf` and its sidecar) is committed under an
 //!   advisory lock (`flock`) on each of their folders, so that two processes writing the same
 //!   set leave one run's files together, never one's JSON next to the other's sidecar. Where a
@@ -41,41 +43,24 @@ pub fn write_bytes(path: &Path, bytes: &[u8]) -> io::Result<()> {
     prepare(path, |w| w.write_all(bytes))?.commit()
 }
 
-/// Where a path writes: the file it names after following symlinks (at most 40), and whether it
-/// is to be written through rather than replaced.
-struct Resolved {
-    /// The file a rename replaces (symlinks followed), or the path as given when written through.
-    path: PathBuf,
-    /// Write through, appending: the path goes through the process's open files.
-    open_file: bool,
-}
-
-/// Follows `path` while it is a symlink to a regular or missing file, relative links against the
-/// link's folder. Stops at anything else (a device, a FIFO, a folder: the OS follows those when
-/// the path is opened).
-fn resolve_links(path: &Path) -> Resolved {
+/// Whether `path` goes through the process's open files: it is, or a chain of symlinks from it
+/// reaches, `/proc/<pid>/fd/N` or `/dev/fd/N` (as `/dev/stdout` does).
+fn through_open_file(path: &Path) -> bool {
     let mut p = path.to_path_buf();
-    let mut open_file = false;
     for _ in 0..40 {
-        if fs::metadata(&p).is_ok_and(|m| !m.is_file()) {
-            break;
+        if is_open_file_link(&p) {
+            return true;
         }
-        if !fs::symlink_metadata(&p).is_ok_and(|m| m.file_type().is_symlink()) {
-            break;
-        }
-        let Ok(to) = fs::read_link(&p) else { break };
-        let next = if to.is_absolute() {
+        let Ok(to) = fs::read_link(&p) else {
+            return false;
+        };
+        p = if to.is_absolute() {
             to
         } else {
             p.parent().unwrap_or(Path::new(".")).join(to)
         };
-        open_file |= is_open_file_link(&next);
-        p = next;
     }
-    if open_file {
-        p = path.to_path_buf();
-    }
-    Resolved { path: p, open_file }
+    false
 }
 
 /// `/proc/self/fd/N`, `/proc/<pid>/fd/N`, `/dev/fd/N`: a name of an open file of a process.
@@ -84,15 +69,9 @@ fn is_open_file_link(p: &Path) -> bool {
     (s.starts_with("/proc/") && s.contains("/fd/")) || s.starts_with("/dev/fd/")
 }
 
-/// The file that writing `path` replaces: `path` with symlinks at its end followed (see the
-/// module). `path` itself when it is not a symlink.
-pub(crate) fn resolve(path: &Path) -> PathBuf {
-    resolve_links(path).path
-}
-
 /// A fully written file waiting to be put in place.
 pub(crate) struct Pending {
-    /// The target (symlinks followed for a rename).
+    /// The target.
     path: PathBuf,
     how: How,
 }
@@ -163,8 +142,8 @@ pub(crate) fn prepare(
     path: &Path,
     write: impl FnOnce(&mut Sink<'_>) -> io::Result<()>,
 ) -> io::Result<Pending> {
-    let Resolved { path, open_file } = resolve_links(path);
-    let existing = match fs::metadata(&path) {
+    let open_file = through_open_file(path);
+    let existing = match fs::metadata(path) {
         Ok(m) if m.is_dir() => {
             return Err(io::Error::new(
                 io::ErrorKind::IsADirectory,
@@ -179,13 +158,16 @@ pub(crate) fn prepare(
         let mut bytes = Vec::new();
         write(&mut Sink(SinkTo::Memory(&mut bytes)))?;
         return Ok(Pending {
-            path,
+            path: path.to_path_buf(),
             how: How::Through {
                 bytes,
                 append: open_file,
             },
         });
     }
+    // A symlink is replaced by a new file: the mode of the file it pointed at is not copied.
+    let is_link = fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink());
+    let existing = existing.filter(|_| !is_link);
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
@@ -213,7 +195,7 @@ pub(crate) fn prepare(
         keep_mode(tmp.as_file(), m)?;
     }
     Ok(Pending {
-        path,
+        path: path.to_path_buf(),
         how: How::Rename(tmp.into_temp_path()),
     })
 }

@@ -1,9 +1,11 @@
 //! The files a run reads, and refusing any write over one of them.
 //!
-//! A file is known by its **identity**: its canonical path, symlinks followed, as
-//! [`atomic`](super::atomic) resolves a target before replacing it. A file that does not exist
-//! yet is its nearest existing folder, canonical, joined with the rest of the path. So an output
-//! that reaches an input through a symlinked folder or file is seen as that input.
+//! A write replaces a **directory entry**: its folder, canonical (symlinked folders followed;
+//! a folder that does not exist yet is its nearest existing folder, canonical, with the rest),
+//! joined with its name. A symlink at the end is not followed: it is replaced (see
+//! [`atomic`](super::atomic)). A read goes through its path's entry and, when that is a
+//! symlink, through the entries of every link it leads through down to the file. A write
+//! overwrites a read when its entry is one of those.
 //!
 //! What a glTF reads: the file itself, and every relative `uri` of its buffers and images
 //! (percent-decoded, against the file's folder). `data:` and remote URIs read no file.
@@ -18,15 +20,12 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use super::uri::{self, Uri};
-use super::{Asset, atomic, glb, json};
+use super::{Asset, glb, json};
 
-/// The file that writing `path` would replace, or that reading it reads: see the module.
-pub(crate) fn identity(path: &Path) -> PathBuf {
-    let target = atomic::resolve(path);
-    if let Ok(c) = fs::canonicalize(&target) {
-        return c;
-    }
-    let absolute = std::path::absolute(&target).unwrap_or(target);
+/// The folder `dir`, canonical; when it does not exist yet, its nearest existing folder,
+/// canonical, joined with the rest.
+pub(crate) fn canonical_folder(dir: &Path) -> PathBuf {
+    let absolute = std::path::absolute(dir).unwrap_or_else(|_| dir.to_path_buf());
     let mut rest: Vec<OsString> = Vec::new();
     let mut at = absolute.as_path();
     loop {
@@ -44,6 +43,32 @@ pub(crate) fn identity(path: &Path) -> PathBuf {
     }
 }
 
+/// The directory entry that writing `path` replaces (see the module).
+pub(crate) fn entry(path: &Path) -> PathBuf {
+    let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    match (absolute.parent(), absolute.file_name()) {
+        (Some(dir), Some(name)) => canonical_folder(dir).join(name),
+        _ => canonical_folder(&absolute),
+    }
+}
+
+/// The entries a read of `path` goes through: its own, then those of the symlinks it leads
+/// through (at most 40), down to the file.
+fn read_entries(path: &Path) -> Vec<PathBuf> {
+    let mut out = vec![entry(path)];
+    let mut p = path.to_path_buf();
+    for _ in 0..40 {
+        let Ok(to) = fs::read_link(&p) else { break };
+        p = if to.is_absolute() {
+            to
+        } else {
+            p.parent().unwrap_or(Path::new(".")).join(to)
+        };
+        out.push(entry(&p));
+    }
+    out
+}
+
 /// A file a glTF reads besides itself.
 #[derive(Clone, Debug, PartialEq)]
 struct Reference {
@@ -51,13 +76,15 @@ struct Reference {
     what: String,
     /// Buffer 0 (the one a `.gltf` output writes as its sidecar).
     main_buffer: bool,
-    file: PathBuf,
+    /// The entries reading it goes through.
+    file: Vec<PathBuf>,
 }
 
 /// What one glTF file reads.
 #[derive(Clone, Debug)]
 struct Reads {
-    input: PathBuf,
+    /// The entries reading the input goes through.
+    input: Vec<PathBuf>,
     references: Vec<Reference>,
     /// Every buffer is a `data:` URI (a `.gltf` written from it keeps them embedded).
     embedded: bool,
@@ -73,7 +100,7 @@ fn references<'a>(
             Ok(Uri::Relative(rel)) => Some(Reference {
                 what: format!("{kind} {i}"),
                 main_buffer: kind == "buffer" && i == 0,
-                file: identity(&base.join(rel)),
+                file: read_entries(&base.join(rel)),
             }),
             _ => None,
         })
@@ -93,7 +120,7 @@ fn reads_of_asset(asset: &Asset) -> Reads {
         uris("buffers", "buffer").chain(uris("images", "image")),
     );
     Reads {
-        input: identity(&asset.path),
+        input: read_entries(&asset.path),
         references: refs,
         embedded: asset.is_embedded(),
     }
@@ -149,7 +176,7 @@ fn json_text(path: &Path) -> Option<Vec<u8>> {
 fn reads_of_file(input: &Path) -> Reads {
     let base = input.parent().unwrap_or(Path::new("."));
     let mut reads = Reads {
-        input: identity(input),
+        input: read_entries(input),
         references: Vec::new(),
         embedded: false,
     };
@@ -177,8 +204,8 @@ fn reads_of_file(input: &Path) -> Reads {
     reads
 }
 
-/// The sidecar a `.gltf` output at `output` writes (`<stem>.bin` next to the file a symlink
-/// leads to), `None` for a `.glb`.
+/// The sidecar a `.gltf` output at `output` writes (`<stem>.bin` next to it), `None` for a
+/// `.glb`.
 fn sidecar_of(output: &Path) -> Option<PathBuf> {
     let is_gltf = output
         .extension()
@@ -186,12 +213,11 @@ fn sidecar_of(output: &Path) -> Option<PathBuf> {
     if !is_gltf {
         return None;
     }
-    let target = atomic::resolve(output);
-    let stem = target.file_stem()?.to_string_lossy().into_owned();
-    Some(target.with_file_name(format!("{stem}.bin")))
+    let stem = output.file_stem()?.to_string_lossy().into_owned();
+    Some(output.with_file_name(format!("{stem}.bin")))
 }
 
-/// Refuses a save of `asset` to `target` (symlinks resolved) with `sidecar` that would
+/// Refuses a save of `asset` to `target` with `sidecar` that would
 /// overwrite a file the asset was read from: its input (unless the output is the input itself),
 /// or a buffer or image file (buffer 0's file may be the sidecar only when the output replaces
 /// the input, which it then belongs to).
@@ -205,13 +231,12 @@ pub(crate) fn check_save(
     sidecar: Option<&Path>,
 ) -> Result<(), (PathBuf, String)> {
     let reads = reads_of_asset(asset);
-    let out = identity(target);
-    let replaces_input = out == reads.input;
+    let replaces_input = reads.input.contains(&entry(target));
     let written = [(Some(target), "output"), (sidecar, "sidecar")];
     for (path, label) in written {
         let Some(path) = path else { continue };
-        let id = identity(path);
-        if id == reads.input && label == "sidecar" {
+        let id = entry(path);
+        if reads.input.contains(&id) && label == "sidecar" {
             return Err((
                 path.to_path_buf(),
                 "the sidecar would overwrite the input".to_string(),
@@ -219,7 +244,7 @@ pub(crate) fn check_save(
         }
         for r in &reads.references {
             let own_buffer = label == "sidecar" && r.main_buffer && replaces_input;
-            if r.file == id && !own_buffer {
+            if r.file.contains(&id) && !own_buffer {
                 return Err((
                     path.to_path_buf(),
                     format!(
@@ -279,18 +304,18 @@ pub(crate) fn check_run(jobs: &[JobFiles], extra: &[Write]) -> Result<(), String
     // (identity, path, label, job)
     let mut writes: Vec<(PathBuf, PathBuf, &'static str, Option<usize>)> = Vec::new();
     for (j, job) in jobs.iter().enumerate() {
-        writes.push((identity(&job.output), job.output.clone(), "output", Some(j)));
+        writes.push((entry(&job.output), job.output.clone(), "output", Some(j)));
         if job.embed != Some(true) {
             if let Some(side) = sidecar_of(&job.output) {
-                writes.push((identity(&side), side, "sidecar", Some(j)));
+                writes.push((entry(&side), side, "sidecar", Some(j)));
             }
         }
         for w in &job.also {
-            writes.push((identity(&w.path), w.path.clone(), w.label, Some(j)));
+            writes.push((entry(&w.path), w.path.clone(), w.label, Some(j)));
         }
     }
     for w in extra {
-        writes.push((identity(&w.path), w.path.clone(), w.label, None));
+        writes.push((entry(&w.path), w.path.clone(), w.label, None));
     }
     if !writes
         .iter()
@@ -305,15 +330,16 @@ pub(crate) fn check_run(jobs: &[JobFiles], extra: &[Write]) -> Result<(), String
     });
     let mut readers: BTreeMap<&Path, Vec<Overwritten<'_>>> = BTreeMap::new();
     for (k, r) in reads.iter().enumerate() {
-        readers
-            .entry(&r.input)
-            .or_default()
-            .push(Overwritten::Input(k));
+        for e in &r.input {
+            readers.entry(e).or_default().push(Overwritten::Input(k));
+        }
         for f in &r.references {
-            readers
-                .entry(&f.file)
-                .or_default()
-                .push(Overwritten::Reference(k, f));
+            for e in &f.file {
+                readers
+                    .entry(e)
+                    .or_default()
+                    .push(Overwritten::Reference(k, f));
+            }
         }
     }
     for (id, path, label, job) in &writes {
@@ -330,7 +356,7 @@ pub(crate) fn check_run(jobs: &[JobFiles], extra: &[Write]) -> Result<(), String
                         && *label == "sidecar"
                         && r.main_buffer
                         && jobs[j].may_replace_input
-                        && identity(&jobs[j].output) == reads[j].input
+                        && reads[j].input.contains(&entry(&jobs[j].output))
                 }
                 _ => false,
             };
@@ -359,7 +385,7 @@ pub(crate) fn check_run(jobs: &[JobFiles], extra: &[Write]) -> Result<(), String
 /// The canonical folder `dir` (which may not exist yet) when it is `root` or inside it.
 pub(crate) fn folder_inside(dir: &Path, root: &Path) -> bool {
     match fs::canonicalize(root) {
-        Ok(root) => identity(dir).starts_with(root),
+        Ok(root) => canonical_folder(dir).starts_with(root),
         Err(_) => false,
     }
 }

@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
-use super::atomic::{self, Staged, prepare};
+use super::atomic::{Staged, prepare};
 use super::buffer::Buffer;
 use super::uri::{self, Uri};
 use super::{Asset, glb, json, overwrite, refs};
@@ -43,9 +43,9 @@ impl Asset {
     /// path is a folder, a sidecar would overwrite a file the output still references, a GLB
     /// would reach 4 GiB, or writing fails. Nothing is left behind on error.
     ///
-    /// A symlink is written through: the file it points at is replaced, with its sidecar next
-    /// to it; a target that is not a regular file (a device, a FIFO) is written as it is, not
-    /// atomically. See [`atomic`](super::atomic) for how files are written and their modes.
+    /// A symlink is replaced, not the file it points at; a target that is not a regular file (a
+    /// device, a FIFO) is written as it is, not atomically. See [`atomic`](super::atomic) for
+    /// how files are written and their modes.
     pub fn save(&self, path: impl AsRef<Path>, options: &SaveOptions) -> Result<()> {
         let path = path.as_ref();
         self.stage(path, options)?
@@ -76,9 +76,7 @@ impl Asset {
         if path.is_dir() {
             return Err(output("the output is a folder".into()));
         }
-        // A symlink is written through: the sidecar goes next to the file it points at.
-        let target = atomic::resolve(path);
-        let dir = match target.parent() {
+        let dir = match path.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
         };
@@ -114,7 +112,7 @@ impl Asset {
                     json::set(b0, "uri", Value::from(uri::data_uri(&main.to_vec())))
                 }
                 (Format::Gltf, false) => {
-                    let stem = target.file_stem().unwrap_or_default();
+                    let stem = path.file_stem().unwrap_or_default();
                     let name = PathBuf::from(format!("{}.bin", stem.to_string_lossy()));
                     json::set(b0, "uri", Value::from(uri::encode_path(&name)));
                     sidecar = Some(dir.join(name));
@@ -124,7 +122,7 @@ impl Asset {
         if let Some(side) = &sidecar {
             check_sidecar(&doc, side, &out_dir).map_err(output)?;
         }
-        overwrite::check_save(self, &target, sidecar.as_deref())
+        overwrite::check_save(self, path, sidecar.as_deref())
             .map_err(|(at, m)| Error::new(at, ErrorKind::Output(m)))?;
 
         let mut staged = Staged::default();
@@ -132,9 +130,8 @@ impl Asset {
             Format::Glb => {
                 let glb = GlbWriter::new(&Overlay::new(&self.doc, &doc), main, &self.extra_chunks)
                     .map_err(output)?;
-                staged.push(
-                    prepare(&target, |w| glb.write(w)).map_err(|e| fail(ErrorKind::Write(e)))?,
-                );
+                staged
+                    .push(prepare(path, |w| glb.write(w)).map_err(|e| fail(ErrorKind::Write(e)))?);
             }
             Format::Gltf => {
                 let mut text = serde_json::to_vec_pretty(&Overlay::new(&self.doc, &doc))
@@ -149,8 +146,7 @@ impl Asset {
                     );
                 }
                 staged.push(
-                    prepare(&target, |w| w.write_all(&text))
-                        .map_err(|e| fail(ErrorKind::Write(e)))?,
+                    prepare(path, |w| w.write_all(&text)).map_err(|e| fail(ErrorKind::Write(e)))?,
                 );
             }
         }
