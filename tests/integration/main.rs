@@ -10,6 +10,8 @@
 //! - `invalid`: the validator's own negative cases never crash arcbake nor get worse.
 //! - `mutation`: thousands of damaged files end in a value or a clean error, deterministically.
 //! - `regressions`: one test per bug found, named after what broke.
+//! - `trust_writes`: writing only what the user asked for: never over what the run reads, devices
+//!   and FIFOs written through, modes, concurrent runs, signals, pictures and outputs agreeing.
 //! - `roundtrip`: load then save without baking changes nothing.
 //! - `writing`: what the writer does with shared data, filters, copies, folders and buffers.
 //! - `splines`: movers bound to every kind of spline node, checked in world space; three.js.
@@ -35,5 +37,6 @@ mod regressions;
 mod roundtrip;
 mod samples;
 mod splines;
+mod trust_writes;
 mod util;
 mod writing;
