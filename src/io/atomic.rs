@@ -8,8 +8,8 @@
 //! - **A symlink to a regular file (or to nothing) is replaced** by the new file, which gets
 //!   the mode of a new file; the file it pointed at is left as it was. So the files of one
 //!   output (a `.gltf` and its sidecar) stay together where they were named and read back
-//!   through that path, and nothing is ever written outside the folder named, whatever a link
-//!   planted there points at.
+//!   through that path, and a link planted there never redirects a write onto another regular
+//!   file.
 //! - **A target that exists and is not a regular file** (a character or block device such as
 //!   `/dev/null`, a FIFO, `/dev/stdout` on a pipe or terminal) is opened and written as it is,
 //!   never replaced, also through a symlink: no atomicity is possible there. The bytes are held
@@ -17,10 +17,11 @@
 //!   through the process's open files (`/dev/stdout`, `/dev/fd/N`, `/proc/self/fd/N`) is always
 //!   written through, appending, also when it leads to a regular file, as a shell redirect
 //!   expects.
-//! - **A set of files** ([`Staged`], e.g. a `.gltf` and its sidecar) is committed under an
-//!   advisory lock (`flock`) on each of their folders, so that two processes writing the same
-//!   set leave one run's files together, never one's JSON next to the other's sidecar. Where a
-//!   file system has no locks, the set is committed without one.
+//! - **A set of files** ([`Staged`], e.g. a `.gltf` and its sidecar) is renamed into place
+//!   under an advisory lock (`flock`) on every folder it renames into, when it has two or more
+//!   renames, so that two processes writing the same set leave one run's files together, never
+//!   one's JSON next to the other's sidecar. Where a folder cannot be locked (a file system without
+//!   locks), the set is renamed without one.
 //! - **Temporary files a killed process left behind** (its pid is gone) are removed by the next
 //!   write of this process into the same folder, once per folder and process. Files of live
 //!   processes, and names of another form, are never touched.
@@ -229,8 +230,8 @@ impl Staged {
         self.files.extend(other.files);
     }
 
-    /// Puts every file in place, in order, under an advisory lock on each folder that gets a
-    /// rename when there are two or more (see the module).
+    /// Puts every file in place, in order; with two or more renames, under an advisory lock on
+    /// every folder they rename into, taken in one order by every process (see the module).
     ///
     /// # Errors
     ///
