@@ -44,8 +44,9 @@ impl Asset {
     /// would reach 4 GiB, or writing fails. Nothing is left behind on error.
     ///
     /// A symlink is replaced, not the file it points at; a target that is not a regular file (a
-    /// device, a FIFO) is written as it is, not atomically. See [`atomic`](super::atomic) for
-    /// how files are written and their modes.
+    /// device, a FIFO) is written as it is, not atomically. A new file gets mode 0666 less the
+    /// umask; a replaced one keeps its mode without setuid, setgid and sticky bits. A `.gltf`
+    /// and its sidecar are renamed into place under an advisory lock on their folder.
     pub fn save(&self, path: impl AsRef<Path>, options: &SaveOptions) -> Result<()> {
         let path = path.as_ref();
         self.stage(path, options)?
