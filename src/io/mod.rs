@@ -7,12 +7,14 @@
 
 pub(crate) mod access;
 pub(crate) mod accessor;
+pub(crate) mod atomic;
 pub(crate) mod buffer;
 pub(crate) mod edit;
 mod external;
 mod glb;
 pub(crate) mod json;
 mod load;
+pub(crate) mod overwrite;
 pub(crate) mod refs;
 pub(crate) mod save;
 pub(crate) mod uri;
@@ -23,8 +25,9 @@ use std::path::{Path, PathBuf};
 use serde_json::Value;
 
 pub use access::Access;
+pub use atomic::write_bytes;
 pub use load::{load, load_bytes, load_bytes_with, load_with};
-pub use save::{SaveOptions, write_bytes};
+pub use save::SaveOptions;
 
 use buffer::{Buffer, Bytes};
 

@@ -10,15 +10,15 @@
 //! so a failure leaves neither a partial output nor a temporary file, and the input is never
 //! touched unless the output names it.
 
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use serde_json::Value;
-use tempfile::NamedTempFile;
 
+use super::atomic::{Staged, prepare};
 use super::buffer::Buffer;
 use super::uri::{self, Uri};
-use super::{Asset, glb, json, refs};
+use super::{Asset, glb, json, overwrite, refs};
 use crate::error::{Error, ErrorKind, Result};
 
 /// How an asset is written. The format comes from the output's extension.
@@ -42,7 +42,25 @@ impl Asset {
     /// An [`Error`] naming `path` when the extension is neither, the folder does not exist or the
     /// path is a folder, a sidecar would overwrite a file the output still references, a GLB
     /// would reach 4 GiB, or writing fails. Nothing is left behind on error.
+    ///
+    /// A symlink is replaced, not the file it points at; a target that is not a regular file (a
+    /// device, a FIFO) is written as it is, not atomically. A new file gets mode 0666 less the
+    /// umask; a replaced one keeps its mode without setuid, setgid and sticky bits. A `.gltf`
+    /// and its sidecar are renamed into place under an advisory lock on their folder.
     pub fn save(&self, path: impl AsRef<Path>, options: &SaveOptions) -> Result<()> {
+        let path = path.as_ref();
+        self.stage(path, options)?
+            .commit()
+            .map_err(|(at, e)| Error::new(at, ErrorKind::Write(e)))
+    }
+
+    /// Writes the files of [`Asset::save`] in full without putting them in place: the caller
+    /// commits them (with other files) or drops them, which leaves nothing behind.
+    ///
+    /// # Errors
+    ///
+    /// As [`Asset::save`], but for putting the files in place.
+    pub(crate) fn stage(&self, path: impl AsRef<Path>, options: &SaveOptions) -> Result<Staged> {
         let path = path.as_ref();
         let fail = |kind: ErrorKind| Error::new(path, kind);
         let output = |m: String| fail(ErrorKind::Output(m));
@@ -105,39 +123,35 @@ impl Asset {
         if let Some(side) = &sidecar {
             check_sidecar(&doc, side, &out_dir).map_err(output)?;
         }
+        overwrite::check_save(self, path, sidecar.as_deref())
+            .map_err(|(at, m)| Error::new(at, ErrorKind::Output(m)))?;
 
+        let mut staged = Staged::default();
         match format {
             Format::Glb => {
                 let glb = GlbWriter::new(&Overlay::new(&self.doc, &doc), main, &self.extra_chunks)
                     .map_err(output)?;
-                prepare(path, &dir, |w| glb.write(w))
-                    .and_then(Pending::commit)
-                    .map_err(|e| fail(ErrorKind::Write(e)))?;
+                staged
+                    .push(prepare(path, |w| glb.write(w)).map_err(|e| fail(ErrorKind::Write(e)))?);
             }
             Format::Gltf => {
                 let mut text = serde_json::to_vec_pretty(&Overlay::new(&self.doc, &doc))
                     .expect("a JSON value serializes");
                 text.push(b'\n');
-                // Both files are written in full before either is renamed into place; the
-                // sidecar goes first, so that the JSON never points at a missing buffer.
-                let side = match (&sidecar, main) {
-                    (Some(side), Some(main)) => Some(
-                        prepare(side, &dir, |w| main.write_to(w))
+                // Both files are written in full before either is put in place; the sidecar
+                // goes first, so that the JSON never points at a missing buffer.
+                if let (Some(side), Some(main)) = (&sidecar, main) {
+                    staged.push(
+                        prepare(side, |w| main.write_to(w))
                             .map_err(|e| Error::new(side, ErrorKind::Write(e)))?,
-                    ),
-                    _ => None,
-                };
-                let json = prepare(path, &dir, |w| w.write_all(&text))
-                    .map_err(|e| fail(ErrorKind::Write(e)))?;
-                if let Some(side) = side {
-                    let at = side.path.clone();
-                    side.commit()
-                        .map_err(|e| Error::new(at, ErrorKind::Write(e)))?;
+                    );
                 }
-                json.commit().map_err(|e| fail(ErrorKind::Write(e)))?;
+                staged.push(
+                    prepare(path, |w| w.write_all(&text)).map_err(|e| fail(ErrorKind::Write(e)))?,
+                );
             }
         }
-        Ok(())
+        Ok(staged)
     }
 
     /// The asset as the bytes of a `.glb` file, as [`Asset::save`] writes it to a `.glb` in the
@@ -398,73 +412,5 @@ fn check_sidecar(doc: &Value, sidecar: &Path, out_dir: &Path) -> Result<(), Stri
             }
         }
     }
-    Ok(())
-}
-
-/// Writes `bytes` to `path` through a temporary file in its folder that is renamed over it:
-/// `path` is either as it was or completely written, never partly.
-///
-/// # Errors
-///
-/// The I/O error of creating, writing or renaming the temporary file.
-pub fn write_bytes(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    prepare(path, &dir, |w| w.write_all(bytes))?.commit()
-}
-
-/// A fully written temporary file in the target's folder, waiting to be renamed over it.
-struct Pending {
-    tmp: NamedTempFile,
-    path: PathBuf,
-}
-
-impl Pending {
-    /// Renames the temporary file over the target.
-    fn commit(self) -> std::io::Result<()> {
-        self.tmp.persist(&self.path).map_err(|e| e.error)?;
-        Ok(())
-    }
-}
-
-/// Writes what `write` produces to a temporary file in `dir`, destined for `path`. Dropping
-/// the result without committing removes the temporary file.
-fn prepare(
-    path: &Path,
-    dir: &Path,
-    write: impl FnOnce(&mut BufWriter<&mut NamedTempFile>) -> std::io::Result<()>,
-) -> std::io::Result<Pending> {
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".arcbake-")
-        .suffix(".tmp")
-        .tempfile_in(dir)?;
-    {
-        let mut w = BufWriter::with_capacity(1 << 20, &mut tmp);
-        write(&mut w)?;
-        w.flush()?;
-    }
-    // Keep the permissions a replaced file had, else the usual ones for a new file.
-    match std::fs::metadata(path) {
-        Ok(m) => tmp.as_file().set_permissions(m.permissions())?,
-        Err(_) => set_default_permissions(tmp.as_file())?,
-    }
-    Ok(Pending {
-        tmp,
-        path: path.to_path_buf(),
-    })
-}
-
-#[cfg(unix)]
-fn set_default_permissions(file: &std::fs::File) -> std::io::Result<()> {
-    use std::os::unix::fs::PermissionsExt;
-    // tempfile creates 0600; a new output should be readable like any other file (0644 less
-    // the umask, which cannot be read without changing it: 0644 is the common result).
-    file.set_permissions(std::fs::Permissions::from_mode(0o644))
-}
-
-#[cfg(not(unix))]
-fn set_default_permissions(_file: &std::fs::File) -> std::io::Result<()> {
     Ok(())
 }

@@ -11,6 +11,8 @@
 //! - `mutation`: thousands of damaged files end in a value or a clean error, deterministically.
 //! - `regressions`: one test per bug found, named after what broke.
 //! - `trust_reads`: a file reads only what it may reach: URIs in its root, regular files, bounded.
+//! - `trust_writes`: writing only what the user asked for: never over what the run reads, devices
+//!   and FIFOs written through, modes, concurrent runs, signals, pictures and outputs agreeing.
 //! - `roundtrip`: load then save without baking changes nothing.
 //! - `writing`: what the writer does with shared data, filters, copies, folders and buffers.
 //! - `splines`: movers bound to every kind of spline node, checked in world space; three.js.
@@ -37,5 +39,6 @@ mod roundtrip;
 mod samples;
 mod splines;
 mod trust_reads;
+mod trust_writes;
 mod util;
 mod writing;
