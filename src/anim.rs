@@ -3,6 +3,7 @@
 use serde_json::Value;
 
 use crate::error::ErrorKind;
+use crate::io::document::Document;
 use crate::io::json;
 use crate::track::Interpolation;
 
@@ -85,12 +86,16 @@ pub(crate) fn animation_place(index: usize, name: Option<&str>) -> String {
 /// # Errors
 ///
 /// [`ErrorKind::Animation`] naming the animation, channel or sampler at fault.
-pub(crate) fn channels(doc: &Value) -> Result<Vec<ChannelInfo>, ErrorKind> {
-    let nodes = json::array(doc, "nodes").len();
-    let accessors = json::array(doc, "accessors");
-    let count_of = |i: usize| accessors.get(i).and_then(|a| json::u64_field(a, "count"));
+pub(crate) fn channels(doc: &Document) -> Result<Vec<ChannelInfo>, ErrorKind> {
+    let nodes = doc.len("nodes");
+    let accessors = doc.len("accessors");
+    let count_of = |i: usize| {
+        doc.item("accessors", i)
+            .and_then(|a| json::u64_field(&a, "count"))
+    };
     let mut out = Vec::new();
-    for (a, anim) in json::array(doc, "animations").iter().enumerate() {
+    for (a, anim) in doc.items("animations").enumerate() {
+        let anim = &*anim;
         let name = anim.get("name").and_then(Value::as_str).map(str::to_string);
         let here = animation_place(a, name.as_deref());
         let fail = |place: String, problem: String| ErrorKind::Animation { place, problem };
@@ -152,13 +157,10 @@ pub(crate) fn channels(doc: &Value) -> Result<Vec<ChannelInfo>, ErrorKind> {
             for (slot, key) in io.iter_mut().zip(["input", "output"]) {
                 let i = json::index_field(sampler, key)
                     .ok_or_else(|| fail(splace.clone(), format!("has no valid {key} accessor")))?;
-                if i >= accessors.len() {
+                if i >= accessors {
                     return Err(fail(
                         splace.clone(),
-                        format!(
-                            "{key} accessor {i} does not exist ({} accessors)",
-                            accessors.len()
-                        ),
+                        format!("{key} accessor {i} does not exist ({accessors} accessors)"),
                     ));
                 }
                 *slot = i;
@@ -197,7 +199,7 @@ pub(crate) fn channels(doc: &Value) -> Result<Vec<ChannelInfo>, ErrorKind> {
                 channel: c,
                 sampler: s,
                 node,
-                node_name: node.and_then(|n| json::name(doc, "nodes", n)),
+                node_name: node.and_then(|n| doc.name("nodes", n)),
                 target: target_kind,
                 interpolation,
                 input,

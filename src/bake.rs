@@ -11,6 +11,7 @@ use crate::anim::{self, ChannelInfo, Target};
 use crate::error::{Error, ErrorKind, Result};
 use crate::follow::{self, FollowOverrides, FollowSpec};
 use crate::io::accessor::{FLOAT, ReadError};
+use crate::io::document::Document;
 use crate::io::edit::{self, NewAccessor};
 use crate::io::{Asset, json};
 use crate::reparam::{ReparamOptions, Skip, reparameterize};
@@ -211,11 +212,13 @@ fn check_animation_data(
             ch.sampler
         );
         for (what, index) in [("input", ch.input), ("output", ch.output)] {
-            let acc =
-                json::item(&asset.doc, "accessors", index).expect("checked by anim::channels");
-            let view = json::index_field(acc, "bufferView")
-                .and_then(|v| json::item(&asset.doc, "bufferViews", v));
-            for (holder, obj) in [("accessor", Some(acc)), ("bufferView", view)] {
+            let acc = asset
+                .doc
+                .item("accessors", index)
+                .expect("checked by anim::channels");
+            let view = json::index_field(&acc, "bufferView")
+                .and_then(|v| asset.doc.item("bufferViews", v));
+            for (holder, obj) in [("accessor", Some(&*acc)), ("bufferView", view.as_deref())] {
                 let Some(exts) = obj
                     .and_then(|o| o.get("extensions"))
                     .and_then(Value::as_object)
@@ -275,7 +278,7 @@ fn check_animation_data(
 
 /// Which channels pass the filters and are translation channels.
 fn select(
-    doc: &Value,
+    doc: &Document,
     channels: &[ChannelInfo],
     options: &BakeOptions,
 ) -> Result<Vec<bool>, ErrorKind> {
@@ -298,7 +301,7 @@ fn select(
 /// The indices named by `filters` (by name, or by index when no item has that name); `None`
 /// when there are no filters.
 fn resolve(
-    doc: &Value,
+    doc: &Document,
     key: &str,
     what: &str,
     filters: &[String],
@@ -306,29 +309,26 @@ fn resolve(
     if filters.is_empty() {
         return Ok(None);
     }
-    let items = json::array(doc, key);
-    let names: Vec<Option<&str>> = items
-        .iter()
-        .map(|i| i.get("name").and_then(Value::as_str))
-        .collect();
+    let count = doc.len(key);
+    let names: Vec<Option<String>> = (0..count).map(|i| doc.name(key, i)).collect();
     let mut out = BTreeSet::new();
     for f in filters {
-        let by_name: Vec<usize> = (0..items.len())
-            .filter(|&i| names[i] == Some(f.as_str()))
+        let by_name: Vec<usize> = (0..count)
+            .filter(|&i| names[i].as_deref() == Some(f.as_str()))
             .collect();
         if !by_name.is_empty() {
             out.extend(by_name);
             continue;
         }
         match f.parse::<usize>() {
-            Ok(i) if i < items.len() => {
+            Ok(i) if i < count => {
                 out.insert(i);
             }
             _ => {
-                let known: Vec<&str> = names.iter().flatten().copied().collect();
+                let known: Vec<&str> = names.iter().flatten().map(String::as_str).collect();
                 return Err(ErrorKind::Filter(format!(
                     "no {what} named {f:?} (the file has {}{})",
-                    items.len(),
+                    count,
                     if known.is_empty() {
                         format!(" unnamed {key}")
                     } else {
@@ -352,8 +352,11 @@ pub(crate) fn read_error(e: ReadError) -> ErrorKind {
 /// Reads a translation sampler's keys as a [`Track`].
 pub(crate) fn read_track(asset: &Asset, ch: &ChannelInfo) -> Result<Track, ErrorKind> {
     let reader = asset.reader();
-    let input = json::item(&asset.doc, "accessors", ch.input).expect("checked by anim::channels");
-    if json::u64_field(input, "componentType") != Some(FLOAT) {
+    let input = asset
+        .doc
+        .item("accessors", ch.input)
+        .expect("checked by anim::channels");
+    if json::u64_field(&input, "componentType") != Some(FLOAT) {
         return Err(ErrorKind::Accessor {
             index: ch.input,
             problem: "animation input (time) accessors must have FLOAT components".into(),
@@ -462,7 +465,7 @@ fn write_in_place(
             .as_ref()
             .expect("only baked groups")
             .interpolation;
-        let anim = json::item_mut(&mut asset.doc, "animations", key.0).expect("exists");
+        let anim = asset.doc.item_mut("animations", key.0).expect("exists");
         if in_place.contains(key) {
             let sampler = json::item_mut(anim, "samplers", key.1).expect("exists");
             sampler_json(sampler, input, output, interp);
@@ -496,9 +499,9 @@ pub(crate) fn baked_name(name: Option<&str>, index: usize) -> String {
 }
 
 /// The `name` of every animation of `doc`, in order.
-pub(crate) fn animation_names(doc: &Value) -> Vec<Option<String>> {
-    (0..json::array(doc, "animations").len())
-        .map(|a| json::name(doc, "animations", a))
+pub(crate) fn animation_names(doc: &Document) -> Vec<Option<String>> {
+    (0..doc.len("animations"))
+        .map(|a| doc.name("animations", a))
         .collect()
 }
 
@@ -532,9 +535,11 @@ fn write_copies(
         .collect();
     let mut names = BTreeMap::new();
     for a in animations {
-        let original = json::item(&asset.doc, "animations", a)
+        let original = asset
+            .doc
+            .item("animations", a)
             .expect("exists")
-            .clone();
+            .into_owned();
         let name = baked_name(original.get("name").and_then(Value::as_str), a);
         let mut copy = original.clone();
         json::set(&mut copy, "name", Value::from(name.clone()));
@@ -572,7 +577,7 @@ fn write_copies(
         }
         json::set(&mut copy, "channels", Value::Array(new_channels));
         json::set(&mut copy, "samplers", Value::Array(samplers));
-        json::array_mut(&mut asset.doc, "animations").push(copy);
+        asset.doc.push("animations", copy);
         names.insert(a, name);
     }
     Ok((placed, names))

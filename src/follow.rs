@@ -19,6 +19,7 @@ use crate::bake::BakeOptions;
 use crate::curve::cubic::Cubic;
 use crate::curve::path::Path;
 use crate::error::ErrorKind;
+use crate::io::document::Document;
 use crate::io::edit::{self, NewAccessor};
 use crate::io::{Asset, json};
 use crate::reparam::{ReparamOptions, Reparameterized, Skip, Timing, reparameterize_path};
@@ -163,15 +164,15 @@ impl SplineDef {
     }
 }
 
-fn spline_err(doc: &Value, node: usize, problem: impl Into<String>) -> ErrorKind {
+fn spline_err(doc: &Document, node: usize, problem: impl Into<String>) -> ErrorKind {
     ErrorKind::Spline {
         place: node_place(doc, node),
         problem: problem.into(),
     }
 }
 
-fn node_place(doc: &Value, node: usize) -> String {
-    match json::name(doc, "nodes", node) {
+fn node_place(doc: &Document, node: usize) -> String {
+    match doc.name("nodes", node) {
         Some(n) => format!("node {node} ({n:?})"),
         None => format!("node {node}"),
     }
@@ -219,7 +220,7 @@ fn check_keys(obj: &Value, allowed: &[&str], what: &str) -> Result<(), String> {
 pub(crate) fn spline_of(asset: &Asset, node: usize) -> Result<Option<SplineDef>, ErrorKind> {
     let doc = &asset.doc;
     let fail = |p: String| spline_err(doc, node, p);
-    let Some(n) = json::item(doc, "nodes", node) else {
+    let Some(n) = doc.item("nodes", node) else {
         return Ok(None);
     };
     let spec = n.get("extras").and_then(|e| e.get("path"));
@@ -369,9 +370,9 @@ fn trailing_number(name: &str) -> Option<u64> {
 }
 
 /// Translations of the node's children, in `children` order or by the number their names end in.
-fn children_points(doc: &Value, node: usize, order: &str) -> Result<Vec<DVec3>, String> {
-    let n = json::item(doc, "nodes", node).ok_or("no such node")?;
-    let mut kids: Vec<usize> = json::array(n, "children")
+fn children_points(doc: &Document, node: usize, order: &str) -> Result<Vec<DVec3>, String> {
+    let n = doc.item("nodes", node).ok_or("no such node")?;
+    let mut kids: Vec<usize> = json::array(&n, "children")
         .iter()
         .filter_map(|c| c.as_u64().map(|c| c as usize))
         .collect();
@@ -380,7 +381,7 @@ fn children_points(doc: &Value, node: usize, order: &str) -> Result<Vec<DVec3>, 
         "name" => {
             let mut keyed = Vec::with_capacity(kids.len());
             for &k in &kids {
-                let name = json::name(doc, "nodes", k).unwrap_or_default();
+                let name = doc.name("nodes", k).unwrap_or_default();
                 let num = trailing_number(&name).ok_or_else(|| {
                     format!(
                         "child node {k} ({name:?}) has no number at the end of its name to order by"
@@ -399,8 +400,9 @@ fn children_points(doc: &Value, node: usize, order: &str) -> Result<Vec<DVec3>, 
     }
     kids.iter()
         .map(|&k| {
-            let child =
-                json::item(doc, "nodes", k).ok_or_else(|| format!("child {k} does not exist"))?;
+            let child = doc
+                .item("nodes", k)
+                .ok_or_else(|| format!("child {k} does not exist"))?;
             if let Some(m) = child.get("matrix") {
                 let a = m
                     .as_array()
@@ -422,14 +424,16 @@ fn children_points(doc: &Value, node: usize, order: &str) -> Result<Vec<DVec3>, 
 fn line_mesh(asset: &Asset, node: usize) -> Result<Option<(Vec<DVec3>, bool)>, ErrorKind> {
     let doc = &asset.doc;
     let fail = |p: String| spline_err(doc, node, p);
-    let Some(mesh) = json::item(doc, "nodes", node).and_then(|n| json::index_field(n, "mesh"))
+    let Some(mesh) = doc
+        .item("nodes", node)
+        .and_then(|n| json::index_field(&n, "mesh"))
     else {
         return Ok(None);
     };
-    let Some(mesh) = json::item(doc, "meshes", mesh) else {
+    let Some(mesh) = doc.item("meshes", mesh) else {
         return Err(fail(format!("mesh {mesh} does not exist")));
     };
-    let Some(prim) = json::array(mesh, "primitives")
+    let Some(prim) = json::array(&mesh, "primitives")
         .iter()
         .find(|p| matches!(json::u64_field(p, "mode"), Some(1..=3)))
     else {
@@ -523,7 +527,7 @@ fn chain_lines(indices: &[usize]) -> Result<(Vec<usize>, bool), String> {
 /// Every spline node of the document.
 pub(crate) fn splines(asset: &Asset) -> Result<Vec<(usize, SplineDef)>, ErrorKind> {
     let mut out = Vec::new();
-    for n in 0..json::array(&asset.doc, "nodes").len() {
+    for n in 0..asset.doc.len("nodes") {
         if let Some(def) = spline_of(asset, n)? {
             out.push((n, def));
         }
@@ -532,17 +536,17 @@ pub(crate) fn splines(asset: &Asset) -> Result<Vec<(usize, SplineDef)>, ErrorKin
 }
 
 /// A node named `name`, or with that index when no node has the name.
-fn find_node(doc: &Value, name: &str) -> Result<usize, String> {
-    let nodes = json::array(doc, "nodes");
-    let named: Vec<usize> = (0..nodes.len())
-        .filter(|&i| nodes[i].get("name").and_then(Value::as_str) == Some(name))
+fn find_node(doc: &Document, name: &str) -> Result<usize, String> {
+    let count = doc.len("nodes");
+    let named: Vec<usize> = (0..count)
+        .filter(|&i| doc.name("nodes", i).as_deref() == Some(name))
         .collect();
     match named.as_slice() {
         [one] => Ok(*one),
         [] => name
             .parse::<usize>()
             .ok()
-            .filter(|&i| i < nodes.len())
+            .filter(|&i| i < count)
             .ok_or_else(|| format!("no node named {name:?}")),
         many => Err(format!("{} nodes are named {name:?}", many.len())),
     }
@@ -564,7 +568,7 @@ pub(crate) fn bindings(
 ) -> Result<Vec<Binding>, ErrorKind> {
     let doc = &asset.doc;
     let mut out: BTreeMap<usize, Binding> = BTreeMap::new();
-    for (mover, node) in json::array(doc, "nodes").iter().enumerate() {
+    for (mover, node) in doc.items("nodes").enumerate() {
         let Some(spec) = node.get("extras").and_then(|e| e.get("follow_path")) else {
             continue;
         };
@@ -578,7 +582,7 @@ pub(crate) fn bindings(
             Some(v) => v
                 .as_u64()
                 .map(|i| i as usize)
-                .filter(|&i| i < json::array(doc, "nodes").len())
+                .filter(|&i| i < doc.len("nodes"))
                 .ok_or_else(|| fail(format!("path {v} is not a node name or index")))?,
             None => return Err(fail("has no path".into())),
         };
@@ -608,9 +612,9 @@ pub(crate) fn bindings(
             Binding {
                 info: BindingInfo {
                     mover,
-                    mover_name: json::name(doc, "nodes", mover),
+                    mover_name: doc.name("nodes", mover),
                     path,
-                    path_name: json::name(doc, "nodes", path),
+                    path_name: doc.name("nodes", path),
                     duration: num("duration")?,
                     velocity: num("velocity")?,
                     start: num("start")?.unwrap_or(0.0),
@@ -651,9 +655,9 @@ pub(crate) fn bindings(
             Binding {
                 info: BindingInfo {
                     mover,
-                    mover_name: json::name(doc, "nodes", mover),
+                    mover_name: doc.name("nodes", mover),
                     path,
-                    path_name: json::name(doc, "nodes", path),
+                    path_name: doc.name("nodes", path),
                     duration,
                     velocity,
                     start,
@@ -849,20 +853,18 @@ fn write(
     let mut plan = Vec::new();
     let channels = anim::channels(&asset.doc)?;
     for (info, r) in &baked {
-        let anim = match json::array(&asset.doc, "animations")
-            .iter()
-            .position(|a| a.get("name").and_then(Value::as_str) == Some(info.animation.as_str()))
+        let anim = match (0..asset.doc.len("animations"))
+            .position(|a| asset.doc.name("animations", a).as_deref() == Some(&info.animation))
         {
             Some(a) => a,
-            None => {
-                let list = json::array_mut(&mut asset.doc, "animations");
-                list.push(json::object([
+            None => asset.doc.push(
+                "animations",
+                json::object([
                     ("name", Value::from(info.animation.clone())),
                     ("channels", Value::Array(Vec::new())),
                     ("samplers", Value::Array(Vec::new())),
-                ]));
-                list.len() - 1
-            }
+                ]),
+            ),
         };
         let existing = channels.iter().find(|c| {
             c.animation == anim && c.node == Some(info.mover) && c.target == Target::Translation
@@ -902,7 +904,7 @@ fn write(
     for (n, ((info, r), (anim, existing, in_place))) in baked.iter().zip(plan).enumerate() {
         let (input, output) = (placed.indices[2 * n], placed.indices[2 * n + 1]);
         let interp = r.track.interpolation().as_gltf();
-        let animation = json::item_mut(&mut asset.doc, "animations", anim).expect("exists");
+        let animation = asset.doc.item_mut("animations", anim).expect("exists");
         let sampler = json::object([
             ("input", Value::from(input as u64)),
             ("interpolation", Value::from(interp)),

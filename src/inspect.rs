@@ -70,7 +70,7 @@ pub fn inspect(asset: &Asset) -> Result<Inspection> {
             })?;
         splines.push(SplineInfo {
             node,
-            node_name: crate::io::json::name(asset.json(), "nodes", node),
+            node_name: asset.doc.name("nodes", node),
             source: def.source,
             kind: def.kind.name(),
             points: def.points.len(),
@@ -92,7 +92,7 @@ pub fn inspect(asset: &Asset) -> Result<Inspection> {
 
 fn motion_paths(asset: &Asset) -> Result<Vec<PathInfo>> {
     let fail = |kind| Error::new(asset.path(), kind);
-    let channels = anim::channels(asset.json()).map_err(fail)?;
+    let channels = anim::channels(&asset.doc).map_err(fail)?;
     let mut out = Vec::new();
     for ch in channels.iter().filter(|c| c.target == Target::Translation) {
         let track = read_track(asset, ch).map_err(fail)?;

@@ -4,6 +4,7 @@ use glam::{DMat4, DQuat, DVec3};
 use serde_json::Value;
 
 use crate::error::ErrorKind;
+use crate::io::document::Document;
 use crate::io::json;
 
 /// Parents and local matrices of every node.
@@ -56,21 +57,21 @@ impl Hierarchy {
     ///
     /// [`ErrorKind::NotGltf`] when a node is listed as a child twice, a child index is dangling,
     /// or a transform is malformed.
-    pub(crate) fn new(doc: &Value) -> Result<Self, ErrorKind> {
-        let nodes = json::array(doc, "nodes");
-        let mut parent = vec![None; nodes.len()];
-        let mut local = Vec::with_capacity(nodes.len());
-        for (i, node) in nodes.iter().enumerate() {
-            local.push(local_matrix(node).ok_or_else(|| {
+    pub(crate) fn new(doc: &Document) -> Result<Self, ErrorKind> {
+        let count = doc.len("nodes");
+        let mut parent = vec![None; count];
+        let mut local = Vec::with_capacity(count);
+        for (i, node) in doc.items("nodes").enumerate() {
+            local.push(local_matrix(&node).ok_or_else(|| {
                 ErrorKind::NotGltf(format!(
                     "node {i} has a malformed matrix, translation, rotation or scale"
                 ))
             })?);
-            for c in json::array(node, "children") {
+            for c in json::array(&node, "children") {
                 let c = c
                     .as_u64()
                     .map(|c| c as usize)
-                    .filter(|&c| c < nodes.len())
+                    .filter(|&c| c < count)
                     .ok_or_else(|| {
                         ErrorKind::NotGltf(format!("node {i} has a dangling child {c}"))
                     })?;
@@ -138,18 +139,22 @@ mod tests {
             { "children": [2], "rotation": [0, 0, std::f64::consts::FRAC_1_SQRT_2, std::f64::consts::FRAC_1_SQRT_2] },
             { "translation": [1, 0, 0] }
         ]});
-        let h = Hierarchy::new(&doc).unwrap();
+        let h = Hierarchy::new(&Document::from_value(doc)).unwrap();
         let p = h.world(2).transform_point3(DVec3::ZERO);
         // (1,0,0) rotated 90° about z is (0,1,0), scaled by 2, moved by (1,0,0).
         assert!((p - DVec3::new(1.0, 2.0, 0.0)).length() < 1e-12, "{p}");
         assert_eq!(h.chain(2), vec![2, 1, 0]);
         assert!(
-            Hierarchy::new(&json!({ "nodes": [{ "children": [1] }, { "children": [0] }] }))
-                .is_err()
+            Hierarchy::new(&Document::from_value(
+                json!({ "nodes": [{ "children": [1] }, { "children": [0] }] })
+            ))
+            .is_err()
         );
         assert!(
-            Hierarchy::new(&json!({ "nodes": [{ "children": [1] }, {}, { "children": [1] }] }))
-                .is_err()
+            Hierarchy::new(&Document::from_value(
+                json!({ "nodes": [{ "children": [1] }, {}, { "children": [1] }] })
+            ))
+            .is_err()
         );
     }
 }

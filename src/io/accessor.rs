@@ -10,6 +10,7 @@
 use serde_json::Value;
 
 use super::buffer::Buffer;
+use super::document::Document;
 use super::json;
 
 /// A decoded accessor: `count` elements of `components` floats each, flat.
@@ -80,7 +81,7 @@ pub(crate) enum ReadError {
 
 /// Reads accessors of one document.
 pub(crate) struct Reader<'a> {
-    pub doc: &'a Value,
+    pub doc: &'a Document,
     pub buffers: &'a [Option<Buffer>],
     /// Most floats an accessor without a buffer view may expand to (guards allocations).
     pub max_floats: usize,
@@ -95,8 +96,11 @@ impl Reader<'_> {
     /// Decodes accessor `index`, which must have one of the `types` (e.g. `["VEC3"]`).
     pub(crate) fn read(&self, index: usize, types: &[&str]) -> Result<Decoded, ReadError> {
         let err = |m: String| ReadError::Accessor(index, m);
-        let acc =
-            json::item(self.doc, "accessors", index).ok_or_else(|| err("does not exist".into()))?;
+        let acc = self
+            .doc
+            .item("accessors", index)
+            .ok_or_else(|| err("does not exist".into()))?;
+        let acc = &*acc;
         let component_type = json::u64_field(acc, "componentType")
             .ok_or_else(|| err("has no valid componentType".into()))?;
         let size = component_size(component_type)
@@ -193,9 +197,10 @@ impl Reader<'_> {
         accessor: usize,
     ) -> Result<Layout<'_>, ReadError> {
         let verr = |m: String| ReadError::BufferView(view, m);
-        let bv = json::item(self.doc, "bufferViews", view).ok_or_else(|| {
+        let bv = self.doc.item("bufferViews", view).ok_or_else(|| {
             ReadError::Accessor(accessor, format!("bufferView {view} does not exist"))
         })?;
+        let bv = &*bv;
         let buffer = json::u64_field(bv, "buffer")
             .ok_or_else(|| verr("has no valid buffer".into()))? as usize;
         let view_offset = json::u64_field(bv, "byteOffset").unwrap_or(0);
@@ -342,6 +347,7 @@ mod tests {
     use serde_json::json;
 
     fn reader_test(doc: Value, data: Vec<u8>, f: impl FnOnce(&Reader)) {
+        let doc = Document::from_value(doc);
         let buffers = vec![Some(Buffer::from_bytes(Bytes::new(data)))];
         let r = Reader {
             doc: &doc,

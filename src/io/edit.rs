@@ -14,6 +14,7 @@ use std::ops::Range;
 use serde_json::Value;
 
 use super::buffer::Buffer;
+use super::document::Document;
 use super::{Asset, accessor, json, refs};
 use crate::error::ErrorKind;
 
@@ -86,7 +87,7 @@ pub(crate) fn place(
     if new.is_empty() {
         return Ok(placed);
     }
-    let accessor_count = json::array(&asset.doc, "accessors").len();
+    let accessor_count = asset.doc.len("accessors");
     let unknown = refs::unknown_extensions(&asset.doc);
     let mut freed: Vec<usize> = Vec::new();
     if !unknown.is_empty() {
@@ -117,9 +118,10 @@ pub(crate) fn place(
     placed.freed_bytes = cut_bytes(asset, &freed_views);
 
     // Buffer 0 receives the new data.
-    if json::array(&asset.doc, "buffers").is_empty() {
-        json::array_mut(&mut asset.doc, "buffers")
-            .push(json::object([("byteLength", Value::from(0))]));
+    if asset.doc.len("buffers") == 0 {
+        asset
+            .doc
+            .push("buffers", json::object([("byteLength", Value::from(0))]));
         asset.buffers.push(Some(Buffer::default()));
         asset.dirty.push(true);
     }
@@ -145,7 +147,7 @@ pub(crate) fn place(
     asset.dirty[0] = true;
     let main_len = main.len();
     json::set(
-        json::item_mut(&mut asset.doc, "buffers", 0).expect("buffer 0 exists"),
+        asset.doc.item_mut("buffers", 0).expect("buffer 0 exists"),
         "byteLength",
         Value::from(main_len as u64),
     );
@@ -182,17 +184,13 @@ pub(crate) fn place(
 }
 
 /// Puts `value` at `slot` of `doc[key]`, or at its end; returns the index.
-fn put(doc: &mut Value, key: &str, slot: Option<usize>, value: Value) -> usize {
-    let items = json::array_mut(doc, key);
+fn put(doc: &mut Document, key: &str, slot: Option<usize>, value: Value) -> usize {
     match slot {
         Some(i) => {
-            items[i] = value;
+            doc.replace(key, i, value);
             i
         }
-        None => {
-            items.push(value);
-            items.len() - 1
-        }
+        None => doc.push(key, value),
     }
 }
 
@@ -202,12 +200,12 @@ fn free_views(asset: &Asset, freed: &[usize]) -> Vec<usize> {
         return Vec::new();
     }
     let doc = &asset.doc;
-    let views = json::array(doc, "bufferViews").len();
+    let views = doc.len("bufferViews");
     let freed_set: BTreeSet<usize> = freed.iter().copied().collect();
     let mut live = vec![0usize; views];
     let mut candidates = BTreeSet::new();
-    for (i, acc) in json::array(doc, "accessors").iter().enumerate() {
-        for v in refs::accessor_views(acc) {
+    for (i, acc) in doc.items("accessors").enumerate() {
+        for v in refs::accessor_views(&acc) {
             if freed_set.contains(&i) {
                 candidates.insert(v);
             } else if let Some(c) = live.get_mut(v) {
@@ -235,26 +233,27 @@ fn cut_bytes(asset: &mut Asset, views: &[usize]) -> usize {
         return 0;
     }
     let doc = &asset.doc;
-    let all = json::array(doc, "bufferViews");
     let range_of = |v: &Value| -> Option<(usize, Range<usize>)> {
         let b = json::index_field(v, "buffer")?;
         let off = json::u64_field(v, "byteOffset").unwrap_or(0) as usize;
         let len = json::u64_field(v, "byteLength")? as usize;
         Some((b, off..off.checked_add(len)?))
     };
+    let all: Vec<Option<(usize, Range<usize>)>> =
+        doc.items("bufferViews").map(|v| range_of(&v)).collect();
     let dead: BTreeSet<usize> = views.iter().copied().collect();
     let meshopt = refs::meshopt_ranges(doc);
     let mut removed_total = 0;
     let buffers: BTreeSet<usize> = views
         .iter()
-        .filter_map(|&v| all.get(v).and_then(range_of).map(|r| r.0))
+        .filter_map(|&v| all.get(v).cloned().flatten().map(|r| r.0))
         .collect();
     let mut shifts: Vec<(usize, Vec<Range<usize>>)> = Vec::new();
     for b in buffers {
         let writable = b == 0
-            || json::item(doc, "buffers", b)
-                .and_then(|x| x.get("uri"))
-                .and_then(Value::as_str)
+            || doc
+                .item("buffers", b)
+                .and_then(|x| x.get("uri").and_then(Value::as_str).map(str::to_string))
                 .is_some_and(|u| u.starts_with("data:"));
         if !writable || asset.buffers.get(b).is_none_or(Option::is_none) {
             continue;
@@ -263,7 +262,7 @@ fn cut_bytes(asset: &mut Asset, views: &[usize]) -> usize {
             .iter()
             .enumerate()
             .filter(|(i, _)| !dead.contains(i))
-            .filter_map(|(_, v)| range_of(v))
+            .filter_map(|(_, v)| v.clone())
             .filter(|(vb, _)| *vb == b)
             .map(|(_, r)| r)
             .collect();
@@ -276,7 +275,7 @@ fn cut_bytes(asset: &mut Asset, views: &[usize]) -> usize {
         let live = merge(live);
         let mut cut: Vec<Range<usize>> = views
             .iter()
-            .filter_map(|&v| all.get(v).and_then(range_of))
+            .filter_map(|&v| all.get(v).cloned().flatten())
             .filter(|(vb, _)| *vb == b)
             .flat_map(|(_, r)| subtract(r, &live))
             .collect();
@@ -310,32 +309,45 @@ fn cut_bytes(asset: &mut Asset, views: &[usize]) -> usize {
             off - if i == 0 { 0 } else { removed_before[i - 1].1 }
         };
         let new_len = asset.buffers[b].as_ref().map_or(0, Buffer::len);
-        if let Some(views) = asset
+        // Only the views whose offsets move are parsed for editing.
+        let moves = |v: &Value| -> bool {
+            let own = json::index_field(v, "buffer") == Some(b)
+                && shift(json::u64_field(v, "byteOffset").unwrap_or(0))
+                    != json::u64_field(v, "byteOffset").unwrap_or(0);
+            let ext = v
+                .get("extensions")
+                .and_then(|e| e.get("EXT_meshopt_compression"))
+                .is_some_and(|e| json::index_field(e, "buffer") == Some(b));
+            own || ext
+        };
+        let moving: Vec<usize> = asset
             .doc
-            .get_mut("bufferViews")
-            .and_then(Value::as_array_mut)
-        {
-            for v in views.iter_mut() {
-                if json::index_field(v, "buffer") == Some(b) {
-                    let off = json::u64_field(v, "byteOffset").unwrap_or(0);
-                    if off > 0 {
-                        json::set(v, "byteOffset", Value::from(shift(off)));
-                    }
+            .items("bufferViews")
+            .enumerate()
+            .filter(|(_, v)| moves(v))
+            .map(|(i, _)| i)
+            .collect();
+        for i in moving {
+            let v = asset.doc.item_mut("bufferViews", i).expect("listed above");
+            if json::index_field(v, "buffer") == Some(b) {
+                let off = json::u64_field(v, "byteOffset").unwrap_or(0);
+                if off > 0 {
+                    json::set(v, "byteOffset", Value::from(shift(off)));
                 }
-                let ext = v
-                    .get_mut("extensions")
-                    .and_then(|e| e.get_mut("EXT_meshopt_compression"));
-                if let Some(ext) = ext {
-                    if json::index_field(ext, "buffer") == Some(b) {
-                        let off = json::u64_field(ext, "byteOffset").unwrap_or(0);
-                        if off > 0 {
-                            json::set(ext, "byteOffset", Value::from(shift(off)));
-                        }
+            }
+            let ext = v
+                .get_mut("extensions")
+                .and_then(|e| e.get_mut("EXT_meshopt_compression"));
+            if let Some(ext) = ext {
+                if json::index_field(ext, "buffer") == Some(b) {
+                    let off = json::u64_field(ext, "byteOffset").unwrap_or(0);
+                    if off > 0 {
+                        json::set(ext, "byteOffset", Value::from(shift(off)));
                     }
                 }
             }
         }
-        if let Some(buf) = json::item_mut(&mut asset.doc, "buffers", b) {
+        if let Some(buf) = asset.doc.item_mut("buffers", b) {
             json::set(buf, "byteLength", Value::from(new_len as u64));
         }
     }
@@ -377,23 +389,12 @@ fn merge(mut ranges: Vec<Range<usize>>) -> Vec<Range<usize>> {
 }
 
 /// Removes the given (unreferenced) buffer views and renumbers every view reference.
-fn drop_views(doc: &mut Value, dropped: &[usize]) {
+fn drop_views(doc: &mut Document, dropped: &[usize]) {
     let mut sorted: Vec<usize> = dropped.to_vec();
     sorted.sort_unstable();
     let dropped: BTreeSet<usize> = sorted.iter().copied().collect();
-    let remap = |i: usize| i - sorted.partition_point(|&d| d < i);
-    refs::for_each_view_ref_mut(doc, |v| {
-        if let Some(i) = v.as_u64() {
-            *v = Value::from(remap(i as usize) as u64);
-        }
-    });
-    let views = json::array_mut(doc, "bufferViews");
-    let mut i = 0;
-    views.retain(|_| {
-        let keep = !dropped.contains(&i);
-        i += 1;
-        keep
-    });
+    refs::renumber_views(doc, |i| i - sorted.partition_point(|&d| d < i));
+    doc.retain("bufferViews", |i| !dropped.contains(&i));
 }
 
 #[cfg(test)]

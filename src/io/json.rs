@@ -2,14 +2,6 @@
 
 use serde_json::{Map, Number, Value};
 
-/// `doc[key][index]`, if it is an object.
-pub(crate) fn item<'a>(doc: &'a Value, key: &str, index: usize) -> Option<&'a Value> {
-    doc.get(key)?
-        .as_array()?
-        .get(index)
-        .filter(|v| v.is_object())
-}
-
 /// Mutable `doc[key][index]`.
 pub(crate) fn item_mut<'a>(doc: &'a mut Value, key: &str, index: usize) -> Option<&'a mut Value> {
     doc.get_mut(key)?.as_array_mut()?.get_mut(index)
@@ -39,17 +31,14 @@ pub(crate) fn u64_field(v: &Value, key: &str) -> Option<u64> {
     v.get(key)?.as_u64()
 }
 
+/// A value that is an index (a non-negative integer that fits `usize`).
+pub(crate) fn index_field_of(v: &Value) -> Option<usize> {
+    v.as_u64().and_then(|i| usize::try_from(i).ok())
+}
+
 /// An index field (a non-negative integer that fits `usize`).
 pub(crate) fn index_field(v: &Value, key: &str) -> Option<usize> {
     u64_field(v, key).and_then(|i| usize::try_from(i).ok())
-}
-
-/// The `name` of `doc[key][index]`, if any.
-pub(crate) fn name(doc: &Value, key: &str, index: usize) -> Option<String> {
-    item(doc, key, index)?
-        .get("name")?
-        .as_str()
-        .map(str::to_string)
 }
 
 /// A JSON number for an `f32`, written with the shortest text that reads back as the same

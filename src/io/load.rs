@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use serde_json::Value;
 
 use super::buffer::{Buffer, Bytes};
+use super::document::Document;
 use super::uri::{self, Uri};
 use super::{Asset, glb, json};
 use crate::error::{Error, ErrorKind, Result};
@@ -55,11 +56,12 @@ pub fn load_bytes(bytes: Vec<u8>, path: impl AsRef<Path>) -> Result<Asset> {
     } else {
         (file.clone(), None, Vec::new())
     };
-    let text = json_bytes
-        .strip_prefix(b"\xEF\xBB\xBF")
-        .unwrap_or(&json_bytes);
-    let doc: Value =
-        serde_json::from_slice(text).map_err(|e| fail(ErrorKind::Json(e.to_string())))?;
+    let text = if json_bytes.starts_with(b"\xEF\xBB\xBF") {
+        json_bytes.slice(3..json_bytes.len())
+    } else {
+        json_bytes
+    };
+    let doc = Document::parse(text).map_err(|e| fail(ErrorKind::Json(e)))?;
     check_document(&doc).map_err(|m| fail(ErrorKind::NotGltf(m)))?;
     let base = uri::normalize(path.parent().unwrap_or(Path::new(".")));
     let buffers = load_buffers(&doc, bin, looks_glb, &base).map_err(fail)?;
@@ -75,12 +77,10 @@ pub fn load_bytes(bytes: Vec<u8>, path: impl AsRef<Path>) -> Result<Asset> {
     })
 }
 
-fn check_document(doc: &Value) -> Result<(), String> {
-    if !doc.is_object() {
-        return Err("the top level is not a JSON object".into());
-    }
-    let version = doc
-        .get("asset")
+fn check_document(doc: &Document) -> Result<(), String> {
+    let asset = doc.get("asset");
+    let version = asset
+        .as_deref()
         .and_then(|a| a.get("version"))
         .and_then(Value::as_str)
         .ok_or("asset.version is missing")?;
@@ -98,28 +98,26 @@ fn check_document(doc: &Value) -> Result<(), String> {
         "meshes",
         "skins",
     ] {
-        if let Some(v) = doc.get(key) {
-            if !v.is_array() {
-                return Err(format!("'{key}' is not an array"));
-            }
+        if doc.has(key) && !doc.is_array(key) {
+            return Err(format!("'{key}' is not an array"));
         }
     }
     Ok(())
 }
 
 fn load_buffers(
-    doc: &Value,
+    doc: &Document,
     bin: Option<Bytes>,
     glb: bool,
     base: &Path,
 ) -> Result<Vec<Option<Buffer>>, ErrorKind> {
     let mut out = Vec::new();
-    for (index, b) in json::array(doc, "buffers").iter().enumerate() {
+    for (index, b) in doc.items("buffers").enumerate() {
         let fail = |problem: String| ErrorKind::Buffer { index, problem };
         if !b.is_object() {
             return Err(fail("is not an object".into()));
         }
-        let length = json::u64_field(b, "byteLength")
+        let length = json::u64_field(&b, "byteLength")
             .ok_or_else(|| fail("has no valid byteLength".into()))?;
         let data = match b.get("uri") {
             None if index == 0 && glb => match &bin {

@@ -1,12 +1,13 @@
 //! glTF files in and out: the document kept as JSON, buffers as shared bytes.
 //!
-//! The document is a `serde_json::Value` with `preserve_order` and `arbitrary_precision`, so
-//! that everything a command does not change is written back value-equal: unknown extensions,
-//! extras, key order and the text of every number. Only animations, accessors, buffer views and
-//! buffers are ever edited.
+//! The document is a [`document::Document`]: the file's JSON text with edits on top, so that
+//! everything a command does not change is written back token for token (unknown extensions,
+//! extras, key order and the text of every number) and costs about its own size in memory.
+//! Only animations, accessors, buffer views, buffers and image URIs are ever edited.
 
 pub(crate) mod accessor;
 pub(crate) mod buffer;
+pub(crate) mod document;
 pub(crate) mod edit;
 mod glb;
 pub(crate) mod json;
@@ -20,6 +21,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
+use document::{Document, Layout};
 pub use load::{load, load_bytes};
 pub use save::{SaveOptions, write_bytes};
 
@@ -41,7 +43,7 @@ pub struct ChannelData {
 /// A loaded glTF asset: its JSON document and binary buffers.
 #[derive(Clone, Debug)]
 pub struct Asset {
-    pub(crate) doc: Value,
+    pub(crate) doc: Document,
     /// One entry per `buffers[i]`; `None` for a buffer without data (no `uri`, no BIN chunk).
     pub(crate) buffers: Vec<Option<Buffer>>,
     /// Buffers whose bytes changed since loading (they must be re-encoded when written).
@@ -55,17 +57,17 @@ pub struct Asset {
 }
 
 impl Asset {
-    /// The glTF JSON document.
-    pub fn json(&self) -> &Value {
-        &self.doc
+    /// The glTF JSON document as one value (built on each call: it costs many times the size
+    /// of the JSON text).
+    pub fn json(&self) -> Value {
+        self.doc.to_value()
     }
 
     /// Whether the asset was read from a `.gltf` whose buffers are all `data:` URIs (so that a
     /// `.gltf` written from it keeps them embedded unless told otherwise).
     pub fn is_embedded(&self) -> bool {
-        let buffers = json::array(&self.doc, "buffers");
-        !buffers.is_empty()
-            && buffers.iter().all(|b| {
+        self.doc.len("buffers") > 0
+            && self.doc.items("buffers").all(|b| {
                 b.get("uri")
                     .and_then(Value::as_str)
                     .is_some_and(|u| u.starts_with("data:"))
@@ -130,7 +132,9 @@ impl Asset {
     /// Feeds the document (as written) and every buffer's bytes to `hasher`: two assets that
     /// hash alike bake alike.
     pub(crate) fn hash_into(&self, hasher: &mut blake3::Hasher) {
-        hasher.update(&serde_json::to_vec(&self.doc).expect("a JSON value serializes"));
+        self.doc
+            .write(hasher, Layout::Compact)
+            .expect("hashing does not fail");
         for b in self.buffers.iter().flatten() {
             hasher.update(&(b.len() as u64).to_le_bytes());
             b.write_to(hasher).expect("hashing does not fail");

@@ -10,6 +10,7 @@ use std::collections::BTreeSet;
 
 use serde_json::Value;
 
+use super::document::Document;
 use super::json;
 
 /// Extensions whose references to accessors, buffer views and buffers are all known: either
@@ -50,9 +51,9 @@ pub(crate) const KNOWN: &[&str] = &[
 
 /// Every extension name the document uses: `extensionsUsed` entries and the keys of every
 /// `extensions` object (outside `extras`), sorted.
-pub(crate) fn extensions(doc: &Value) -> BTreeSet<String> {
+pub(crate) fn extensions(doc: &Document) -> BTreeSet<String> {
     let mut out = BTreeSet::new();
-    for e in json::array(doc, "extensionsUsed") {
+    for e in doc.items("extensionsUsed") {
         if let Some(s) = e.as_str() {
             out.insert(s.to_string());
         }
@@ -76,12 +77,21 @@ pub(crate) fn extensions(doc: &Value) -> BTreeSet<String> {
             _ => {}
         }
     }
-    walk(doc, &mut out);
+    doc.for_each_member(|key, v| {
+        if key == "extensions" {
+            if let Some(exts) = v.as_object() {
+                out.extend(exts.keys().cloned());
+            }
+        }
+        if key != "extras" {
+            walk(v, &mut out);
+        }
+    });
     out
 }
 
 /// The extensions of `doc` outside [`KNOWN`].
-pub(crate) fn unknown_extensions(doc: &Value) -> Vec<String> {
+pub(crate) fn unknown_extensions(doc: &Document) -> Vec<String> {
     extensions(doc)
         .into_iter()
         .filter(|e| !KNOWN.contains(&e.as_str()))
@@ -91,7 +101,7 @@ pub(crate) fn unknown_extensions(doc: &Value) -> Vec<String> {
 /// Calls `f` with every accessor index the document references, except those of animation
 /// samplers for which `skip_sampler(animation, sampler)` holds.
 pub(crate) fn for_each_accessor_ref(
-    doc: &Value,
+    doc: &Document,
     skip_sampler: impl Fn(usize, usize) -> bool,
     mut f: impl FnMut(usize),
 ) {
@@ -100,8 +110,8 @@ pub(crate) fn for_each_accessor_ref(
             f(i as usize);
         }
     };
-    for mesh in json::array(doc, "meshes") {
-        for prim in json::array(mesh, "primitives") {
+    for mesh in doc.items("meshes") {
+        for prim in json::array(&mesh, "primitives") {
             if let Some(attrs) = prim.get("attributes").and_then(Value::as_object) {
                 attrs.values().for_each(|v| visit(Some(v)));
             }
@@ -113,18 +123,18 @@ pub(crate) fn for_each_accessor_ref(
             }
         }
     }
-    for skin in json::array(doc, "skins") {
+    for skin in doc.items("skins") {
         visit(skin.get("inverseBindMatrices"));
     }
-    for (a, anim) in json::array(doc, "animations").iter().enumerate() {
-        for (s, sampler) in json::array(anim, "samplers").iter().enumerate() {
+    for (a, anim) in doc.items("animations").enumerate() {
+        for (s, sampler) in json::array(&anim, "samplers").iter().enumerate() {
             if !skip_sampler(a, s) {
                 visit(sampler.get("input"));
                 visit(sampler.get("output"));
             }
         }
     }
-    for node in json::array(doc, "nodes") {
+    for node in doc.items("nodes") {
         let inst = node
             .get("extensions")
             .and_then(|e| e.get("EXT_mesh_gpu_instancing"))
@@ -157,38 +167,56 @@ pub(crate) fn accessor_views(acc: &Value) -> Vec<usize> {
 
 /// Every place that holds a buffer view index, as mutable JSON values: accessors and their
 /// sparse parts, images, and Draco-compressed primitives.
-pub(crate) fn for_each_view_ref_mut(doc: &mut Value, mut f: impl FnMut(&mut Value)) {
-    if let Some(accs) = doc.get_mut("accessors").and_then(Value::as_array_mut) {
-        for acc in accs {
-            if let Some(v) = acc.get_mut("bufferView") {
-                f(v);
+///
+/// `f` returns the new index for an old one; only the elements holding a view index are
+/// parsed for editing.
+pub(crate) fn renumber_views(doc: &mut Document, f: impl Fn(usize) -> usize) {
+    let holds = |v: &Value, key: &str| -> bool {
+        match key {
+            "accessors" => !accessor_views(v).is_empty(),
+            "images" => json::index_field(v, "bufferView").is_some(),
+            _ => json::array(v, "primitives").iter().any(|p| {
+                p.get("extensions")
+                    .and_then(|e| e.get("KHR_draco_mesh_compression"))
+                    .and_then(|d| d.get("bufferView"))
+                    .is_some()
+            }),
+        }
+    };
+    let set = |slot: Option<&mut Value>| {
+        if let Some(v) = slot {
+            if let Some(i) = json::index_field_of(v) {
+                *v = Value::from(f(i) as u64);
             }
-            if let Some(sparse) = acc.get_mut("sparse") {
-                for part in ["indices", "values"] {
-                    if let Some(v) = sparse.get_mut(part).and_then(|p| p.get_mut("bufferView")) {
-                        f(v);
+        }
+    };
+    for key in ["accessors", "images", "meshes"] {
+        let edit: Vec<usize> = doc
+            .items(key)
+            .enumerate()
+            .filter(|(_, v)| holds(v, key))
+            .map(|(i, _)| i)
+            .collect();
+        for i in edit {
+            let item = doc.item_mut(key, i).expect("listed above");
+            match key {
+                "accessors" => {
+                    set(item.get_mut("bufferView"));
+                    if let Some(sparse) = item.get_mut("sparse") {
+                        for part in ["indices", "values"] {
+                            set(sparse.get_mut(part).and_then(|p| p.get_mut("bufferView")));
+                        }
                     }
                 }
-            }
-        }
-    }
-    if let Some(images) = doc.get_mut("images").and_then(Value::as_array_mut) {
-        for img in images {
-            if let Some(v) = img.get_mut("bufferView") {
-                f(v);
-            }
-        }
-    }
-    if let Some(meshes) = doc.get_mut("meshes").and_then(Value::as_array_mut) {
-        for mesh in meshes {
-            if let Some(prims) = mesh.get_mut("primitives").and_then(Value::as_array_mut) {
-                for prim in prims {
-                    let draco = prim
-                        .get_mut("extensions")
-                        .and_then(|e| e.get_mut("KHR_draco_mesh_compression"))
-                        .and_then(|d| d.get_mut("bufferView"));
-                    if let Some(v) = draco {
-                        f(v);
+                "images" => set(item.get_mut("bufferView")),
+                _ => {
+                    if let Some(prims) = item.get_mut("primitives").and_then(Value::as_array_mut) {
+                        for prim in prims {
+                            set(prim
+                                .get_mut("extensions")
+                                .and_then(|e| e.get_mut("KHR_draco_mesh_compression"))
+                                .and_then(|d| d.get_mut("bufferView")));
+                        }
                     }
                 }
             }
@@ -198,14 +226,14 @@ pub(crate) fn for_each_view_ref_mut(doc: &mut Value, mut f: impl FnMut(&mut Valu
 
 /// Calls `f` with every buffer view index held outside accessors: by images and by
 /// Draco-compressed primitives.
-pub(crate) fn for_each_other_view_ref(doc: &Value, mut f: impl FnMut(usize)) {
-    for img in json::array(doc, "images") {
-        if let Some(v) = json::index_field(img, "bufferView") {
+pub(crate) fn for_each_other_view_ref(doc: &Document, mut f: impl FnMut(usize)) {
+    for img in doc.items("images") {
+        if let Some(v) = json::index_field(&img, "bufferView") {
             f(v);
         }
     }
-    for mesh in json::array(doc, "meshes") {
-        for prim in json::array(mesh, "primitives") {
+    for mesh in doc.items("meshes") {
+        for prim in json::array(&mesh, "primitives") {
             let draco = prim
                 .get("extensions")
                 .and_then(|e| e.get("KHR_draco_mesh_compression"));
@@ -218,9 +246,9 @@ pub(crate) fn for_each_other_view_ref(doc: &Value, mut f: impl FnMut(usize)) {
 
 /// Byte ranges of a buffer that something other than a buffer view's own range keeps alive:
 /// `EXT_meshopt_compression` data, as `(view index, buffer, offset, length)`.
-pub(crate) fn meshopt_ranges(doc: &Value) -> Vec<(usize, usize, u64, u64)> {
+pub(crate) fn meshopt_ranges(doc: &Document) -> Vec<(usize, usize, u64, u64)> {
     let mut out = Vec::new();
-    for (i, view) in json::array(doc, "bufferViews").iter().enumerate() {
+    for (i, view) in doc.items("bufferViews").enumerate() {
         let ext = view
             .get("extensions")
             .and_then(|e| e.get("EXT_meshopt_compression"));
@@ -243,14 +271,14 @@ mod tests {
 
     #[test]
     fn finds_extensions_and_references() {
-        let doc = json!({
+        let doc = Document::from_value(json!({
             "extensionsUsed": ["KHR_texture_transform"],
             "materials": [{"extensions": {"VENDOR_magic": {}}, "extras": {"extensions": {"NOT_ME": 1}}}],
             "meshes": [{"primitives": [{"attributes": {"POSITION": 1}, "indices": 0, "targets": [{"POSITION": 4}]}]}],
             "skins": [{"inverseBindMatrices": 5}],
             "nodes": [{"extensions": {"EXT_mesh_gpu_instancing": {"attributes": {"TRANSLATION": 6}}}}],
             "animations": [{"samplers": [{"input": 2, "output": 3}, {"input": 2, "output": 7}]}]
-        });
+        }));
         assert_eq!(
             extensions(&doc).into_iter().collect::<Vec<_>>(),
             [

@@ -17,6 +17,7 @@ use serde_json::Value;
 use tempfile::NamedTempFile;
 
 use super::buffer::Buffer;
+use super::document::{Document, Layout};
 use super::uri::{self, Uri};
 use super::{Asset, glb, json, refs};
 use crate::error::{Error, ErrorKind, Result};
@@ -70,7 +71,7 @@ impl Asset {
             )));
         }
         let out_dir = uri::normalize(&dir);
-        let mut doc = self.overlay();
+        let mut doc = self.doc.clone();
         let moved = out_dir != self.base;
         if moved {
             rewrite_uris(&mut doc, &self.base, &out_dir);
@@ -80,14 +81,14 @@ impl Asset {
         let merged;
         let mut main = self.buffers.first().and_then(Option::as_ref);
         if format == Format::Glb {
-            if let Some(m) = merge_data_buffers(&mut doc, &self.doc, &self.buffers) {
+            if let Some(m) = merge_data_buffers(&mut doc, &self.buffers) {
                 merged = m;
                 main = Some(&merged);
             }
         }
         let mut sidecar = None;
         if let Some(main) = main {
-            let b0 = json::item_mut(&mut doc, "buffers", 0).expect("buffer 0 exists");
+            let b0 = doc.item_mut("buffers", 0).expect("buffer 0 exists");
             json::set(b0, "byteLength", Value::from(main.len() as u64));
             match (format, options.embed) {
                 (Format::Glb, _) => json::remove(b0, "uri"),
@@ -108,16 +109,13 @@ impl Asset {
 
         match format {
             Format::Glb => {
-                let glb = GlbWriter::new(&Overlay::new(&self.doc, &doc), main, &self.extra_chunks)
-                    .map_err(output)?;
+                let glb = GlbWriter::new(&doc, main, &self.extra_chunks).map_err(output)?;
                 prepare(path, &dir, |w| glb.write(w))
                     .and_then(Pending::commit)
                     .map_err(|e| fail(ErrorKind::Write(e)))?;
             }
             Format::Gltf => {
-                let mut text = serde_json::to_vec_pretty(&Overlay::new(&self.doc, &doc))
-                    .expect("a JSON value serializes");
-                text.push(b'\n');
+                let text = doc.to_vec(Layout::Pretty);
                 // Both files are written in full before either is renamed into place; the
                 // sidecar goes first, so that the JSON never points at a missing buffer.
                 let side = match (&sidecar, main) {
@@ -147,18 +145,18 @@ impl Asset {
     ///
     /// An [`Error`] naming the asset's file when the GLB would reach 4 GiB.
     pub fn to_glb_bytes(&self) -> Result<Vec<u8>> {
-        let mut doc = self.overlay();
+        let mut doc = self.doc.clone();
         self.encode_changed_data_uris(&mut doc);
-        let merged = merge_data_buffers(&mut doc, &self.doc, &self.buffers);
+        let merged = merge_data_buffers(&mut doc, &self.buffers);
         let main = merged
             .as_ref()
             .or(self.buffers.first().and_then(Option::as_ref));
         if let Some(main) = main {
-            let b0 = json::item_mut(&mut doc, "buffers", 0).expect("buffer 0 exists");
+            let b0 = doc.item_mut("buffers", 0).expect("buffer 0 exists");
             json::set(b0, "byteLength", Value::from(main.len() as u64));
             json::remove(b0, "uri");
         }
-        let glb = GlbWriter::new(&Overlay::new(&self.doc, &doc), main, &self.extra_chunks)
+        let glb = GlbWriter::new(&doc, main, &self.extra_chunks)
             .map_err(|m| Error::new(&self.path, ErrorKind::Output(m)))?;
         let mut out = Vec::with_capacity(glb.total as usize);
         glb.write(&mut out)
@@ -166,66 +164,18 @@ impl Asset {
         Ok(out)
     }
 
-    /// Copies of the top-level parts writing may change (`buffers`, `images`), to be edited and
-    /// written over the document by [`Overlay`] without copying the rest of it.
-    fn overlay(&self) -> Value {
-        let mut parts = serde_json::Map::new();
-        for key in ["buffers", "images"] {
-            if let Some(v) = self.doc.get(key) {
-                parts.insert(key.to_string(), v.clone());
-            }
-        }
-        Value::Object(parts)
-    }
-
     /// Re-encodes `data:` URIs of buffers (other than 0) whose bytes changed.
-    fn encode_changed_data_uris(&self, doc: &mut Value) {
+    fn encode_changed_data_uris(&self, doc: &mut Document) {
         for (i, data) in self.buffers.iter().enumerate().skip(1) {
             if !self.dirty.get(i).copied().unwrap_or(false) {
                 continue;
             }
             let Some(data) = data else { continue };
-            if let Some(b) = json::item_mut(doc, "buffers", i) {
+            if let Some(b) = doc.item_mut("buffers", i) {
                 json::set(b, "uri", Value::from(uri::data_uri(&data.to_vec())));
                 json::set(b, "byteLength", Value::from(data.len() as u64));
             }
         }
-    }
-}
-
-/// The document with some top-level values replaced, serialized in the document's key order.
-struct Overlay<'a> {
-    doc: &'a Value,
-    parts: &'a serde_json::Map<String, Value>,
-}
-
-impl<'a> Overlay<'a> {
-    fn new(doc: &'a Value, parts: &'a Value) -> Self {
-        static EMPTY: std::sync::OnceLock<serde_json::Map<String, Value>> =
-            std::sync::OnceLock::new();
-        Overlay {
-            doc,
-            parts: parts
-                .as_object()
-                .unwrap_or_else(|| EMPTY.get_or_init(serde_json::Map::new)),
-        }
-    }
-}
-
-impl serde::Serialize for Overlay<'_> {
-    fn serialize<S: serde::Serializer>(
-        &self,
-        serializer: S,
-    ) -> std::result::Result<S::Ok, S::Error> {
-        use serde::ser::SerializeMap;
-        let Some(map) = self.doc.as_object() else {
-            return self.doc.serialize(serializer);
-        };
-        let mut out = serializer.serialize_map(Some(map.len()))?;
-        for (k, v) in map {
-            out.serialize_entry(k, self.parts.get(k).unwrap_or(v))?;
-        }
-        out.end()
     }
 }
 
@@ -239,11 +189,11 @@ struct GlbWriter<'a> {
 
 impl<'a> GlbWriter<'a> {
     fn new(
-        doc: &impl serde::Serialize,
+        doc: &Document,
         main: Option<&'a Buffer>,
         extra: &'a [(u32, super::buffer::Bytes)],
     ) -> Result<Self, String> {
-        let text = serde_json::to_vec(doc).expect("a JSON value serializes");
+        let text = doc.to_vec(Layout::Compact);
         let mut lens = vec![text.len()];
         if let Some(m) = main {
             lens.push(m.len());
@@ -286,13 +236,13 @@ impl<'a> GlbWriter<'a> {
 /// Only plain buffers (nothing but `uri`, `byteLength`, `name`) are moved, and only when every
 /// extension in the file is known, since buffer indices are renumbered. Returns the new buffer
 /// 0, or `None` when nothing moved.
-fn merge_data_buffers(doc: &mut Value, full: &Value, buffers: &[Option<Buffer>]) -> Option<Buffer> {
+fn merge_data_buffers(doc: &mut Document, buffers: &[Option<Buffer>]) -> Option<Buffer> {
     let main = buffers.first()?.as_ref()?;
-    if !refs::unknown_extensions(full).is_empty() {
+    if !refs::unknown_extensions(doc).is_empty() {
         return None;
     }
-    let movable: Vec<usize> = json::array(doc, "buffers")
-        .iter()
+    let movable: Vec<usize> = doc
+        .items("buffers")
         .enumerate()
         .skip(1)
         .filter(|(i, b)| {
@@ -310,10 +260,6 @@ fn merge_data_buffers(doc: &mut Value, full: &Value, buffers: &[Option<Buffer>])
         .collect();
     if movable.is_empty() {
         return None;
-    }
-    // Buffer views change too: bring them into the overlay.
-    if let (Some(views), Some(map)) = (full.get("bufferViews"), doc.as_object_mut()) {
-        map.insert("bufferViews".into(), views.clone());
     }
     let mut out = main.clone();
     let mut base = std::collections::BTreeMap::new();
@@ -339,41 +285,54 @@ fn merge_data_buffers(doc: &mut Value, full: &Value, buffers: &[Option<Buffer>])
             }
         }
     };
-    if let Some(views) = doc.get_mut("bufferViews").and_then(Value::as_array_mut) {
-        for v in views.iter_mut() {
-            relocate(v);
-            let meshopt = v
-                .get_mut("extensions")
-                .and_then(|e| e.get_mut("EXT_meshopt_compression"));
-            if let Some(ext) = meshopt {
-                relocate(ext);
-            }
+    // Every view on a buffer after the first moved one is renumbered or relocated.
+    let first = movable[0];
+    let affected = |v: &Value| {
+        let on = |t: &Value| json::index_field(t, "buffer").is_some_and(|b| b >= first);
+        on(v)
+            || v.get("extensions")
+                .and_then(|e| e.get("EXT_meshopt_compression"))
+                .is_some_and(on)
+    };
+    let views: Vec<usize> = doc
+        .items("bufferViews")
+        .enumerate()
+        .filter(|(_, v)| affected(v))
+        .map(|(i, _)| i)
+        .collect();
+    for i in views {
+        let v = doc.item_mut("bufferViews", i).expect("listed above");
+        relocate(v);
+        let meshopt = v
+            .get_mut("extensions")
+            .and_then(|e| e.get_mut("EXT_meshopt_compression"));
+        if let Some(ext) = meshopt {
+            relocate(ext);
         }
     }
-    let list = json::array_mut(doc, "buffers");
-    let mut i = 0;
-    list.retain(|_| {
-        let keep = !base.contains_key(&i);
-        i += 1;
-        keep
-    });
+    doc.retain("buffers", |i| !base.contains_key(&i));
     Some(out)
 }
 
 /// Rewrites relative `uri`s of images and of buffers other than 0 so that they resolve from
 /// `out_dir` to the same files as from `base`.
-fn rewrite_uris(doc: &mut Value, base: &Path, out_dir: &Path) {
+fn rewrite_uris(doc: &mut Document, base: &Path, out_dir: &Path) {
     for (key, skip) in [("images", 0), ("buffers", 1)] {
-        let Some(items) = doc.get_mut(key).and_then(Value::as_array_mut) else {
-            continue;
-        };
-        for item in items.iter_mut().skip(skip) {
-            let Some(u) = item.get("uri").and_then(Value::as_str) else {
-                continue;
-            };
-            if let Ok(Uri::Relative(rel)) = uri::parse(u) {
+        let rewrites: Vec<(usize, String)> = doc
+            .items(key)
+            .enumerate()
+            .skip(skip)
+            .filter_map(|(i, item)| {
+                let u = item.get("uri").and_then(Value::as_str)?;
+                let Ok(Uri::Relative(rel)) = uri::parse(u) else {
+                    return None;
+                };
                 let target = uri::normalize(&base.join(rel));
-                let new = uri::encode_path(&uri::relative_to(&target, out_dir));
+                Some((i, uri::encode_path(&uri::relative_to(&target, out_dir))))
+            })
+            .collect();
+        for (i, new) in rewrites {
+            if let Some(item) = doc.item_mut(key, i) {
                 json::set(item, "uri", Value::from(new));
             }
         }
@@ -381,10 +340,10 @@ fn rewrite_uris(doc: &mut Value, base: &Path, out_dir: &Path) {
 }
 
 /// Refuses a sidecar that would overwrite a file the written document still references.
-fn check_sidecar(doc: &Value, sidecar: &Path, out_dir: &Path) -> Result<(), String> {
+fn check_sidecar(doc: &Document, sidecar: &Path, out_dir: &Path) -> Result<(), String> {
     let side = uri::normalize(sidecar);
     for (key, skip) in [("images", 0), ("buffers", 1)] {
-        for (i, item) in json::array(doc, key).iter().enumerate().skip(skip) {
+        for (i, item) in doc.items(key).enumerate().skip(skip) {
             let Some(u) = item.get("uri").and_then(Value::as_str) else {
                 continue;
             };

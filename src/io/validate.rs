@@ -8,6 +8,7 @@
 use serde_json::Value;
 
 use super::buffer::Buffer;
+use super::document::Document;
 use super::json;
 use crate::error::ErrorKind;
 
@@ -36,9 +37,11 @@ fn element_size(kind: &str, component: u64) -> Option<u64> {
 }
 
 /// Checks every buffer view and accessor against the data.
-pub(crate) fn structure(doc: &Value, buffers: &[Option<Buffer>]) -> Result<(), ErrorKind> {
-    let views = json::array(doc, "bufferViews");
-    for (index, v) in views.iter().enumerate() {
+pub(crate) fn structure(doc: &Document, buffers: &[Option<Buffer>]) -> Result<(), ErrorKind> {
+    // Each view's (byteLength, byteStride), for the accessor checks below.
+    let mut views: Vec<(u64, Option<u64>)> = Vec::with_capacity(doc.len("bufferViews"));
+    for (index, v) in doc.items("bufferViews").enumerate() {
+        let v = &*v;
         let fail = |problem: String| ErrorKind::BufferView { index, problem };
         if !v.is_object() {
             return Err(fail("is not an object".into()));
@@ -65,19 +68,22 @@ pub(crate) fn structure(doc: &Value, buffers: &[Option<Buffer>]) -> Result<(), E
                 )));
             }
         }
-        if let Some(stride) = v.get("byteStride") {
-            match stride.as_u64() {
-                Some(s) if (4..=252).contains(&s) && s % 4 == 0 => {}
+        let stride = match v.get("byteStride") {
+            None => None,
+            Some(stride) => match stride.as_u64() {
+                Some(s) if (4..=252).contains(&s) && s % 4 == 0 => Some(s),
                 _ => {
                     return Err(fail(format!(
                         "byteStride {stride} is not a multiple of 4 in 4..=252"
                     )));
                 }
-            }
-        }
+            },
+        };
+        views.push((length, stride));
     }
-    let view_len = |i: usize| json::u64_field(&views[i], "byteLength").unwrap_or(0);
-    for (index, a) in json::array(doc, "accessors").iter().enumerate() {
+    let view_len = |i: usize| views[i].0;
+    for (index, a) in doc.items("accessors").enumerate() {
+        let a = &*a;
         let fail = |problem: String| ErrorKind::Accessor { index, problem };
         if !a.is_object() {
             return Err(fail("is not an object".into()));
@@ -103,9 +109,7 @@ pub(crate) fn structure(doc: &Value, buffers: &[Option<Buffer>]) -> Result<(), E
             if view >= views.len() {
                 return Err(fail(format!("{what}bufferView {view} does not exist")));
             }
-            let stride = json::u64_field(&views[view], "byteStride")
-                .unwrap_or(elem)
-                .max(elem);
+            let stride = views[view].1.unwrap_or(elem).max(elem);
             let need = (count - 1)
                 .checked_mul(stride)
                 .and_then(|n| n.checked_add(elem))

@@ -515,7 +515,8 @@ fn command_line_bindings_win_and_rebaking_replaces_the_channel() {
         "Ride",
     ]);
     let asset = arcbake::load(&out).unwrap();
-    let names: Vec<&str> = asset.json()["animations"]
+    let doc = asset.json();
+    let names: Vec<&str> = doc["animations"]
         .as_array()
         .unwrap()
         .iter()

@@ -324,9 +324,10 @@ fn check_mesh_data(a: &Asset, b: &Asset) {
     for skin in a.json()["skins"].as_array().into_iter().flatten() {
         used.extend(skin["inverseBindMatrices"].as_u64());
     }
+    let (ja, jb) = (a.json(), b.json());
     for i in used {
         let i = i as usize;
-        let (xa, xb) = (&a.json()["accessors"][i], &b.json()["accessors"][i]);
+        let (xa, xb) = (&ja["accessors"][i], &jb["accessors"][i]);
         let strip = |v: &Value| {
             let mut v = v.clone();
             v.as_object_mut().map(|m| m.shift_remove("bufferView"));

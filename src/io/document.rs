@@ -1,0 +1,706 @@
+//! The glTF JSON document, kept as its original text with edits on top.
+//!
+//! A glTF file's JSON is mostly parts arcbake never changes (meshes, materials, most accessors).
+//! Holding all of it as a `serde_json::Value` tree costs about twenty times the text and
+//! rewrites number text (`1E5` becomes `1e+5`). A [`Document`] instead keeps the text and, for
+//! each top-level key, either its raw text or, for arrays, one raw slice per element; an element
+//! becomes a `Value` only when it is edited or added. Reading an element parses a transient
+//! copy. Writing copies every untouched slice token for token (only the whitespace between
+//! tokens is chosen anew), so the text of every number and string arcbake did not edit comes
+//! out exactly as it went in.
+
+use std::borrow::Cow;
+use std::fmt;
+use std::io::{self, Write};
+use std::ops::Range;
+
+use serde::de::{self, DeserializeSeed, MapAccess, SeqAccess, Visitor};
+use serde_json::Value;
+use serde_json::value::RawValue;
+
+use super::buffer::Bytes;
+
+/// The JSON document of a glTF asset.
+#[derive(Clone)]
+pub(crate) struct Document {
+    /// The original JSON text (valid UTF-8, checked at parse).
+    text: Bytes,
+    /// Top-level members, in the file's order.
+    members: Vec<(String, Member)>,
+}
+
+#[derive(Clone)]
+enum Member {
+    /// Untouched text of a value that is not an array.
+    Raw(Range<usize>),
+    /// An array, element by element.
+    Array(Vec<Item>),
+}
+
+#[derive(Clone)]
+enum Item {
+    /// Untouched text of an element.
+    Raw(Range<usize>),
+    /// An element edited or added.
+    Value(Value),
+}
+
+/// How [`Document::write`] lays out the text.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Layout {
+    /// No whitespace between tokens (GLB JSON chunks, hashes).
+    Compact,
+    /// Two-space indentation, one member or element a line (`.gltf` files).
+    Pretty,
+}
+
+impl fmt::Debug for Document {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Document")
+            .field("bytes", &self.text.len())
+            .field(
+                "members",
+                &self.members.iter().map(|(k, _)| k).collect::<Vec<_>>(),
+            )
+            .finish()
+    }
+}
+
+impl Document {
+    /// Parses `text`, which must be one JSON object in UTF-8 with no key twice in any object.
+    ///
+    /// # Errors
+    ///
+    /// A description with the place (a JSON pointer for a repeated key) when the text is not
+    /// JSON, not UTF-8, not an object, or repeats a key.
+    pub(crate) fn parse(text: Bytes) -> Result<Document, String> {
+        check_unique_keys(&text)?;
+        let top: Top<'_> = serde_json::from_slice(&text).map_err(|e| e.to_string())?;
+        let base = text.as_ptr() as usize;
+        let range = |raw: &RawValue| {
+            let start = raw.get().as_ptr() as usize - base;
+            start..start + raw.get().len()
+        };
+        let mut members = Vec::with_capacity(top.0.len());
+        for (key, raw) in top.0 {
+            let member = if raw.get().starts_with('[') {
+                let items: Vec<&RawValue> =
+                    serde_json::from_str(raw.get()).map_err(|e| e.to_string())?;
+                Member::Array(items.into_iter().map(|r| Item::Raw(range(r))).collect())
+            } else {
+                Member::Raw(range(raw))
+            };
+            members.push((key, member));
+        }
+        Ok(Document { text, members })
+    }
+
+    /// A document from a JSON value (an object), as if parsed from its text.
+    #[cfg(test)]
+    pub(crate) fn from_value(value: Value) -> Document {
+        let text = serde_json::to_vec(&value).expect("a value serializes");
+        Document::parse(Bytes::new(text)).expect("a JSON object")
+    }
+
+    fn member(&self, key: &str) -> Option<&Member> {
+        self.members.iter().find(|(k, _)| k == key).map(|(_, m)| m)
+    }
+
+    fn member_mut(&mut self, key: &str) -> Option<&mut Member> {
+        self.members
+            .iter_mut()
+            .find(|(k, _)| k == key)
+            .map(|(_, m)| m)
+    }
+
+    fn parse_raw(&self, r: &Range<usize>) -> Value {
+        // The text was parsed whole before it was split, so each part parses again.
+        serde_json::from_slice(&self.text[r.clone()]).unwrap_or(Value::Null)
+    }
+
+    /// Whether the document has the top-level member `key`.
+    pub(crate) fn has(&self, key: &str) -> bool {
+        self.member(key).is_some()
+    }
+
+    /// Whether the top-level member `key` exists and is an array.
+    pub(crate) fn is_array(&self, key: &str) -> bool {
+        matches!(self.member(key), Some(Member::Array(_)))
+    }
+
+    /// The top-level member `key`, parsed (borrowed when it is already a value).
+    pub(crate) fn get(&self, key: &str) -> Option<Cow<'_, Value>> {
+        Some(match self.member(key)? {
+            Member::Raw(r) => Cow::Owned(self.parse_raw(r)),
+            Member::Array(items) => Cow::Owned(Value::Array(
+                items
+                    .iter()
+                    .map(|i| self.item_value(i).into_owned())
+                    .collect(),
+            )),
+        })
+    }
+
+    /// Number of elements of the top-level array `key` (0 when absent or not an array).
+    pub(crate) fn len(&self, key: &str) -> usize {
+        match self.member(key) {
+            Some(Member::Array(items)) => items.len(),
+            _ => 0,
+        }
+    }
+
+    fn item_value<'a>(&'a self, item: &'a Item) -> Cow<'a, Value> {
+        match item {
+            Item::Raw(r) => Cow::Owned(self.parse_raw(r)),
+            Item::Value(v) => Cow::Borrowed(v),
+        }
+    }
+
+    /// Element `index` of the top-level array `key`, whatever its type.
+    pub(crate) fn element(&self, key: &str, index: usize) -> Option<Cow<'_, Value>> {
+        match self.member(key)? {
+            Member::Array(items) => items.get(index).map(|i| self.item_value(i)),
+            _ => None,
+        }
+    }
+
+    /// Element `index` of the top-level array `key`, if it is an object.
+    pub(crate) fn item(&self, key: &str, index: usize) -> Option<Cow<'_, Value>> {
+        self.element(key, index).filter(|v| v.is_object())
+    }
+
+    /// The elements of the top-level array `key`, parsed one at a time.
+    pub(crate) fn items<'a>(&'a self, key: &str) -> impl Iterator<Item = Cow<'a, Value>> + 'a {
+        let items: &[Item] = match self.member(key) {
+            Some(Member::Array(items)) => items,
+            _ => &[],
+        };
+        items.iter().map(|i| self.item_value(i))
+    }
+
+    /// Calls `f` with each top-level key and value; an array's elements are passed one at a
+    /// time, each parsed for the call only, so that a walk over everything costs no more than
+    /// the largest element.
+    pub(crate) fn for_each_member(&self, mut f: impl FnMut(&str, &Value)) {
+        for (key, member) in &self.members {
+            match member {
+                Member::Raw(r) => f(key, &self.parse_raw(r)),
+                Member::Array(items) => {
+                    for item in items {
+                        f(key, &self.item_value(item));
+                    }
+                }
+            }
+        }
+    }
+
+    /// The `name` of element `index` of `key`, if it has one.
+    pub(crate) fn name(&self, key: &str, index: usize) -> Option<String> {
+        self.item(key, index)?
+            .get("name")?
+            .as_str()
+            .map(str::to_string)
+    }
+
+    /// Element `index` of the top-level array `key`, to edit (parsed once, then kept).
+    pub(crate) fn item_mut(&mut self, key: &str, index: usize) -> Option<&mut Value> {
+        let text = &self.text;
+        let Some(Member::Array(items)) = self
+            .members
+            .iter_mut()
+            .find(|(k, _)| k == key)
+            .map(|(_, m)| m)
+        else {
+            return None;
+        };
+        let item = items.get_mut(index)?;
+        if let Item::Raw(r) = item {
+            let v = serde_json::from_slice(&text[r.clone()]).unwrap_or(Value::Null);
+            *item = Item::Value(v);
+        }
+        match item {
+            Item::Value(v) => Some(v),
+            Item::Raw(_) => None,
+        }
+    }
+
+    /// The top-level array `key`, created empty at the end when absent (a non-array member is
+    /// replaced by an empty array).
+    fn array_mut(&mut self, key: &str) -> &mut Vec<Item> {
+        let at = match self.members.iter().position(|(k, _)| k == key) {
+            Some(i) => i,
+            None => {
+                self.members
+                    .push((key.to_string(), Member::Array(Vec::new())));
+                self.members.len() - 1
+            }
+        };
+        let slot = &mut self.members[at].1;
+        if !matches!(slot, Member::Array(_)) {
+            *slot = Member::Array(Vec::new());
+        }
+        match slot {
+            Member::Array(items) => items,
+            _ => unreachable!("just made an array"),
+        }
+    }
+
+    /// Appends `value` to the top-level array `key` (created if absent); returns its index.
+    pub(crate) fn push(&mut self, key: &str, value: Value) -> usize {
+        let items = self.array_mut(key);
+        items.push(Item::Value(value));
+        items.len() - 1
+    }
+
+    /// Replaces element `index` of the top-level array `key`.
+    ///
+    /// # Panics
+    ///
+    /// When there is no such element (callers replace elements they found).
+    pub(crate) fn replace(&mut self, key: &str, index: usize, value: Value) {
+        self.array_mut(key)[index] = Item::Value(value);
+    }
+
+    /// Keeps the elements of the top-level array `key` whose index `keep` accepts.
+    pub(crate) fn retain(&mut self, key: &str, mut keep: impl FnMut(usize) -> bool) {
+        if let Some(Member::Array(items)) = self.member_mut(key) {
+            let mut i = 0;
+            items.retain(|_| {
+                let k = keep(i);
+                i += 1;
+                k
+            });
+        }
+    }
+
+    /// The whole document as one JSON value (for callers that want to look at everything; it
+    /// costs many times the text).
+    pub(crate) fn to_value(&self) -> Value {
+        let mut map = serde_json::Map::new();
+        for (k, _) in &self.members {
+            map.insert(
+                k.clone(),
+                self.get(k).map(Cow::into_owned).unwrap_or(Value::Null),
+            );
+        }
+        Value::Object(map)
+    }
+
+    /// Writes the document as JSON text in `layout`. Untouched parts keep every token's text.
+    ///
+    /// # Errors
+    ///
+    /// The writer's errors.
+    pub(crate) fn write(&self, out: &mut impl Write, layout: Layout) -> io::Result<()> {
+        let mut w = Tokens::new(out, layout);
+        w.open(b'{', self.members.is_empty())?;
+        for (n, (key, member)) in self.members.iter().enumerate() {
+            w.separator(n)?;
+            w.key(key)?;
+            match member {
+                Member::Raw(r) => w.copy(&self.text[r.clone()])?,
+                Member::Array(items) => {
+                    w.open(b'[', items.is_empty())?;
+                    for (i, item) in items.iter().enumerate() {
+                        w.separator(i)?;
+                        match item {
+                            Item::Raw(r) => w.copy(&self.text[r.clone()])?,
+                            Item::Value(v) => w.value(v)?,
+                        }
+                    }
+                    w.close(b']', items.is_empty())?;
+                }
+            }
+        }
+        w.close(b'}', self.members.is_empty())?;
+        if layout == Layout::Pretty {
+            w.out.write_all(b"\n")?;
+        }
+        Ok(())
+    }
+
+    /// The document as JSON text in `layout`.
+    pub(crate) fn to_vec(&self, layout: Layout) -> Vec<u8> {
+        let mut out = Vec::with_capacity(self.text.len() + 64);
+        self.write(&mut out, layout)
+            .expect("writing to memory does not fail");
+        out
+    }
+}
+
+/// A writer of JSON tokens in a [`Layout`]: copies token text through and chooses the
+/// whitespace between tokens.
+struct Tokens<'w, W: Write> {
+    out: &'w mut W,
+    layout: Layout,
+    depth: usize,
+}
+
+impl<'w, W: Write> Tokens<'w, W> {
+    fn new(out: &'w mut W, layout: Layout) -> Self {
+        Tokens {
+            out,
+            layout,
+            depth: 0,
+        }
+    }
+
+    fn newline(&mut self) -> io::Result<()> {
+        if self.layout == Layout::Pretty {
+            self.out.write_all(b"\n")?;
+            for _ in 0..self.depth {
+                self.out.write_all(b"  ")?;
+            }
+        }
+        Ok(())
+    }
+
+    fn open(&mut self, bracket: u8, empty: bool) -> io::Result<()> {
+        self.out.write_all(&[bracket])?;
+        if !empty {
+            self.depth += 1;
+        }
+        Ok(())
+    }
+
+    fn close(&mut self, bracket: u8, empty: bool) -> io::Result<()> {
+        if !empty {
+            self.depth -= 1;
+            self.newline()?;
+        }
+        self.out.write_all(&[bracket])
+    }
+
+    /// Before the `n`-th member or element of a container.
+    fn separator(&mut self, n: usize) -> io::Result<()> {
+        if n > 0 {
+            self.out.write_all(b",")?;
+        }
+        self.newline()
+    }
+
+    fn key(&mut self, key: &str) -> io::Result<()> {
+        serde_json::to_writer(&mut *self.out, key)?;
+        self.out.write_all(match self.layout {
+            Layout::Pretty => b": ",
+            Layout::Compact => b":",
+        })
+    }
+
+    fn value(&mut self, v: &Value) -> io::Result<()> {
+        let text = serde_json::to_vec(v)?;
+        self.copy(&text)
+    }
+
+    /// Copies one JSON value's text (valid JSON), re-spacing it for the layout.
+    fn copy(&mut self, text: &[u8]) -> io::Result<()> {
+        let mut i = 0;
+        let n = text.len();
+        let mut run = 0; // start of the pending verbatim run
+        while i < n {
+            let c = text[i];
+            match c {
+                b'"' => {
+                    // Strings go through untouched, escapes included.
+                    i += 1;
+                    while i < n && text[i] != b'"' {
+                        i += if text[i] == b'\\' { 2 } else { 1 };
+                    }
+                    i += 1;
+                }
+                b' ' | b'\t' | b'\n' | b'\r' => {
+                    self.out.write_all(&text[run..i])?;
+                    i += 1;
+                    run = i;
+                }
+                b'{' | b'[' => {
+                    self.out.write_all(&text[run..i])?;
+                    let close = if c == b'{' { b'}' } else { b']' };
+                    let mut j = i + 1;
+                    while j < n && text[j].is_ascii_whitespace() {
+                        j += 1;
+                    }
+                    let empty = j < n && text[j] == close;
+                    self.open(c, empty)?;
+                    if empty {
+                        self.out.write_all(&[close])?;
+                        i = j + 1;
+                    } else {
+                        self.newline()?;
+                        i += 1;
+                    }
+                    run = i;
+                }
+                b'}' | b']' => {
+                    self.out.write_all(&text[run..i])?;
+                    self.close(c, false)?;
+                    i += 1;
+                    run = i;
+                }
+                b',' => {
+                    self.out.write_all(&text[run..i])?;
+                    self.separator(1)?;
+                    i += 1;
+                    run = i;
+                }
+                b':' => {
+                    self.out.write_all(&text[run..i])?;
+                    self.out.write_all(match self.layout {
+                        Layout::Pretty => b": ",
+                        Layout::Compact => b":",
+                    })?;
+                    i += 1;
+                    run = i;
+                }
+                _ => i += 1,
+            }
+        }
+        self.out.write_all(&text[run..n.min(i)])
+    }
+}
+
+/// The top level of a document: members in order, each value's raw text borrowed.
+struct Top<'a>(Vec<(String, &'a RawValue)>);
+
+impl<'de: 'a, 'a> de::Deserialize<'de> for Top<'a> {
+    fn deserialize<D: de::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V<'a>(std::marker::PhantomData<&'a ()>);
+        impl<'de: 'a, 'a> Visitor<'de> for V<'a> {
+            type Value = Top<'a>;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a JSON object")
+            }
+            fn visit_map<M: MapAccess<'de>>(self, mut map: M) -> Result<Top<'a>, M::Error> {
+                let mut out = Vec::new();
+                while let Some(k) = map.next_key::<String>()? {
+                    let v: &'de RawValue = map.next_value()?;
+                    out.push((k, v));
+                }
+                Ok(Top(out))
+            }
+        }
+        d.deserialize_map(V(std::marker::PhantomData))
+    }
+}
+
+/// One step of a JSON pointer.
+enum Step {
+    Key(String),
+    Index(usize),
+}
+
+/// `path` as a JSON pointer (RFC 6901: `~` and `/` in keys escaped).
+fn pointer(path: &[Step]) -> String {
+    let mut s = String::new();
+    for step in path {
+        s.push('/');
+        match step {
+            Step::Key(k) => s.push_str(&k.replace('~', "~0").replace('/', "~1")),
+            Step::Index(i) => s.push_str(&i.to_string()),
+        }
+    }
+    if s.is_empty() { "/".into() } else { s }
+}
+
+/// Refuses JSON in which an object has a key twice (the last would silently win, so a second
+/// `"animations": []` could drop every animation), naming the object by its JSON pointer.
+fn check_unique_keys(text: &[u8]) -> Result<(), String> {
+    let mut path = Vec::new();
+    let mut de = serde_json::Deserializer::from_slice(text);
+    Unique { path: &mut path }
+        .deserialize(&mut de)
+        .map_err(|e| e.to_string())?;
+    de.end().map_err(|e| e.to_string())
+}
+
+/// Walks a value, checking that no object repeats a key.
+struct Unique<'p> {
+    path: &'p mut Vec<Step>,
+}
+
+/// The key `serde_json` (with `arbitrary_precision`) uses to pass a number as a map.
+const NUMBER_TOKEN: &str = "$serde_json::private::Number";
+
+impl<'de> DeserializeSeed<'de> for Unique<'_> {
+    type Value = ();
+    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+        d.deserialize_any(self)
+    }
+}
+
+impl<'de> Visitor<'de> for Unique<'_> {
+    type Value = ();
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a JSON value")
+    }
+
+    fn visit_bool<E>(self, _: bool) -> Result<(), E> {
+        Ok(())
+    }
+    fn visit_i64<E>(self, _: i64) -> Result<(), E> {
+        Ok(())
+    }
+    fn visit_u64<E>(self, _: u64) -> Result<(), E> {
+        Ok(())
+    }
+    fn visit_f64<E>(self, _: f64) -> Result<(), E> {
+        Ok(())
+    }
+    fn visit_str<E>(self, _: &str) -> Result<(), E> {
+        Ok(())
+    }
+    fn visit_unit<E>(self) -> Result<(), E> {
+        Ok(())
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
+        let mut i = 0;
+        loop {
+            self.path.push(Step::Index(i));
+            let more = seq.next_element_seed(Unique {
+                path: &mut *self.path,
+            })?;
+            self.path.pop();
+            if more.is_none() {
+                return Ok(());
+            }
+            i += 1;
+        }
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
+        let mut seen: Vec<Cow<'de, str>> = Vec::new();
+        let mut index = std::collections::HashSet::new();
+        while let Some(key) = map.next_key::<Cow<'de, str>>()? {
+            if key == NUMBER_TOKEN {
+                map.next_value::<de::IgnoredAny>()?;
+                continue;
+            }
+            // Small objects are checked by a scan, large ones through a set.
+            let repeated = if seen.len() < 16 {
+                let r = seen.contains(&key);
+                seen.push(key.clone());
+                r
+            } else {
+                if index.is_empty() {
+                    index.extend(seen.drain(..).map(Cow::into_owned));
+                }
+                !index.insert(key.to_string())
+            };
+            if repeated {
+                return Err(de::Error::custom(format!(
+                    "the key {key:?} appears twice in the object at {}",
+                    pointer(self.path)
+                )));
+            }
+            self.path.push(Step::Key(key.into_owned()));
+            map.next_value_seed(Unique {
+                path: &mut *self.path,
+            })?;
+            self.path.pop();
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn doc(text: &str) -> Document {
+        Document::parse(Bytes::new(text.as_bytes().to_vec())).unwrap()
+    }
+
+    #[test]
+    fn untouched_text_keeps_every_token() {
+        let text = r#"{"asset":{"version":"2.0","x":1E5},"accessors":[{"count":1,"min":[0e0,1.50,-0.0]},
+            {"count":2,"big":123456789012345678901234567890}],"extras":{"s":"a\"b\\c\u00e9"}}"#;
+        let d = doc(text);
+        let compact = String::from_utf8(d.to_vec(Layout::Compact)).unwrap();
+        assert_eq!(
+            compact,
+            r#"{"asset":{"version":"2.0","x":1E5},"accessors":[{"count":1,"min":[0e0,1.50,-0.0]},{"count":2,"big":123456789012345678901234567890}],"extras":{"s":"a\"b\\c\u00e9"}}"#
+        );
+        let pretty = String::from_utf8(d.to_vec(Layout::Pretty)).unwrap();
+        // serde_json's pretty layout, with the file's own number and string text.
+        let expected = [
+            "{",
+            "  \"asset\": {",
+            "    \"version\": \"2.0\",",
+            "    \"x\": 1E5",
+            "  },",
+            "  \"accessors\": [",
+            "    {",
+            "      \"count\": 1,",
+            "      \"min\": [",
+            "        0e0,",
+            "        1.50,",
+            "        -0.0",
+            "      ]",
+            "    },",
+            "    {",
+            "      \"count\": 2,",
+            "      \"big\": 123456789012345678901234567890",
+            "    }",
+            "  ],",
+            "  \"extras\": {",
+            "    \"s\": \"a\\\"b\\\\c\\u00e9\"",
+            "  }",
+            "}",
+            "",
+        ]
+        .join("\n");
+        assert_eq!(pretty, expected);
+        let v: Value = serde_json::from_str(text).unwrap();
+        let mut serde_pretty = serde_json::to_string_pretty(&v).unwrap();
+        serde_pretty.push('\n');
+        assert_eq!(serde_pretty.lines().count(), pretty.lines().count());
+        assert!(pretty.contains("1E5") && pretty.contains("123456789012345678901234567890"));
+    }
+
+    #[test]
+    fn edits_replace_only_their_element() {
+        let mut d = doc(r#"{"accessors":[{"a":1E5},{"b":2}],"meshes":[]}"#);
+        d.item_mut("accessors", 1).unwrap()["b"] = Value::from(3);
+        let i = d.push("accessors", serde_json::json!({"c": 4}));
+        assert_eq!(i, 2);
+        d.push("animations", serde_json::json!({}));
+        assert_eq!(
+            String::from_utf8(d.to_vec(Layout::Compact)).unwrap(),
+            r#"{"accessors":[{"a":1E5},{"b":3},{"c":4}],"meshes":[],"animations":[{}]}"#
+        );
+        assert_eq!(d.len("accessors"), 3);
+        assert_eq!(d.item("accessors", 0).unwrap()["a"].as_f64(), Some(1e5));
+        d.retain("accessors", |i| i != 0);
+        assert_eq!(d.len("accessors"), 2);
+        assert!(d.item("meshes", 0).is_none());
+    }
+
+    #[test]
+    fn repeated_keys_are_refused_with_their_pointer() {
+        let bad = |t: &str| Document::parse(Bytes::new(t.as_bytes().to_vec())).unwrap_err();
+        assert!(
+            bad(r#"{"animations":[1],"asset":{},"animations":[]}"#)
+                .contains(r#"the key "animations" appears twice in the object at /"#)
+        );
+        assert!(
+            bad(r#"{"nodes":[{},{"name":"a","extras":{"k/~":{"x":1,"x":2}}}]}"#)
+                .contains("at /nodes/1/extras/k~1~0")
+        );
+        let many: String = (0..40).map(|i| format!("\"k{i}\":{i},")).collect();
+        assert!(bad(&format!("{{{many}\"k7\":0}}")).contains(r#""k7" appears twice"#));
+        // The same key in two objects is fine; so is a number token.
+        doc(r#"{"a":{"x":1.5e3},"b":{"x":2}}"#);
+    }
+
+    #[test]
+    fn refuses_what_is_not_a_json_object() {
+        for t in ["[1]", "{", "{} x", "\"s\"", "{\"a\":\u{0}}"] {
+            assert!(
+                Document::parse(Bytes::new(t.as_bytes().to_vec())).is_err(),
+                "{t}"
+            );
+        }
+    }
+}
