@@ -41,8 +41,8 @@ enum Member {
 enum Item {
     /// Untouched text of an element.
     Raw(Range<usize>),
-    /// An element edited or added.
-    Value(Value),
+    /// An element edited or added (boxed, so that untouched elements cost 24 bytes each).
+    Value(Box<Value>),
 }
 
 /// How [`Document::write`] lays out the text.
@@ -216,7 +216,7 @@ impl Document {
         let item = items.get_mut(index)?;
         if let Item::Raw(r) = item {
             let v = serde_json::from_slice(&text[r.clone()]).unwrap_or(Value::Null);
-            *item = Item::Value(v);
+            *item = Item::Value(Box::new(v));
         }
         match item {
             Item::Value(v) => Some(v),
@@ -248,7 +248,7 @@ impl Document {
     /// Appends `value` to the top-level array `key` (created if absent); returns its index.
     pub(crate) fn push(&mut self, key: &str, value: Value) -> usize {
         let items = self.array_mut(key);
-        items.push(Item::Value(value));
+        items.push(Item::Value(Box::new(value)));
         items.len() - 1
     }
 
@@ -258,7 +258,7 @@ impl Document {
     ///
     /// When there is no such element (callers replace elements they found).
     pub(crate) fn replace(&mut self, key: &str, index: usize, value: Value) {
-        self.array_mut(key)[index] = Item::Value(value);
+        self.array_mut(key)[index] = Item::Value(Box::new(value));
     }
 
     /// Keeps the elements of the top-level array `key` whose index `keep` accepts.
@@ -320,6 +320,7 @@ impl Document {
     }
 
     /// The document as JSON text in `layout`.
+    #[cfg(test)]
     pub(crate) fn to_vec(&self, layout: Layout) -> Vec<u8> {
         let mut out = Vec::with_capacity(self.text.len() + 64);
         self.write(&mut out, layout)

@@ -63,6 +63,7 @@ pub fn load_bytes(bytes: Vec<u8>, path: impl AsRef<Path>) -> Result<Asset> {
     };
     let doc = Document::parse(text).map_err(|e| fail(ErrorKind::Json(e)))?;
     check_document(&doc).map_err(|m| fail(ErrorKind::NotGltf(m)))?;
+    super::validate::integers(&doc).map_err(fail)?;
     let base = uri::normalize(path.parent().unwrap_or(Path::new(".")));
     let buffers = load_buffers(&doc, bin, looks_glb, &base).map_err(fail)?;
     super::validate::structure(&doc, &buffers).map_err(fail)?;

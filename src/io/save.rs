@@ -115,7 +115,7 @@ impl Asset {
                     .map_err(|e| fail(ErrorKind::Write(e)))?;
             }
             Format::Gltf => {
-                let text = doc.to_vec(Layout::Pretty);
+                // The JSON streams into its file: no second copy of the text is held.
                 // Both files are written in full before either is renamed into place; the
                 // sidecar goes first, so that the JSON never points at a missing buffer.
                 let side = match (&sidecar, main) {
@@ -125,7 +125,7 @@ impl Asset {
                     ),
                     _ => None,
                 };
-                let json = prepare(path, &dir, |w| w.write_all(&text))
+                let json = prepare(path, &dir, |w| doc.write(w, Layout::Pretty))
                     .map_err(|e| fail(ErrorKind::Write(e)))?;
                 if let Some(side) = side {
                     let at = side.path.clone();
@@ -179,9 +179,11 @@ impl Asset {
     }
 }
 
-/// A GLB ready to be written: its JSON text, BIN buffer and extra chunks.
+/// A GLB ready to be written: its JSON document (streamed, its length measured first), BIN
+/// buffer and extra chunks.
 struct GlbWriter<'a> {
-    text: Vec<u8>,
+    doc: &'a Document,
+    json_len: usize,
     main: Option<&'a Buffer>,
     extra: &'a [(u32, super::buffer::Bytes)],
     total: u32,
@@ -189,12 +191,15 @@ struct GlbWriter<'a> {
 
 impl<'a> GlbWriter<'a> {
     fn new(
-        doc: &Document,
+        doc: &'a Document,
         main: Option<&'a Buffer>,
         extra: &'a [(u32, super::buffer::Bytes)],
     ) -> Result<Self, String> {
-        let text = doc.to_vec(Layout::Compact);
-        let mut lens = vec![text.len()];
+        let mut counter = Counter(0);
+        doc.write(&mut counter, Layout::Compact)
+            .expect("counting does not fail");
+        let json_len = counter.0;
+        let mut lens = vec![json_len];
         if let Some(m) = main {
             lens.push(m.len());
         }
@@ -204,7 +209,8 @@ impl<'a> GlbWriter<'a> {
             format!("the GLB would be {total} bytes; the format cannot hold 4 GiB or more")
         })?;
         Ok(GlbWriter {
-            text,
+            doc,
+            json_len,
             main,
             extra,
             total,
@@ -214,9 +220,9 @@ impl<'a> GlbWriter<'a> {
     fn write(&self, w: &mut impl Write) -> std::io::Result<()> {
         let pad = |n: usize| n.next_multiple_of(4) - n;
         w.write_all(&glb::header(self.total))?;
-        w.write_all(&glb::chunk_header(self.text.len(), glb::JSON))?;
-        w.write_all(&self.text)?;
-        w.write_all(&b"   "[..pad(self.text.len())])?;
+        w.write_all(&glb::chunk_header(self.json_len, glb::JSON))?;
+        self.doc.write(w, Layout::Compact)?;
+        w.write_all(&b"   "[..pad(self.json_len)])?;
         if let Some(main) = self.main {
             w.write_all(&glb::chunk_header(main.len(), glb::BIN))?;
             main.write_to(w)?;
@@ -227,6 +233,20 @@ impl<'a> GlbWriter<'a> {
             w.write_all(chunk)?;
             w.write_all(&[0; 3][..pad(chunk.len())])?;
         }
+        Ok(())
+    }
+}
+
+/// A writer that only counts the bytes written to it.
+struct Counter(usize);
+
+impl Write for Counter {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.0 += buf.len();
+        Ok(buf.len())
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
         Ok(())
     }
 }
@@ -374,6 +394,9 @@ pub fn write_bytes(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     prepare(path, &dir, |w| w.write_all(bytes))?.commit()
 }
 
+/// Bytes buffered per file written (large pieces of a buffer bypass it).
+const WRITE_BUFFER: usize = 256 << 10;
+
 /// A fully written temporary file in the target's folder, waiting to be renamed over it.
 struct Pending {
     tmp: NamedTempFile,
@@ -400,7 +423,7 @@ fn prepare(
         .suffix(".tmp")
         .tempfile_in(dir)?;
     {
-        let mut w = BufWriter::with_capacity(1 << 20, &mut tmp);
+        let mut w = BufWriter::with_capacity(WRITE_BUFFER, &mut tmp);
         write(&mut w)?;
         w.flush()?;
     }

@@ -36,6 +36,173 @@ fn element_size(kind: &str, component: u64) -> Option<u64> {
     })
 }
 
+/// The integer fields of glTF 2.0 (and of the extensions arcbake reads), by top-level array:
+/// paths below each element, `*` standing for every element of an array or value of an object.
+const INTEGER_FIELDS: &[(&str, &[&str])] = &[
+    (
+        "accessors",
+        &[
+            "bufferView",
+            "byteOffset",
+            "componentType",
+            "count",
+            "sparse/count",
+            "sparse/indices/bufferView",
+            "sparse/indices/byteOffset",
+            "sparse/indices/componentType",
+            "sparse/values/bufferView",
+            "sparse/values/byteOffset",
+        ],
+    ),
+    (
+        "animations",
+        &[
+            "channels/*/sampler",
+            "channels/*/target/node",
+            "samplers/*/input",
+            "samplers/*/output",
+        ],
+    ),
+    ("buffers", &["byteLength"]),
+    (
+        "bufferViews",
+        &[
+            "buffer",
+            "byteOffset",
+            "byteLength",
+            "byteStride",
+            "target",
+            "extensions/EXT_meshopt_compression/buffer",
+            "extensions/EXT_meshopt_compression/byteOffset",
+            "extensions/EXT_meshopt_compression/byteLength",
+            "extensions/EXT_meshopt_compression/byteStride",
+            "extensions/EXT_meshopt_compression/count",
+        ],
+    ),
+    ("images", &["bufferView"]),
+    (
+        "materials",
+        &[
+            "pbrMetallicRoughness/baseColorTexture/index",
+            "pbrMetallicRoughness/baseColorTexture/texCoord",
+            "pbrMetallicRoughness/metallicRoughnessTexture/index",
+            "pbrMetallicRoughness/metallicRoughnessTexture/texCoord",
+            "normalTexture/index",
+            "normalTexture/texCoord",
+            "occlusionTexture/index",
+            "occlusionTexture/texCoord",
+            "emissiveTexture/index",
+            "emissiveTexture/texCoord",
+        ],
+    ),
+    (
+        "meshes",
+        &[
+            "primitives/*/attributes/*",
+            "primitives/*/indices",
+            "primitives/*/material",
+            "primitives/*/mode",
+            "primitives/*/targets/*/*",
+            "primitives/*/extensions/KHR_draco_mesh_compression/bufferView",
+            "primitives/*/extensions/KHR_draco_mesh_compression/attributes/*",
+        ],
+    ),
+    (
+        "nodes",
+        &[
+            "camera",
+            "children/*",
+            "skin",
+            "mesh",
+            "extensions/EXT_mesh_gpu_instancing/attributes/*",
+        ],
+    ),
+    ("samplers", &["magFilter", "minFilter", "wrapS", "wrapT"]),
+    ("scenes", &["nodes/*"]),
+    ("skins", &["inverseBindMatrices", "skeleton", "joints/*"]),
+    ("textures", &["sampler", "source"]),
+];
+
+/// At most this many characters of a value are quoted in a message.
+const QUOTE: usize = 40;
+
+/// `v`'s JSON text, cut short.
+fn quote(v: &Value) -> String {
+    let text = v.to_string();
+    if text.chars().count() <= QUOTE {
+        text
+    } else {
+        let cut: String = text.chars().take(QUOTE).collect();
+        format!("{cut}…")
+    }
+}
+
+/// Checks that every integer field glTF 2.0 defines (see [`INTEGER_FIELDS`]) is, where
+/// present, a JSON integer from 0 to 2⁶⁴ − 1: `"4"`, `-4`, `4.5`, `1e2` and `2^64` are refused
+/// with the field's JSON pointer instead of being read as absent (and defaulted to 0).
+pub(crate) fn integers(doc: &Document) -> Result<(), ErrorKind> {
+    if let Some(scene) = doc.get("scene") {
+        if scene.as_u64().is_none() {
+            return Err(ErrorKind::NotGltf(format!(
+                "/scene is {}, not a non-negative integer",
+                quote(&scene)
+            )));
+        }
+    }
+    for (key, paths) in INTEGER_FIELDS {
+        for (i, item) in doc.items(key).enumerate() {
+            for path in *paths {
+                let steps: Vec<&str> = path.split('/').collect();
+                check_path(&item, &steps, &mut format!("/{key}/{i}"))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+fn check_path(v: &Value, steps: &[&str], at: &mut String) -> Result<(), ErrorKind> {
+    let Some((step, rest)) = steps.split_first() else {
+        return match v.as_u64() {
+            Some(_) => Ok(()),
+            None => Err(ErrorKind::NotGltf(format!(
+                "{at} is {}, not a non-negative integer",
+                quote(v)
+            ))),
+        };
+    };
+    let len = at.len();
+    let result = if *step == "*" {
+        match v {
+            Value::Array(items) => items.iter().enumerate().try_for_each(|(i, x)| {
+                at.truncate(len);
+                at.push_str(&format!("/{i}"));
+                check_path(x, rest, at)
+            }),
+            Value::Object(map) => map.iter().try_for_each(|(k, x)| {
+                at.truncate(len);
+                at.push('/');
+                at.push_str(&k.replace('~', "~0").replace('/', "~1"));
+                check_path(x, rest, at)
+            }),
+            other => Err(ErrorKind::NotGltf(format!(
+                "{at} is {}, not an array or object",
+                quote(other)
+            ))),
+        }
+    } else {
+        match v.get(step) {
+            None => Ok(()),
+            Some(x) => {
+                at.push('/');
+                at.push_str(step);
+                check_path(x, rest, at)
+            }
+        }
+    };
+    at.truncate(len);
+    result
+}
+
 /// Checks every buffer view and accessor against the data.
 pub(crate) fn structure(doc: &Document, buffers: &[Option<Buffer>]) -> Result<(), ErrorKind> {
     // Each view's (byteLength, byteStride), for the accessor checks below.

@@ -11,6 +11,7 @@
 //! - `mutation`: thousands of damaged files end in a value or a clean error, deterministically.
 //! - `regressions`: one test per bug found, named after what broke.
 //! - `roundtrip`: load then save without baking changes nothing.
+//! - `trust_json`: the JSON read exactly: integer fields, repeated keys, number text kept.
 //! - `writing`: what the writer does with shared data, filters, copies, folders and buffers.
 //! - `splines`: movers bound to every kind of spline node, checked in world space; three.js.
 //! - `properties`: invariants over generated tracks (proptest).
@@ -35,5 +36,6 @@ mod regressions;
 mod roundtrip;
 mod samples;
 mod splines;
+mod trust_json;
 mod util;
 mod writing;
