@@ -133,6 +133,9 @@ impl Write for Sink<'_> {
     }
 }
 
+/// Bytes buffered per file written (large pieces of a buffer bypass the buffer).
+const WRITE_BUFFER: usize = 256 << 10;
+
 /// Writes what `write` produces for `path`, as the module says, without putting it in place
 /// yet. Dropping the result without committing removes the temporary file.
 ///
@@ -186,7 +189,7 @@ pub(crate) fn prepare(
     let tmp = builder.tempfile_in(&dir)?;
     {
         let mut w = Sink(SinkTo::File(BufWriter::with_capacity(
-            1 << 20,
+            WRITE_BUFFER,
             tmp.as_file(),
         )));
         write(&mut w)?;

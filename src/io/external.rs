@@ -6,6 +6,8 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
+use super::document::Document;
+
 use super::access::{self, Access};
 use super::buffer::Bytes;
 use super::json;
@@ -27,12 +29,12 @@ pub(crate) struct Files<'a> {
 impl<'a> Files<'a> {
     /// The files of `doc`'s buffers, whose relative URIs resolve against `base` (an absolute,
     /// lexically normal folder).
-    pub(crate) fn new(doc: &Value, base: &'a Path, access: &'a Access) -> Files<'a> {
+    pub(crate) fn new(doc: &Document, base: &'a Path, access: &'a Access) -> Files<'a> {
         let mut wanted: HashMap<PathBuf, u64> = HashMap::new();
-        for b in json::array(doc, "buffers") {
+        for b in doc.items("buffers") {
             let (Some(u), Some(length)) = (
                 b.get("uri").and_then(Value::as_str),
-                json::u64_field(b, "byteLength"),
+                json::u64_field(&b, "byteLength"),
             ) else {
                 continue;
             };
@@ -111,8 +113,8 @@ impl<'a> Files<'a> {
     /// # Errors
     ///
     /// [`ErrorKind::Image`] for the first image refused.
-    pub(crate) fn check_images(&self, doc: &Value) -> Result<(), ErrorKind> {
-        for (index, image) in json::array(doc, "images").iter().enumerate() {
+    pub(crate) fn check_images(&self, doc: &Document) -> Result<(), ErrorKind> {
+        for (index, image) in doc.items("images").enumerate() {
             let fail = |problem: String| ErrorKind::Image { index, problem };
             let Some(u) = image.get("uri").and_then(Value::as_str) else {
                 continue;
@@ -154,10 +156,10 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let base = access::locate(dir.path());
         std::fs::write(base.join("d.bin"), (0u8..20).collect::<Vec<_>>()).unwrap();
-        let doc = json!({ "buffers": [
+        let doc = Document::from_value(json!({ "buffers": [
             { "byteLength": 8, "uri": "d.bin" },
             { "byteLength": 16, "uri": "./d.bin" },
-        ] });
+        ] }));
         let access = Access::new(&base);
         let mut files = Files::new(&doc, &base, &access);
         assert_eq!(
@@ -182,11 +184,11 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let base = access::locate(dir.path());
         let access = Access::new(&base);
-        let files = Files::new(&json!({}), &base, &access);
-        let ok = json!({ "images": [
+        let files = Files::new(&Document::from_value(json!({})), &base, &access);
+        let ok = Document::from_value(json!({ "images": [
             { "uri": "missing.png" }, { "uri": "https://example.com/t.png" },
             { "uri": "data:image/png;base64,AAAA" }, { "bufferView": 0 },
-        ] });
+        ] }));
         assert!(files.check_images(&ok).is_ok());
         for (uri, problem) in [
             ("../x.png", "outside the input root"),
@@ -195,7 +197,8 @@ mod tests {
             ("file:///etc/passwd", "absolute file: URI"),
             ("", "is a folder"),
         ] {
-            let doc = json!({ "images": [{ "uri": "a.png" }, { "uri": uri }] });
+            let doc =
+                Document::from_value(json!({ "images": [{ "uri": "a.png" }, { "uri": uri }] }));
             match files.check_images(&doc) {
                 Err(ErrorKind::Image {
                     index: 1,

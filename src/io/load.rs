@@ -6,6 +6,7 @@ use serde_json::Value;
 
 use super::access::{self, Access};
 use super::buffer::{Buffer, Bytes};
+use super::document::Document;
 use super::external::Files;
 use super::uri;
 use super::{Asset, glb, json};
@@ -86,12 +87,14 @@ pub fn load_bytes_with(bytes: Vec<u8>, path: impl AsRef<Path>, access: &Access) 
     } else {
         (file.clone(), None, Vec::new())
     };
-    let text = json_bytes
-        .strip_prefix(b"\xEF\xBB\xBF")
-        .unwrap_or(&json_bytes);
-    let doc: Value =
-        serde_json::from_slice(text).map_err(|e| fail(ErrorKind::Json(e.to_string())))?;
+    let text = if json_bytes.starts_with(b"\xEF\xBB\xBF") {
+        json_bytes.slice(3..json_bytes.len())
+    } else {
+        json_bytes
+    };
+    let doc = Document::parse(text).map_err(|e| fail(ErrorKind::Json(e)))?;
     check_document(&doc).map_err(|m| fail(ErrorKind::NotGltf(m)))?;
+    super::validate::integers(&doc).map_err(fail)?;
     let base = uri::normalize(path.parent().unwrap_or(Path::new(".")));
     let mut files = Files::new(&doc, &base, access);
     let buffers = load_buffers(&doc, bin, looks_glb, &mut files).map_err(fail)?;
@@ -111,12 +114,10 @@ pub fn load_bytes_with(bytes: Vec<u8>, path: impl AsRef<Path>, access: &Access) 
     })
 }
 
-fn check_document(doc: &Value) -> Result<(), String> {
-    if !doc.is_object() {
-        return Err("the top level is not a JSON object".into());
-    }
-    let version = doc
-        .get("asset")
+fn check_document(doc: &Document) -> Result<(), String> {
+    let asset = doc.get("asset");
+    let version = asset
+        .as_deref()
         .and_then(|a| a.get("version"))
         .and_then(Value::as_str)
         .ok_or("asset.version is missing")?;
@@ -134,28 +135,26 @@ fn check_document(doc: &Value) -> Result<(), String> {
         "meshes",
         "skins",
     ] {
-        if let Some(v) = doc.get(key) {
-            if !v.is_array() {
-                return Err(format!("'{key}' is not an array"));
-            }
+        if doc.has(key) && !doc.is_array(key) {
+            return Err(format!("'{key}' is not an array"));
         }
     }
     Ok(())
 }
 
 fn load_buffers(
-    doc: &Value,
+    doc: &Document,
     bin: Option<Bytes>,
     glb: bool,
     files: &mut Files<'_>,
 ) -> Result<Vec<Option<Buffer>>, ErrorKind> {
     let mut out = Vec::new();
-    for (index, b) in json::array(doc, "buffers").iter().enumerate() {
+    for (index, b) in doc.items("buffers").enumerate() {
         let fail = |problem: String| ErrorKind::Buffer { index, problem };
         if !b.is_object() {
             return Err(fail("is not an object".into()));
         }
-        let length = json::u64_field(b, "byteLength")
+        let length = json::u64_field(&b, "byteLength")
             .ok_or_else(|| fail("has no valid byteLength".into()))?;
         let data = match b.get("uri") {
             None if index == 0 && glb => match &bin {

@@ -20,7 +20,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use super::uri::{self, Uri};
-use super::{Asset, glb, json};
+use super::{Asset, glb};
 
 /// The folder `dir`, canonical; when it does not exist yet, its nearest existing folder,
 /// canonical, joined with the rest.
@@ -109,15 +109,21 @@ fn references<'a>(
 
 /// What a loaded asset reads, from its document.
 fn reads_of_asset(asset: &Asset) -> Reads {
-    let uris = |key: &'static str, kind: &'static str| {
-        json::array(&asset.doc, key)
-            .iter()
+    let uris = |key: &'static str, kind: &'static str| -> Vec<(&'static str, usize, String)> {
+        asset
+            .doc
+            .items(key)
             .enumerate()
-            .filter_map(move |(i, item)| Some((kind, i, item.get("uri")?.as_str()?)))
+            .filter_map(|(i, item)| Some((kind, i, item.get("uri")?.as_str()?.to_string())))
+            .collect()
     };
+    let all: Vec<(&str, usize, String)> = uris("buffers", "buffer")
+        .into_iter()
+        .chain(uris("images", "image"))
+        .collect();
     let refs = references(
         &asset.base,
-        uris("buffers", "buffer").chain(uris("images", "image")),
+        all.iter().map(|(kind, i, u)| (*kind, *i, u.as_str())),
     );
     Reads {
         input: read_entries(&asset.path),

@@ -14,6 +14,7 @@
 //! - `trust_writes`: writing only what the user asked for: never over what the run reads, devices
 //!   and FIFOs written through, modes, concurrent runs, signals, pictures and outputs agreeing.
 //! - `roundtrip`: load then save without baking changes nothing.
+//! - `trust_json`: the JSON read exactly: integer fields, repeated keys, number text kept.
 //! - `writing`: what the writer does with shared data, filters, copies, folders and buffers.
 //! - `splines`: movers bound to every kind of spline node, checked in world space; three.js.
 //! - `properties`: invariants over generated tracks (proptest).
@@ -38,6 +39,7 @@ mod regressions;
 mod roundtrip;
 mod samples;
 mod splines;
+mod trust_json;
 mod trust_reads;
 mod trust_writes;
 mod util;
