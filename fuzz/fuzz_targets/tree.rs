@@ -147,11 +147,13 @@ fn document(data: &[u8]) -> Option<String> {
     Some(doc.to_string())
 }
 
+/// Whether `bytes` hold 16 bytes in a row of the secret.
+fn has_secret(bytes: &[u8]) -> bool {
+    bytes.windows(16).any(|w| SECRET.windows(16).any(|s| s == w))
+}
+
 fn no_secret(bytes: &[u8], what: &str) {
-    assert!(
-        !bytes.windows(16).any(|w| SECRET.windows(16).any(|s| s == w)),
-        "{what} holds bytes of the file outside the root"
-    );
+    assert!(!has_secret(bytes), "{what} holds bytes of the file outside the root");
 }
 
 fn check(path: &Path, access: &Access) {
@@ -177,6 +179,11 @@ fn check(path: &Path, access: &Access) {
 }
 
 fuzz_target!(|data: &[u8]| {
+    // The fuzzer learns the secret from the comparisons below and may write it into its input:
+    // such an input proves nothing.
+    if has_secret(data) {
+        return;
+    }
     let t = tree();
     let access = Access::new(&t.root);
     // Each run writes its own document: the fuzzer's URIs in a fixed scene, and its raw bytes
