@@ -531,20 +531,38 @@ pub(crate) fn splines(asset: &Asset) -> Result<Vec<(usize, SplineDef)>, ErrorKin
     Ok(out)
 }
 
-/// A node named `name`, or with that index when no node has the name.
-fn find_node(doc: &Value, name: &str) -> Result<usize, String> {
-    let nodes = json::array(doc, "nodes");
-    let named: Vec<usize> = (0..nodes.len())
-        .filter(|&i| nodes[i].get("name").and_then(Value::as_str) == Some(name))
-        .collect();
-    match named.as_slice() {
-        [one] => Ok(*one),
-        [] => name
-            .parse::<usize>()
-            .ok()
-            .filter(|&i| i < nodes.len())
-            .ok_or_else(|| format!("no node named {name:?}")),
-        many => Err(format!("{} nodes are named {name:?}", many.len())),
+/// The nodes of a document by name, read once (so that finding a node does not scan them all).
+struct NodeNames<'a> {
+    count: usize,
+    by_name: BTreeMap<&'a str, Vec<usize>>,
+}
+
+impl<'a> NodeNames<'a> {
+    fn new(doc: &'a Value) -> Self {
+        let nodes = json::array(doc, "nodes");
+        let mut by_name: BTreeMap<&str, Vec<usize>> = BTreeMap::new();
+        for (i, n) in nodes.iter().enumerate() {
+            if let Some(name) = n.get("name").and_then(Value::as_str) {
+                by_name.entry(name).or_default().push(i);
+            }
+        }
+        NodeNames {
+            count: nodes.len(),
+            by_name,
+        }
+    }
+
+    /// A node named `name`, or with that index when no node has the name.
+    fn find(&self, name: &str) -> Result<usize, String> {
+        match self.by_name.get(name).map(Vec::as_slice).unwrap_or(&[]) {
+            [one] => Ok(*one),
+            [] => name
+                .parse::<usize>()
+                .ok()
+                .filter(|&i| i < self.count)
+                .ok_or_else(|| format!("no node named {name:?}")),
+            many => Err(format!("{} nodes are named {name:?}", many.len())),
+        }
     }
 }
 
@@ -563,6 +581,7 @@ pub(crate) fn bindings(
     overrides: &FollowOverrides,
 ) -> Result<Vec<Binding>, ErrorKind> {
     let doc = &asset.doc;
+    let names = NodeNames::new(doc);
     let mut out: BTreeMap<usize, Binding> = BTreeMap::new();
     for (mover, node) in json::array(doc, "nodes").iter().enumerate() {
         let Some(spec) = node.get("extras").and_then(|e| e.get("follow_path")) else {
@@ -574,7 +593,7 @@ pub(crate) fn bindings(
         };
         check_keys(spec, FOLLOW_KEYS, "follow_path").map_err(&fail)?;
         let path = match spec.get("path") {
-            Some(Value::String(s)) => find_node(doc, s).map_err(&fail)?,
+            Some(Value::String(s)) => names.find(s).map_err(&fail)?,
             Some(v) => v
                 .as_u64()
                 .map(|i| i as usize)
@@ -625,8 +644,8 @@ pub(crate) fn bindings(
     for spec in cli {
         let fail =
             |p: String| ErrorKind::Filter(format!("--follow {}={}: {p}", spec.path, spec.mover));
-        let path = find_node(doc, &spec.path).map_err(&fail)?;
-        let mover = find_node(doc, &spec.mover).map_err(&fail)?;
+        let path = names.find(&spec.path).map_err(&fail)?;
+        let mover = names.find(&spec.mover).map_err(&fail)?;
         let previous = out.remove(&mover);
         let (duration, velocity, start, speed, speed_text, animation) = match previous {
             Some(b) => (
@@ -722,6 +741,53 @@ fn transform_track(t: &Track, m: &DMat4) -> Option<Track> {
     out.ok()
 }
 
+/// Most animated nodes named in the notes of one binding; more are counted.
+const MAX_NOTED: usize = 8;
+
+/// Notes on the animated nodes among `starts` and their ancestors (whose rest pose placed the
+/// path), nearest first, without repeats; at most [`MAX_NOTED`] by name, the rest counted. The
+/// walk jumps from animated node to animated node, so its cost is that of the notes.
+fn rest_pose_notes(
+    doc: &Value,
+    hierarchy: &Hierarchy,
+    animated_above: &[Option<usize>],
+    starts: [Option<usize>; 2],
+) -> Vec<String> {
+    let mut seen = BTreeSet::new();
+    let mut named = Vec::new();
+    let mut more = false;
+    for start in starts {
+        let mut at = start.and_then(|n| animated_above[n]);
+        while let Some(n) = at {
+            if !seen.insert(n) {
+                break; // the rest of this chain was walked from the other start
+            }
+            if named.len() == MAX_NOTED {
+                more = true;
+                break;
+            }
+            named.push(n);
+            at = hierarchy.parent(n).and_then(|p| animated_above[p]);
+        }
+    }
+    let mut notes: Vec<String> = named
+        .iter()
+        .map(|&n| {
+            format!(
+                "{} is animated; its rest pose was used to place the path",
+                node_place(doc, n)
+            )
+        })
+        .collect();
+    if more {
+        notes.push(format!(
+            "more animated nodes above these (only the first {MAX_NOTED} are named); their rest \
+             poses were used too"
+        ));
+    }
+    notes
+}
+
 /// What [`apply`] did.
 #[derive(Debug, Default)]
 pub(crate) struct Outcome {
@@ -739,16 +805,18 @@ pub(crate) fn apply(asset: &mut Asset, options: &BakeOptions) -> Result<Outcome,
         return Ok(outcome);
     }
     let hierarchy = Hierarchy::new(&asset.doc)?;
-    let animated: BTreeSet<usize> = anim::channels(&asset.doc)?
-        .iter()
-        .filter(|c| {
-            matches!(
-                c.target,
-                Target::Translation | Target::Rotation | Target::Scale
-            )
-        })
-        .filter_map(|c| c.node)
-        .collect();
+    let mut animated = vec![false; json::array(&asset.doc, "nodes").len()];
+    for c in anim::channels(&asset.doc)? {
+        if matches!(
+            c.target,
+            Target::Translation | Target::Rotation | Target::Scale
+        ) {
+            if let Some(n) = c.node {
+                animated[n] = true;
+            }
+        }
+    }
+    let animated_above = hierarchy.nearest_marked(&animated);
     let mut baked: Vec<(BindingInfo, Reparameterized)> = Vec::new();
     for b in bindings {
         let info = b.info.clone();
@@ -761,7 +829,7 @@ pub(crate) fn apply(asset: &mut Asset, options: &BakeOptions) -> Result<Outcome,
             place: place.clone(),
             problem: p,
         };
-        if hierarchy.chain(info.path).contains(&info.mover) {
+        if hierarchy.is_ancestor_or_self(info.mover, info.path) {
             return Err(fail(
                 "the mover is the path node or one of its ancestors, so it would move its own path"
                     .into(),
@@ -779,15 +847,12 @@ pub(crate) fn apply(asset: &mut Asset, options: &BakeOptions) -> Result<Outcome,
         }
         let world = transform_path(&local, &to_world);
         let corners = world.corners();
-        let mut notes = Vec::new();
-        let mut chain = hierarchy.chain(info.path);
-        chain.extend(hierarchy.chain(info.mover).into_iter().skip(1));
-        for n in chain.into_iter().filter(|n| animated.contains(n)) {
-            notes.push(format!(
-                "{} is animated; its rest pose was used to place the path",
-                node_place(&asset.doc, n)
-            ));
-        }
+        let notes = rest_pose_notes(
+            &asset.doc,
+            &hierarchy,
+            &animated_above,
+            [Some(info.path), hierarchy.parent(info.mover)],
+        );
         let reparam = ReparamOptions {
             speed: b.speed.clone(),
             timing: match (info.duration, info.velocity) {

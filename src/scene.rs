@@ -6,11 +6,14 @@ use serde_json::Value;
 use crate::error::ErrorKind;
 use crate::io::json;
 
-/// Parents and local matrices of every node.
+/// Parents and local and world matrices of every node.
 #[derive(Debug, Clone)]
 pub(crate) struct Hierarchy {
     parent: Vec<Option<usize>>,
-    local: Vec<DMat4>,
+    /// World matrices in the rest pose, computed once from the roots down.
+    world: Vec<DMat4>,
+    /// Every node, each after its parent.
+    order: Vec<usize>,
 }
 
 fn vec_of<const N: usize>(v: Option<&Value>, default: [f64; N]) -> Option<[f64; N]> {
@@ -50,12 +53,13 @@ fn local_matrix(node: &Value) -> Option<DMat4> {
 }
 
 impl Hierarchy {
-    /// Reads the nodes and their `children`.
+    /// Reads the nodes and their `children`, and composes every world matrix, in time linear in
+    /// the number of nodes and children (a chain of 300,000 nodes takes milliseconds).
     ///
     /// # Errors
     ///
     /// [`ErrorKind::NotGltf`] when a node is listed as a child twice, a child index is dangling,
-    /// or a transform is malformed.
+    /// a node is its own ancestor, or a transform is malformed.
     pub(crate) fn new(doc: &Value) -> Result<Self, ErrorKind> {
         let nodes = json::array(doc, "nodes");
         let mut parent = vec![None; nodes.len()];
@@ -82,14 +86,32 @@ impl Hierarchy {
                 parent[c] = Some(i);
             }
         }
-        let h = Hierarchy { parent, local };
-        // A cycle would make every chain endless.
-        for i in 0..h.parent.len() {
-            if h.chain(i).len() > h.parent.len() {
-                return Err(ErrorKind::NotGltf(format!("node {i} is its own ancestor")));
+        // From the roots down, each node once: a node never reached is on a cycle (each node
+        // has at most one parent, so a cycle has no root above it).
+        let mut children: Vec<Vec<usize>> = vec![Vec::new(); nodes.len()];
+        for (c, p) in parent.iter().enumerate() {
+            if let Some(p) = *p {
+                children[p].push(c);
             }
         }
-        Ok(h)
+        let mut world = vec![DMat4::IDENTITY; nodes.len()];
+        let mut reached = vec![false; nodes.len()];
+        let mut order = Vec::with_capacity(nodes.len());
+        let mut stack: Vec<usize> = (0..nodes.len()).filter(|&i| parent[i].is_none()).collect();
+        while let Some(n) = stack.pop() {
+            reached[n] = true;
+            order.push(n);
+            world[n] = parent[n].map_or(DMat4::IDENTITY, |p| world[p]) * local[n];
+            stack.extend(children[n].iter().copied());
+        }
+        if let Some(i) = reached.iter().position(|r| !r) {
+            return Err(ErrorKind::NotGltf(format!("node {i} is its own ancestor")));
+        }
+        Ok(Hierarchy {
+            parent,
+            world,
+            order,
+        })
     }
 
     /// The node's parent.
@@ -97,27 +119,35 @@ impl Hierarchy {
         self.parent[node]
     }
 
-    /// `node` and its ancestors, nearest first (stops after one more than the node count, so a
-    /// cycle shows as an over-long chain).
-    pub(crate) fn chain(&self, node: usize) -> Vec<usize> {
-        let mut out = vec![node];
-        let mut at = node;
-        while let Some(p) = self.parent[at] {
-            out.push(p);
-            at = p;
-            if out.len() > self.parent.len() {
-                break;
+    /// Whether `ancestor` is `node` or one of its ancestors.
+    pub(crate) fn is_ancestor_or_self(&self, ancestor: usize, node: usize) -> bool {
+        let mut at = Some(node);
+        while let Some(n) = at {
+            if n == ancestor {
+                return true;
             }
+            at = self.parent[n];
         }
-        out
+        false
     }
 
     /// The node's world matrix in the rest pose.
     pub(crate) fn world(&self, node: usize) -> DMat4 {
-        self.chain(node)
-            .iter()
-            .rev()
-            .fold(DMat4::IDENTITY, |m, &n| m * self.local[n])
+        self.world[node]
+    }
+
+    /// For every node, the nearest of itself and its ancestors for which `marked` is true, found
+    /// in one pass from the roots down.
+    pub(crate) fn nearest_marked(&self, marked: &[bool]) -> Vec<Option<usize>> {
+        let mut out = vec![None; self.parent.len()];
+        for &n in &self.order {
+            out[n] = if marked.get(n).copied().unwrap_or(false) {
+                Some(n)
+            } else {
+                self.parent[n].and_then(|p| out[p])
+            };
+        }
+        out
     }
 
     /// The world matrix of the node's parent (identity for a root).
@@ -142,7 +172,10 @@ mod tests {
         let p = h.world(2).transform_point3(DVec3::ZERO);
         // (1,0,0) rotated 90° about z is (0,1,0), scaled by 2, moved by (1,0,0).
         assert!((p - DVec3::new(1.0, 2.0, 0.0)).length() < 1e-12, "{p}");
-        assert_eq!(h.chain(2), vec![2, 1, 0]);
+        assert!(h.is_ancestor_or_self(0, 2) && h.is_ancestor_or_self(2, 2));
+        assert!(!h.is_ancestor_or_self(2, 0));
+        let marked = h.nearest_marked(&[false, true, false]);
+        assert_eq!(marked, vec![None, Some(1), Some(1)]);
         assert!(
             Hierarchy::new(&json!({ "nodes": [{ "children": [1] }, { "children": [0] }] }))
                 .is_err()

@@ -14,6 +14,7 @@
 //! - `writing`: what the writer does with shared data, filters, copies, folders and buffers.
 //! - `splines`: movers bound to every kind of spline node, checked in world space; three.js.
 //! - `properties`: invariants over generated tracks (proptest).
+//! - `trust_limits`: bounded work and memory, collapsed outputs and messages on hostile files.
 
 #[path = "../support/builder.rs"]
 mod builder;
@@ -35,5 +36,6 @@ mod regressions;
 mod roundtrip;
 mod samples;
 mod splines;
+mod trust_limits;
 mod util;
 mod writing;
