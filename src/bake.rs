@@ -1,7 +1,7 @@
 //! The bake operation: every selected translation channel of an asset, reparameterized by arc
 //! length and written back into the document.
 
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
 
 use glam::Vec3;
 use rayon::prelude::*;
@@ -9,11 +9,13 @@ use serde_json::Value;
 
 use crate::anim::{self, ChannelInfo, Target};
 use crate::error::{Error, ErrorKind, Result};
+use crate::estimate;
 use crate::follow::{self, FollowOverrides, FollowSpec};
 use crate::io::accessor::{FLOAT, ReadError};
+use crate::io::cache::AccessorCache;
 use crate::io::edit::{self, NewAccessor};
 use crate::io::{Asset, json};
-use crate::reparam::{ReparamOptions, Skip, reparameterize};
+use crate::reparam::{ReparamOptions, Skip, Timing, reparameterize};
 use crate::report::{ChannelReport, Reason, Report, Status, Totals, VERSION};
 use crate::track::{Interpolation, Track};
 
@@ -34,6 +36,10 @@ pub struct BakeOptions {
     pub follow: Vec<FollowSpec>,
     /// Settings that win over every binding's own.
     pub follow_overrides: FollowOverrides,
+    /// Most bytes of new animation data the bake may write; a file that could need more is
+    /// refused before anything is resampled (see [`crate::estimate::check`]). `None`:
+    /// [`DEFAULT_MAX_OUTPUT`](crate::DEFAULT_MAX_OUTPUT).
+    pub max_output: Option<u64>,
 }
 
 /// Bakes `asset` in place and reports what happened to every channel.
@@ -52,42 +58,47 @@ pub struct BakeOptions {
 pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
     let file = asset.path.clone();
     let fail = |kind: ErrorKind| Error::new(&file, kind);
-    // Spline bindings first: the channels they write are new motion, not re-timed.
-    anim::channels(&asset.doc).map_err(fail)?;
-    let followed = follow::apply(asset, options).map_err(fail)?;
+    let before = anim::channels(&asset.doc).map_err(fail)?;
+    // Spline bindings first: the channels they write are new motion, not re-timed. Nothing is
+    // resampled before the output is bounded.
+    let planned = follow::plan(asset, options).map_err(fail)?;
+    // A filter may name the animation a binding creates: before the bindings, it matches nothing.
+    let selected = select(&asset.doc, &before, options, false).map_err(fail)?;
+    estimate::check(asset, &before, &selected, &planned, options).map_err(fail)?;
+    let followed = follow::apply(asset, planned).map_err(fail)?;
     let channels = anim::channels(&asset.doc).map_err(fail)?;
-    let mut selected = select(&asset.doc, &channels, options).map_err(fail)?;
+    let mut selected = select(&asset.doc, &channels, options, true).map_err(fail)?;
     for (ch, sel) in channels.iter().zip(selected.iter_mut()) {
         if followed.generated.contains(&(ch.animation, ch.channel)) {
             *sel = false;
         }
     }
-    check_animation_data(asset, &channels, &selected).map_err(fail)?;
+    let (mut works, work_of) = works(&channels, &selected);
+    // Every accessor is decoded once, however many samplers read it.
+    let plan = works
+        .iter()
+        .flat_map(|w| [w.info.input, w.info.output])
+        .chain(unselected_reads(&channels, &selected));
+    let cache = AccessorCache::new(asset.reader(), plan);
+    check_animation_data(&cache, &channels, &selected).map_err(fail)?;
 
-    // One result per (animation, sampler) that a selected channel uses.
-    let mut groups: BTreeMap<(usize, usize), Group> = BTreeMap::new();
-    for (ch, &sel) in channels.iter().zip(&selected) {
-        if sel {
-            groups
-                .entry((ch.animation, ch.sampler))
-                .or_insert_with(|| Group {
-                    info: ch.clone(),
-                    source: None,
-                    result: Err(Skip::Step),
-                    encoded: None,
-                });
-        }
-    }
-    // Samplers are independent: read and resample them on all cores. The first error in file
+    // Sources are independent: read and resample them on all cores. The first error in file
     // order is reported, whatever the threads' timing.
-    let outcomes: Vec<Result<(), ErrorKind>> = groups
+    let outcomes: Vec<Result<(), ErrorKind>> = works
         .par_iter_mut()
-        .map(|(_, group)| {
+        .map(|work| {
             // Only what the report needs is kept: with many channels, holding every source and
             // result track beside the encoded data would multiply the memory of the bake.
-            let track = read_track(asset, &group.info)?;
+            let track = read_track_from(&cache, &work.info)?;
             let result = reparameterize(&track, &options.reparam);
-            group.source = Some(SourceSummary {
+            if result == Err(Skip::Collapsed) && options.reparam.timing != Timing::Keep {
+                return Err(ErrorKind::Output(format!(
+                    "{}: {}",
+                    work.info.place(),
+                    follow::collapsed_by_options(&options.reparam)
+                )));
+            }
+            work.source = Some(SourceSummary {
                 keys: track.len(),
                 t0: track.start(),
                 t1: track.end(),
@@ -96,8 +107,8 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
                     Err(_) => track.speed_stats().cv,
                 },
             });
-            group.result = result.map(|r| {
-                group.encoded = Some(new_accessors(&r.track));
+            work.result = result.map(|r| {
+                work.encoded = Some(new_accessors(&r.track));
                 Summary {
                     interpolation: r.track.interpolation(),
                     keys: r.track.len(),
@@ -112,6 +123,7 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
             Ok(())
         })
         .collect();
+    drop(cache);
     outcomes
         .into_iter()
         .collect::<Result<(), ErrorKind>>()
@@ -122,9 +134,9 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
         notes.extend(r.notes.iter().cloned());
     }
     let (placed, written_names) = if options.keep_original {
-        write_copies(asset, &channels, &selected, &mut groups).map_err(fail)?
+        write_copies(asset, &channels, &selected, &mut works, &work_of).map_err(fail)?
     } else {
-        write_in_place(asset, &channels, &selected, &mut groups).map_err(fail)?
+        write_in_place(asset, &channels, &selected, &mut works, &work_of).map_err(fail)?
     };
     notes.extend(placed.notes.iter().cloned());
 
@@ -146,8 +158,8 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
         if followed.generated.contains(&(ch.animation, ch.channel)) {
             continue;
         }
-        let group = sel.then(|| &groups[&(ch.animation, ch.sampler)]);
-        let line = channel_report(ch, group, &written_names);
+        let work = sel.then(|| &works[work_of[&(ch.animation, ch.sampler)]]);
+        let line = channel_report(ch, work, &written_names);
         if line.status == Status::Baked {
             report.totals.baked += 1;
             report.totals.keys_in += line.keys_in.unwrap_or(0);
@@ -164,12 +176,63 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
     Ok(report)
 }
 
-struct Group {
+/// One resampling: the samplers (in any animation) that read the same input and output
+/// accessors with the same interpolation are baked once, and each is written with the result.
+struct Work {
+    /// The first channel (in file order) that reads it.
     info: ChannelInfo,
     source: Option<SourceSummary>,
     result: std::result::Result<Summary, Skip>,
     /// The new input and output accessors, encoded while resampling.
     encoded: Option<[NewAccessor; 2]>,
+}
+
+/// `(animation, sampler)` of each selected channel's sampler, mapped to its [`Work`].
+type WorkOf = BTreeMap<(usize, usize), usize>;
+
+/// The distinct sources of the selected channels, in file order, and the work of each sampler.
+fn works(channels: &[ChannelInfo], selected: &[bool]) -> (Vec<Work>, WorkOf) {
+    let mut works = Vec::new();
+    let mut work_of = BTreeMap::new();
+    let mut by_source: HashMap<(usize, usize, Interpolation), usize> = HashMap::new();
+    for (ch, &sel) in channels.iter().zip(selected) {
+        if !sel || work_of.contains_key(&(ch.animation, ch.sampler)) {
+            continue;
+        }
+        let w = *by_source
+            .entry((ch.input, ch.output, ch.interpolation))
+            .or_insert_with(|| {
+                works.push(Work {
+                    info: ch.clone(),
+                    source: None,
+                    result: Err(Skip::Step),
+                    encoded: None,
+                });
+                works.len() - 1
+            });
+        work_of.insert((ch.animation, ch.sampler), w);
+    }
+    (works, work_of)
+}
+
+/// The accessors [`check_animation_data`] reads: those of samplers no selected channel uses,
+/// each once.
+fn unselected_reads(channels: &[ChannelInfo], selected: &[bool]) -> Vec<usize> {
+    let used: BTreeSet<(usize, usize)> = channels
+        .iter()
+        .zip(selected)
+        .filter(|(_, s)| **s)
+        .map(|(c, _)| (c.animation, c.sampler))
+        .collect();
+    let mut inputs = BTreeSet::new();
+    let mut outputs = BTreeSet::new();
+    for c in channels {
+        if !used.contains(&(c.animation, c.sampler)) {
+            inputs.insert(c.input);
+            outputs.insert(c.output);
+        }
+    }
+    inputs.into_iter().chain(outputs).collect()
 }
 
 /// The source sampler, as the report describes it.
@@ -194,14 +257,22 @@ struct Summary {
 
 /// Refuses animation data this tool cannot read faithfully, and checks the keys of the samplers
 /// it will not bake (the ones it bakes are checked as they are read): times finite and never
-/// decreasing, values finite.
+/// decreasing, values finite. Each accessor is checked once, for the first sampler that reads it.
 fn check_animation_data(
-    asset: &Asset,
+    cache: &AccessorCache<'_>,
     channels: &[ChannelInfo],
     selected: &[bool],
 ) -> Result<(), ErrorKind> {
+    let doc = cache.doc();
+    let used: BTreeSet<(usize, usize)> = channels
+        .iter()
+        .zip(selected)
+        .filter(|(_, s)| **s)
+        .map(|(c, _)| (c.animation, c.sampler))
+        .collect();
     let mut seen = BTreeSet::new();
-    for (ch, &sel) in channels.iter().zip(selected) {
+    let mut checked = BTreeSet::new();
+    for ch in channels {
         if !seen.insert((ch.animation, ch.sampler)) {
             continue;
         }
@@ -211,10 +282,9 @@ fn check_animation_data(
             ch.sampler
         );
         for (what, index) in [("input", ch.input), ("output", ch.output)] {
-            let acc =
-                json::item(&asset.doc, "accessors", index).expect("checked by anim::channels");
+            let acc = json::item(doc, "accessors", index).expect("checked by anim::channels");
             let view = json::index_field(acc, "bufferView")
-                .and_then(|v| json::item(&asset.doc, "bufferViews", v));
+                .and_then(|v| json::item(doc, "bufferViews", v));
             for (holder, obj) in [("accessor", Some(acc)), ("bufferView", view)] {
                 let Some(exts) = obj
                     .and_then(|o| o.get("extensions"))
@@ -238,49 +308,60 @@ fn check_animation_data(
                 }
             }
         }
-        if sel {
+        if used.contains(&(ch.animation, ch.sampler)) {
             continue;
         }
-        let data = asset.channel_data(ch).map_err(crate::Error::into_kind)?;
-        if let Some(i) = data.times.iter().position(|t| !t.is_finite()) {
-            return Err(ErrorKind::Track {
-                place: format!("{place} (input accessor {})", ch.input),
-                source: crate::TrackError::NonFiniteTime {
-                    index: i,
-                    value: data.times[i],
-                },
-            });
+        if checked.insert(("input", ch.input)) {
+            let times = cache.read(ch.input, &["SCALAR"]).map_err(read_error)?;
+            let times = &times.data;
+            let at = format!("{place} (input accessor {})", ch.input);
+            if let Some(i) = times.iter().position(|t| !t.is_finite()) {
+                return Err(ErrorKind::Track {
+                    place: at,
+                    source: crate::TrackError::NonFiniteTime {
+                        index: i,
+                        value: times[i],
+                    },
+                });
+            }
+            if let Some(i) = (1..times.len()).find(|&i| times[i] < times[i - 1]) {
+                return Err(ErrorKind::Track {
+                    place: at,
+                    source: crate::TrackError::DecreasingTime {
+                        index: i,
+                        before: times[i - 1],
+                        after: times[i],
+                    },
+                });
+            }
         }
-        if let Some(i) = (1..data.times.len()).find(|&i| data.times[i] < data.times[i - 1]) {
-            return Err(ErrorKind::Track {
-                place: format!("{place} (input accessor {})", ch.input),
-                source: crate::TrackError::DecreasingTime {
-                    index: i,
-                    before: data.times[i - 1],
-                    after: data.times[i],
-                },
-            });
-        }
-        if let Some(i) = data.values.iter().position(|v| !v.is_finite()) {
-            return Err(ErrorKind::Track {
-                place: format!("{place} (output accessor {})", ch.output),
-                source: crate::TrackError::NonFiniteValue {
-                    index: i / data.components.max(1),
-                },
-            });
+        if checked.insert(("output", ch.output)) {
+            let values = cache
+                .read(ch.output, &["SCALAR", "VEC2", "VEC3", "VEC4"])
+                .map_err(read_error)?;
+            if let Some(i) = values.data.iter().position(|v| !v.is_finite()) {
+                return Err(ErrorKind::Track {
+                    place: format!("{place} (output accessor {})", ch.output),
+                    source: crate::TrackError::NonFiniteValue {
+                        index: i / values.components.max(1),
+                    },
+                });
+            }
         }
     }
     Ok(())
 }
 
-/// Which channels pass the filters and are translation channels.
+/// Which channels pass the filters and are translation channels. Unless `strict`, a filter that
+/// matches nothing is not an error.
 fn select(
     doc: &Value,
     channels: &[ChannelInfo],
     options: &BakeOptions,
+    strict: bool,
 ) -> Result<Vec<bool>, ErrorKind> {
-    let animations = resolve(doc, "animations", "animation", &options.animations)?;
-    let nodes = resolve(doc, "nodes", "node", &options.nodes)?;
+    let animations = resolve(doc, "animations", "animation", &options.animations, strict)?;
+    let nodes = resolve(doc, "nodes", "node", &options.nodes, strict)?;
     Ok(channels
         .iter()
         .map(|ch| {
@@ -296,12 +377,13 @@ fn select(
 }
 
 /// The indices named by `filters` (by name, or by index when no item has that name); `None`
-/// when there are no filters.
+/// when there are no filters. Unless `strict`, a filter that matches nothing is left out.
 fn resolve(
     doc: &Value,
     key: &str,
     what: &str,
     filters: &[String],
+    strict: bool,
 ) -> Result<Option<BTreeSet<usize>>, ErrorKind> {
     if filters.is_empty() {
         return Ok(None);
@@ -324,6 +406,7 @@ fn resolve(
             Ok(i) if i < items.len() => {
                 out.insert(i);
             }
+            _ if !strict => {}
             _ => {
                 let known: Vec<&str> = names.iter().flatten().copied().collect();
                 return Err(ErrorKind::Filter(format!(
@@ -351,22 +434,29 @@ pub(crate) fn read_error(e: ReadError) -> ErrorKind {
 
 /// Reads a translation sampler's keys as a [`Track`].
 pub(crate) fn read_track(asset: &Asset, ch: &ChannelInfo) -> Result<Track, ErrorKind> {
-    let reader = asset.reader();
-    let input = json::item(&asset.doc, "accessors", ch.input).expect("checked by anim::channels");
+    read_track_from(&AccessorCache::new(asset.reader(), []), ch)
+}
+
+/// [`read_track`] through `cache`, so that accessors shared by several samplers are decoded once.
+pub(crate) fn read_track_from(
+    cache: &AccessorCache<'_>,
+    ch: &ChannelInfo,
+) -> Result<Track, ErrorKind> {
+    let input = json::item(cache.doc(), "accessors", ch.input).expect("checked by anim::channels");
     if json::u64_field(input, "componentType") != Some(FLOAT) {
         return Err(ErrorKind::Accessor {
             index: ch.input,
             problem: "animation input (time) accessors must have FLOAT components".into(),
         });
     }
-    let times = reader.read(ch.input, &["SCALAR"]).map_err(read_error)?;
-    let values = reader.read(ch.output, &["VEC3"]).map_err(read_error)?;
+    let times = cache.read(ch.input, &["SCALAR"]).map_err(read_error)?;
+    let values = cache.read(ch.output, &["VEC3"]).map_err(read_error)?;
     let values: Vec<Vec3> = values
         .data
         .chunks_exact(3)
         .map(|c| Vec3::new(c[0], c[1], c[2]))
         .collect();
-    Track::new(ch.interpolation, times.data, values).map_err(|source| ErrorKind::Track {
+    Track::new(ch.interpolation, times.data.clone(), values).map_err(|source| ErrorKind::Track {
         place: format!(
             "{} sampler {} (input accessor {}, output accessor {})",
             anim::animation_place(ch.animation, ch.animation_name.as_deref()),
@@ -406,12 +496,13 @@ fn sampler_json(sampler: &mut Value, input: usize, output: usize, interpolation:
 type Written = (edit::Placed, BTreeMap<usize, String>);
 
 /// Rewrites the baked samplers (or gives baked channels new samplers where a sampler is shared
-/// with a channel that is not baked).
+/// with a channel that is not baked). Samplers of one work all point at its new accessors.
 fn write_in_place(
     asset: &mut Asset,
     channels: &[ChannelInfo],
     selected: &[bool],
-    groups: &mut BTreeMap<(usize, usize), Group>,
+    works: &mut [Work],
+    work_of: &WorkOf,
 ) -> Result<Written, ErrorKind> {
     // A sampler is rewritten in place only if every channel using it is baked.
     let mut users_of: BTreeMap<(usize, usize), Vec<usize>> = BTreeMap::new();
@@ -423,8 +514,8 @@ fn write_in_place(
     }
     let mut in_place = BTreeSet::new();
     let mut new_for = BTreeMap::new();
-    for (&key, g) in groups.iter() {
-        if g.result.is_err() {
+    for (&key, &w) in work_of {
+        if works[w].result.is_err() {
             continue;
         }
         let users = users_of.remove(&key).unwrap_or_default();
@@ -440,27 +531,24 @@ fn write_in_place(
             );
         }
     }
-    let mut requests = Vec::new();
-    let mut order = Vec::new();
-    for (&key, g) in groups.iter_mut() {
-        if let Some(encoded) = g.encoded.take() {
-            requests.extend(encoded);
-            order.push(key);
-        }
-    }
+    let (requests, slot) = requests(works);
     let candidates: BTreeSet<usize> = in_place
         .iter()
-        .flat_map(|k| [groups[k].info.input, groups[k].info.output])
+        .flat_map(|k| {
+            let info = &works[work_of[k]].info;
+            [info.input, info.output]
+        })
         .collect();
     let placed = edit::place(asset, requests, &candidates, |a, s| {
         in_place.contains(&(a, s))
     })?;
-    for (n, key) in order.iter().enumerate() {
+    for (key, &w) in work_of {
+        let Some(n) = slot[w] else { continue };
         let (input, output) = (placed.indices[2 * n], placed.indices[2 * n + 1]);
-        let interp = groups[key]
+        let interp = works[w]
             .result
             .as_ref()
-            .expect("only baked groups")
+            .expect("only baked works have new accessors")
             .interpolation;
         let anim = json::item_mut(&mut asset.doc, "animations", key.0).expect("exists");
         if in_place.contains(key) {
@@ -486,6 +574,20 @@ fn write_in_place(
     Ok((placed, BTreeMap::new()))
 }
 
+/// The encoded accessors of every baked work, in order (two each), and for each work the
+/// position of its pair.
+fn requests(works: &mut [Work]) -> (Vec<NewAccessor>, Vec<Option<usize>>) {
+    let mut requests = Vec::new();
+    let mut slot = vec![None; works.len()];
+    for (w, work) in works.iter_mut().enumerate() {
+        if let Some(encoded) = work.encoded.take() {
+            slot[w] = Some(requests.len() / 2);
+            requests.extend(encoded);
+        }
+    }
+    (requests, slot)
+}
+
 /// The name `--keep-original` gives the baked copy of animation `index` named `name`:
 /// `<name>.baked`, or `animation_<index>.baked` when it has no name.
 pub(crate) fn baked_name(name: Option<&str>, index: usize) -> String {
@@ -508,23 +610,18 @@ fn write_copies(
     asset: &mut Asset,
     channels: &[ChannelInfo],
     selected: &[bool],
-    groups: &mut BTreeMap<(usize, usize), Group>,
+    works: &mut [Work],
+    work_of: &WorkOf,
 ) -> Result<Written, ErrorKind> {
-    let mut requests = Vec::new();
-    let mut order = Vec::new();
-    for (&key, g) in groups.iter_mut() {
-        if let Some(encoded) = g.encoded.take() {
-            requests.extend(encoded);
-            order.push(key);
-        }
-    }
+    let (requests, slot) = requests(works);
     let placed = edit::place(asset, requests, &BTreeSet::new(), |_, _| false)?;
-    let new_index: BTreeMap<(usize, usize), (usize, usize)> = order
+    let new_index: BTreeMap<(usize, usize), (usize, usize)> = work_of
         .iter()
-        .enumerate()
-        .map(|(n, &k)| (k, (placed.indices[2 * n], placed.indices[2 * n + 1])))
+        .filter_map(|(&k, &w)| {
+            slot[w].map(|n| (k, (placed.indices[2 * n], placed.indices[2 * n + 1])))
+        })
         .collect();
-    let animations: BTreeSet<usize> = order.iter().map(|k| k.0).collect();
+    let animations: BTreeSet<usize> = new_index.keys().map(|k| k.0).collect();
     let index_of: BTreeMap<(usize, usize), usize> = channels
         .iter()
         .enumerate()
@@ -550,7 +647,7 @@ fn write_copies(
             let index = if baked {
                 *baked_sampler.entry(s).or_insert_with(|| {
                     let (input, output) = new_index[&(a, s)];
-                    let interp = groups[&(a, s)]
+                    let interp = works[work_of[&(a, s)]]
                         .result
                         .as_ref()
                         .expect("baked")
@@ -580,7 +677,7 @@ fn write_copies(
 
 fn channel_report(
     ch: &ChannelInfo,
-    group: Option<&Group>,
+    group: Option<&Work>,
     written: &BTreeMap<usize, String>,
 ) -> ChannelReport {
     let mut line = ChannelReport {
@@ -631,16 +728,7 @@ fn channel_report(
     line.speed_cv_before = Some(source.cv);
     match &group.result {
         Err(skip) => {
-            line.reason = Some(match skip {
-                Skip::Step => Reason::Step,
-                Skip::SingleKey => Reason::SingleKey,
-                Skip::ZeroLength => Reason::ZeroLength,
-                Skip::BelowPrecision => Reason::BelowPrecision,
-                Skip::ZeroDuration => Reason::ZeroDuration,
-                Skip::DurationOutOfRange => Reason::DurationOutOfRange,
-                Skip::TooManyKeys => Reason::TooManyKeys,
-                Skip::OutOfRange => Reason::OutOfRange,
-            });
+            line.reason = Some(Reason::from(*skip));
             line.message = Some(skip.to_string());
         }
         Ok(baked) => {

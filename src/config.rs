@@ -12,9 +12,9 @@
 //! ```
 //!
 //! Keys are the `bake` flags (`speed`, `fps`, `interpolation`, `duration`, `velocity`, `start`,
-//! `accuracy`, `method`, `keep-original`, `embed`, `animation`, `node`, `follow`); globs match the
-//! file's path below the input folder it was found in, with `/` separators (`*` within a folder,
-//! `**` across folders). `table:FILE` speed curves are relative to the config's folder. Unknown
+//! `accuracy`, `method`, `keep-original`, `embed`, `animation`, `node`, `follow`, `max-output`);
+//! globs match the file's path below the input folder it was found in, with `/` separators (`*`
+//! within a folder, `**` across folders). `table:FILE` speed curves are relative to the config's folder. Unknown
 //! keys are an error that gives the line.
 
 use std::path::{Path, PathBuf};
@@ -46,6 +46,7 @@ macro_rules! settings_struct {
             animation: Option<Vec<String>>,
             node: Option<Vec<String>>,
             follow: Option<Vec<String>>,
+            max_output: Option<crate::size::ByteSize>,
         }
 
         impl $name {
@@ -64,6 +65,7 @@ macro_rules! settings_struct {
                     animation: self.animation.clone(),
                     node: self.node.clone(),
                     follow: self.follow.clone(),
+                    max_output: self.max_output,
                 }
             }
         }

@@ -138,4 +138,19 @@ pub enum ErrorKind {
     /// A `--animation` or `--node` filter matches nothing.
     #[error("{0}")]
     Filter(String),
+    /// The bake could write more new animation data than the limit (`--max-output`) allows.
+    #[error(
+        "the bake could write up to {} of new animation data, more than the limit of {} \
+         (--max-output); the largest part is {largest}",
+        crate::size::human(*bytes),
+        crate::size::human(*limit)
+    )]
+    OutputLimit {
+        /// The bound of what the bake could write, bytes.
+        bytes: u64,
+        /// The limit, bytes.
+        limit: u64,
+        /// The channel or binding that could write the most, with its bound in keys.
+        largest: String,
+    },
 }

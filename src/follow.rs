@@ -11,21 +11,25 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::str::FromStr;
 
 use glam::{DMat4, DVec3, Vec3};
+use rayon::prelude::*;
 use serde::Serialize;
 use serde_json::Value;
 
-use crate::anim::{self, Target};
+use crate::anim::{self, ChannelInfo, Target};
 use crate::bake::BakeOptions;
 use crate::curve::cubic::Cubic;
 use crate::curve::path::Path;
 use crate::error::ErrorKind;
 use crate::io::edit::{self, NewAccessor};
 use crate::io::{Asset, json};
-use crate::reparam::{ReparamOptions, Reparameterized, Skip, Timing, reparameterize_path};
-use crate::report::Status;
+use crate::reparam::{
+    OutputInterpolation, ReparamOptions, Skip, Timing, key_bound, reparameterize_path,
+};
+use crate::report::{Reason, Status};
 use crate::scene::Hierarchy;
 use crate::speed::SpeedCurve;
 use crate::spline::{SplineKind, spline_path};
+use crate::text;
 use crate::track::{Interpolation, Track};
 
 /// Name of the animation bindings write to when they name none.
@@ -130,6 +134,8 @@ pub struct FollowReport {
     pub status: Status,
     /// Why it was skipped.
     pub message: Option<String>,
+    /// Why it was skipped, as a code (those of the channels).
+    pub reason: Option<Reason>,
     /// Keys written.
     pub keys_out: Option<usize>,
     /// Start and end time written.
@@ -571,6 +577,8 @@ impl<'a> NodeNames<'a> {
 pub(crate) struct Binding {
     pub info: BindingInfo,
     pub speed: SpeedCurve,
+    /// Whether the duration or velocity is an override's, not the binding's own.
+    pub timing_asked: bool,
 }
 
 /// The bindings of the document (`extras.follow_path` on movers) merged with `cli` (which wins,
@@ -638,6 +646,7 @@ pub(crate) fn bindings(
                     from: "extras",
                 },
                 speed,
+                timing_asked: false,
             },
         );
     }
@@ -681,6 +690,7 @@ pub(crate) fn bindings(
                     from: "command-line",
                 },
                 speed,
+                timing_asked: false,
             },
         );
     }
@@ -690,6 +700,7 @@ pub(crate) fn bindings(
             if overrides.duration.is_some() || overrides.velocity.is_some() {
                 b.info.duration = overrides.duration;
                 b.info.velocity = overrides.velocity;
+                b.timing_asked = true;
             }
             if let Some(s) = overrides.start {
                 b.info.start = s;
@@ -797,12 +808,70 @@ pub(crate) struct Outcome {
     pub notes: Vec<String>,
 }
 
-/// Bakes every binding into its animation.
-pub(crate) fn apply(asset: &mut Asset, options: &BakeOptions) -> Result<Outcome, ErrorKind> {
+/// A binding ready to be baked: its path in world space and how to resample it, with nothing
+/// resampled yet (so that the bake can bound its output first).
+pub(crate) struct Planned {
+    info: BindingInfo,
+    kind: &'static str,
+    world: Path,
+    corners: Vec<usize>,
+    /// The inverse of the mover's parent's world matrix.
+    to_parent: DMat4,
+    reparam: ReparamOptions,
+    notes: Vec<String>,
+    /// Whether the duration or velocity is the caller's (an override), not the file's.
+    timing_asked: bool,
+}
+
+impl Planned {
+    /// The mover.
+    pub(crate) fn mover(&self) -> usize {
+        self.info.mover
+    }
+
+    /// The name of the animation the binding writes to.
+    pub(crate) fn animation(&self) -> &str {
+        &self.info.animation
+    }
+
+    /// `node 3 ("Cam") following node 0 ("Rail")`, for messages.
+    pub(crate) fn place(&self, doc: &Value) -> String {
+        format!(
+            "{} following {}",
+            node_place(doc, self.info.mover),
+            node_place(doc, self.info.path)
+        )
+    }
+
+    /// The most keys the bake of this binding writes, and the bytes each takes (see
+    /// [`crate::reparam::key_bound`]; with a velocity, the duration from an upper bound of the
+    /// length).
+    pub(crate) fn key_bound(&self) -> (usize, usize) {
+        let o = &self.reparam;
+        let duration = match o.timing {
+            Timing::Duration(d) => d,
+            Timing::Velocity(v) => self.world.length_bound() / v,
+            Timing::Keep => self.world.end(),
+        };
+        let cubic = o.interpolation == OutputInterpolation::Cubic;
+        let refines = cubic
+            || o.speed != SpeedCurve::Constant
+            || !self.world.segments().iter().all(Cubic::is_line);
+        let keys = key_bound(duration, o.fps, self.world.segment_count() + 1, refines);
+        (keys, if cubic { 40 } else { 16 })
+    }
+}
+
+/// Resolves every binding: spline, world-space path, parent transform, settings.
+///
+/// # Errors
+///
+/// [`ErrorKind::Spline`] when a binding or its spline is malformed, the mover is the path node
+/// or one of its ancestors, or the mover's parent transform cannot be inverted.
+pub(crate) fn plan(asset: &Asset, options: &BakeOptions) -> Result<Vec<Planned>, ErrorKind> {
     let bindings = bindings(asset, &options.follow, &options.follow_overrides)?;
-    let mut outcome = Outcome::default();
     if bindings.is_empty() {
-        return Ok(outcome);
+        return Ok(Vec::new());
     }
     let hierarchy = Hierarchy::new(&asset.doc)?;
     let mut animated = vec![false; json::array(&asset.doc, "nodes").len()];
@@ -817,7 +886,7 @@ pub(crate) fn apply(asset: &mut Asset, options: &BakeOptions) -> Result<Outcome,
         }
     }
     let animated_above = hierarchy.nearest_marked(&animated);
-    let mut baked: Vec<(BindingInfo, Reparameterized)> = Vec::new();
+    let mut out = Vec::with_capacity(bindings.len());
     for b in bindings {
         let info = b.info.clone();
         let place = format!(
@@ -862,63 +931,158 @@ pub(crate) fn apply(asset: &mut Asset, options: &BakeOptions) -> Result<Outcome,
             },
             ..options.reparam.clone()
         };
-        let mut report = FollowReport {
-            binding: info.clone(),
+        out.push(Planned {
+            info,
             kind: def.kind.name(),
-            status: Status::Skipped,
-            message: None,
-            keys_out: None,
-            t0_out: None,
-            t1_out: None,
-            path_length: None,
-            speed_cv_after: None,
-            arclen_error: None,
-            corner_keys: None,
+            world,
+            corners,
+            to_parent: parent.inverse(),
+            reparam,
             notes,
-        };
-        let start = info.start as f32;
-        let result = reparameterize_path(&world, &corners, start, &reparam).and_then(|mut r| {
-            r.track = transform_track(&r.track, &parent.inverse()).ok_or(Skip::OutOfRange)?;
-            Ok(r)
+            timing_asked: b.timing_asked,
         });
-        match result {
-            Err(skip) => report.message = Some(skip.to_string()),
-            Ok(r) => {
-                report.status = Status::Baked;
-                report.keys_out = Some(r.track.len());
-                report.t0_out = Some(r.track.start());
-                report.t1_out = Some(r.track.end());
-                report.path_length = Some(r.length);
-                report.speed_cv_after = Some(r.speed_after.cv);
-                report.arclen_error = Some(r.arclen_error);
-                report.corner_keys = Some(r.corners);
-                baked.push((info, r));
+    }
+    Ok(out)
+}
+
+/// A binding's new keys, encoded, and what the report says of them.
+struct Baked {
+    info: BindingInfo,
+    interpolation: Interpolation,
+    encoded: [NewAccessor; 2],
+}
+
+/// Bakes every planned binding into its animation (on all cores; each result is encoded at once
+/// and its track dropped, so that many movers hold their keys once).
+///
+/// # Errors
+///
+/// [`ErrorKind::Output`] when the duration or velocity the caller asked for would collapse a
+/// motion to one key; otherwise as [`edit::place`].
+pub(crate) fn apply(asset: &mut Asset, planned: Vec<Planned>) -> Result<Outcome, ErrorKind> {
+    let mut outcome = Outcome::default();
+    if planned.is_empty() {
+        return Ok(outcome);
+    }
+    let results: Vec<Result<(FollowReport, Option<Baked>), ErrorKind>> = planned
+        .into_par_iter()
+        .map(|p| {
+            let mut report = FollowReport {
+                binding: p.info.clone(),
+                kind: p.kind,
+                status: Status::Skipped,
+                message: None,
+                reason: None,
+                keys_out: None,
+                t0_out: None,
+                t1_out: None,
+                path_length: None,
+                speed_cv_after: None,
+                arclen_error: None,
+                corner_keys: None,
+                notes: p.notes,
+            };
+            let start = p.info.start as f32;
+            let result =
+                reparameterize_path(&p.world, &p.corners, start, &p.reparam).and_then(|mut r| {
+                    r.track = transform_track(&r.track, &p.to_parent).ok_or(Skip::OutOfRange)?;
+                    Ok(r)
+                });
+            match result {
+                Err(Skip::Collapsed) if p.timing_asked => Err(ErrorKind::Output(format!(
+                    "{}: {}",
+                    node_place(&asset.doc, p.info.mover),
+                    collapsed_by_options(&p.reparam)
+                ))),
+                Err(skip) => {
+                    report.reason = Some(Reason::from(skip));
+                    report.message = Some(skip.to_string());
+                    Ok((report, None))
+                }
+                Ok(r) => {
+                    let t = &r.track;
+                    report.status = Status::Baked;
+                    report.keys_out = Some(t.len());
+                    report.t0_out = Some(t.start());
+                    report.t1_out = Some(t.end());
+                    report.path_length = Some(r.length);
+                    report.speed_cv_after = Some(r.speed_after.cv);
+                    report.arclen_error = Some(r.arclen_error);
+                    report.corner_keys = Some(r.corners);
+                    let outputs = if t.interpolation() == Interpolation::CubicSpline {
+                        let (a, v, b) = (t.in_tangents(), t.values(), t.out_tangents());
+                        NewAccessor::vec3s((0..3 * t.len()).map(|i| [a, v, b][i % 3][i / 3]))
+                    } else {
+                        NewAccessor::vec3s(t.values().iter().copied())
+                    };
+                    let baked = Baked {
+                        info: p.info,
+                        interpolation: t.interpolation(),
+                        encoded: [NewAccessor::times(t.times()), outputs],
+                    };
+                    Ok((report, Some(baked)))
+                }
             }
-        }
+        })
+        .collect();
+    let mut baked = Vec::new();
+    for r in results {
+        let (report, b) = r?;
         outcome.reports.push(report);
+        baked.extend(b);
     }
     write(asset, baked, &mut outcome)?;
     Ok(outcome)
 }
 
+/// Why a motion collapsed when the caller's duration or velocity made it so.
+pub(crate) fn collapsed_by_options(o: &ReparamOptions) -> String {
+    let asked = match o.timing {
+        Timing::Duration(d) => format!("the duration asked for ({} s)", text::short_number(d)),
+        Timing::Velocity(v) => {
+            format!("the velocity asked for ({} units/s)", text::short_number(v))
+        }
+        Timing::Keep => "the timing asked for".to_string(),
+    };
+    format!(
+        "{asked} makes the motion last less than 1e-3 of a frame at {} fps, so its keys would \
+         collapse into one",
+        text::short_number(o.fps)
+    )
+}
+
 /// Writes the baked bindings' channels: into the named animation (created if missing), replacing
 /// a channel that already moves the mover there.
-fn write(
-    asset: &mut Asset,
-    baked: Vec<(BindingInfo, Reparameterized)>,
-    outcome: &mut Outcome,
-) -> Result<(), ErrorKind> {
+fn write(asset: &mut Asset, baked: Vec<Baked>, outcome: &mut Outcome) -> Result<(), ErrorKind> {
     let mut requests = Vec::new();
     let mut candidates = BTreeSet::new();
     let mut rewritten = BTreeSet::new();
     let mut plan = Vec::new();
     let channels = anim::channels(&asset.doc)?;
-    for (info, r) in &baked {
-        let anim = match json::array(&asset.doc, "animations")
-            .iter()
-            .position(|a| a.get("name").and_then(Value::as_str) == Some(info.animation.as_str()))
-        {
-            Some(a) => a,
+    // Read once: the first translation channel of each (animation, node), the users of each
+    // sampler, and the first animation of each name.
+    let mut translation_of: BTreeMap<(usize, usize), &ChannelInfo> = BTreeMap::new();
+    let mut users: BTreeMap<(usize, usize), usize> = BTreeMap::new();
+    for c in &channels {
+        *users.entry((c.animation, c.sampler)).or_default() += 1;
+        if let (Some(n), Target::Translation) = (c.node, &c.target) {
+            translation_of.entry((c.animation, n)).or_insert(c);
+        }
+    }
+    let mut animation_named: BTreeMap<String, usize> = BTreeMap::new();
+    for (a, anim) in json::array(&asset.doc, "animations")
+        .iter()
+        .enumerate()
+        .rev()
+    {
+        if let Some(name) = anim.get("name").and_then(Value::as_str) {
+            animation_named.insert(name.to_string(), a);
+        }
+    }
+    for b in baked {
+        let info = &b.info;
+        let anim = match animation_named.get(&info.animation) {
+            Some(&a) => a,
             None => {
                 let list = json::array_mut(&mut asset.doc, "animations");
                 list.push(json::object([
@@ -926,20 +1090,13 @@ fn write(
                     ("channels", Value::Array(Vec::new())),
                     ("samplers", Value::Array(Vec::new())),
                 ]));
+                animation_named.insert(info.animation.clone(), list.len() - 1);
                 list.len() - 1
             }
         };
-        let existing = channels.iter().find(|c| {
-            c.animation == anim && c.node == Some(info.mover) && c.target == Target::Translation
-        });
+        let existing = translation_of.get(&(anim, info.mover)).copied();
         // The old sampler is rewritten in place when nothing else uses it.
-        let in_place = existing.filter(|c| {
-            channels
-                .iter()
-                .filter(|o| o.animation == anim && o.sampler == c.sampler)
-                .count()
-                == 1
-        });
+        let in_place = existing.filter(|c| users[&(anim, c.sampler)] == 1);
         if let Some(c) = in_place {
             candidates.insert(c.input);
             candidates.insert(c.output);
@@ -949,24 +1106,18 @@ fn write(
             anim,
             existing.map(|c| (c.channel, c.sampler)),
             in_place.is_some(),
+            info.mover,
+            b.interpolation,
         ));
-        let t = &r.track;
-        let outputs = if t.interpolation() == Interpolation::CubicSpline {
-            let (a, v, b) = (t.in_tangents(), t.values(), t.out_tangents());
-            NewAccessor::vec3s((0..3 * t.len()).map(|i| [a, v, b][i % 3][i / 3]))
-        } else {
-            NewAccessor::vec3s(t.values().iter().copied())
-        };
-        requests.push(NewAccessor::times(t.times()));
-        requests.push(outputs);
+        requests.extend(b.encoded);
     }
     let placed = edit::place(asset, requests, &candidates, |a, s| {
         rewritten.contains(&(a, s))
     })?;
     outcome.notes.extend(placed.notes);
-    for (n, ((info, r), (anim, existing, in_place))) in baked.iter().zip(plan).enumerate() {
+    for (n, (anim, existing, in_place, mover, interpolation)) in plan.into_iter().enumerate() {
         let (input, output) = (placed.indices[2 * n], placed.indices[2 * n + 1]);
-        let interp = r.track.interpolation().as_gltf();
+        let interp = interpolation.as_gltf();
         let animation = json::item_mut(&mut asset.doc, "animations", anim).expect("exists");
         let sampler = json::object([
             ("input", Value::from(input as u64)),
@@ -999,7 +1150,7 @@ fn write(
                     (
                         "target",
                         json::object([
-                            ("node", Value::from(info.mover as u64)),
+                            ("node", Value::from(mover as u64)),
                             ("path", Value::from("translation")),
                         ]),
                     ),

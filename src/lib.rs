@@ -30,6 +30,7 @@ mod check;
 mod config;
 mod curve;
 mod error;
+mod estimate;
 mod follow;
 mod inspect;
 mod io;
@@ -40,8 +41,10 @@ mod reparam;
 mod report;
 mod scene;
 mod settings;
+mod size;
 mod speed;
 mod spline;
+mod text;
 mod track;
 
 pub use anim::{ChannelInfo, Target};
@@ -59,6 +62,7 @@ pub use config::{CONFIG_FILE, Config};
 pub use curve::cubic::{Cubic, Hodograph, Side};
 pub use curve::path::Path;
 pub use error::{Error, ErrorKind, Result};
+pub use estimate::DEFAULT_MAX_OUTPUT;
 pub use follow::{
     BindingInfo, DEFAULT_FOLLOW_ANIMATION, DEFAULT_FOLLOW_DURATION, FollowOverrides, FollowReport,
     FollowSpec, SplineInfo,
@@ -69,12 +73,15 @@ pub use measure::{Deviation, deviation, deviation_along};
 pub use plot::{AFTER_COLOR, BEFORE_COLOR, PLOT_SIZE, plot};
 pub use reparam::{
     CUBIC_TOLERANCE, DEFAULT_FPS, LINEAR_TOLERANCE, MAX_KEYS, OutputInterpolation, PRECISION_ULPS,
-    ReparamOptions, Reparameterized, Skip, Timing, reparameterize, reparameterize_path,
+    REFINE_EXTRA, ReparamOptions, Reparameterized, Skip, Timing, key_bound, reparameterize,
+    reparameterize_path,
 };
 pub use report::{ChannelReport, Reason, Report, Status, Totals, VERSION};
 pub use settings::{Settings, parse_method, parse_speed};
+pub use size::ByteSize;
 pub use speed::{CubicBezier, SpeedCurve, SpeedError, SpeedTable, TableError};
 pub use spline::{SplineError, SplineKind, bspline, catmull_rom, spline_path};
+pub use text::short_number;
 pub use track::{Interpolation, SpeedStats, Track, TrackError};
 
 /// The README's examples, compiled and run as doctests.

@@ -37,6 +37,10 @@ pub const CUBIC_TOLERANCE: f64 = 2.5e-5;
 /// Most halvings of one key interval by the refinements above.
 const MAX_REFINE: u32 = 12;
 
+/// Most keys the refinements above may add to a channel beyond as many as its grid and corner
+/// keys: so that [`key_bound`] bounds the output before any work is done.
+pub const REFINE_EXTRA: usize = 1024;
+
 /// Most keys one resampled channel may have (16 bytes each for LINEAR, 40 for CUBICSPLINE): a
 /// channel that would need more (a huge time range at the fps asked) is skipped, not baked.
 pub const MAX_KEYS: usize = 10_000_000;
@@ -129,6 +133,17 @@ pub enum Skip {
     /// The output would need more than [`MAX_KEYS`] keys.
     #[error("the motion would need more than 10,000,000 keys at the fps asked")]
     TooManyKeys,
+    /// The path's length is infinite or not a number: its coordinates are so large (near the
+    /// end of the floating-point range) that their differences overflow.
+    #[error("the path's length overflows: its coordinates are too large to measure it")]
+    LengthOverflow,
+    /// The motion lasts less than 1e-3 of a frame (e.g. key times a subnormal
+    /// `f32` apart, or a duration of 1e-30 s): its keys would all collapse into one.
+    #[error(
+        "the motion lasts less than 1e-3 of a frame at the fps asked, so its keys would collapse \
+         into one"
+    )]
+    Collapsed,
 }
 
 /// The result of [`reparameterize`].
@@ -192,6 +207,17 @@ pub fn reparameterize(track: &Track, options: &ReparamOptions) -> Result<Reparam
     if track.len() < 2 {
         return Err(Skip::SingleKey);
     }
+    // What the checks of `resample` would find, told before the path and its table are built:
+    // a file of many still or instant channels costs a pass over its keys, not a table each.
+    if track.is_still() {
+        return Err(Skip::ZeroLength);
+    }
+    if below_precision(track.values()) {
+        return Err(Skip::BelowPrecision);
+    }
+    if options.timing == Timing::Keep && track.start() == track.end() {
+        return Err(Skip::ZeroDuration);
+    }
     let path = track.path();
     let corners = track.corner_keys(&path);
     let values = track.values();
@@ -252,6 +278,9 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
     let n = path.segment_count() + 1;
     let table = ArclenTable::new(path, options.method, options.accuracy);
     let length = table.length();
+    if !length.is_finite() {
+        return Err(Skip::LengthOverflow);
+    }
     if !(length > 0.0) {
         return Err(Skip::ZeroLength);
     }
@@ -277,6 +306,10 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
     let speed = &options.speed;
     let frame = 1.0 / options.fps;
     let merge = MERGE_FRACTION * frame;
+    // Every key would merge into the start key: there is no motion left to write.
+    if duration < merge {
+        return Err(Skip::Collapsed);
+    }
     if duration * options.fps + n as f64 > MAX_KEYS as f64 {
         return Err(Skip::TooManyKeys);
     }
@@ -303,11 +336,11 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
     }
     keys.push((t1, Kind::End));
     merge_sorted(&mut keys, corner_times);
-    let keys = dedupe(keys, merge);
-
     let mut keys = dedupe(keys, merge);
+    // The keys refinement may add: as many again as the grid and corners, plus a few.
+    let mut budget = (keys.len() + REFINE_EXTRA).min(MAX_KEYS.saturating_sub(keys.len()));
     if options.interpolation == OutputInterpolation::Linear {
-        keys = refine_profile(keys, speed, t0, duration);
+        keys = refine_profile(keys, speed, t0, duration, &mut budget);
     }
 
     // Times as stored, then τ, the arc length and the path parameter of every key.
@@ -360,7 +393,7 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
                     duration,
                     length,
                 };
-                let (refined, r) = motion.refine_linear(samples);
+                let (refined, r) = motion.refine_linear(samples, &mut budget);
                 residual = residual.max(r);
                 refined
             };
@@ -379,7 +412,7 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
             };
             let mut keys: Vec<CubicKey> = samples.iter().map(|k| motion.cubic_key(*k)).collect();
             fix_infinite_rates(&mut keys);
-            let (keys, r) = motion.refine_cubic(keys);
+            let (keys, r) = motion.refine_cubic(keys, &mut budget);
             residual = residual.max(r);
             let times = keys.iter().map(|k| k.sample.time).collect();
             let values = keys.iter().map(|k| k.sample.value).collect();
@@ -391,6 +424,9 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
     // Keys are strictly increasing and counted per interpolation by construction; a value or
     // tangent can still overflow f32 on a path near the ends of its range.
     .map_err(|_| Skip::OutOfRange)?;
+    if new_track.len() < 2 || new_track.start() == new_track.end() {
+        return Err(Skip::Collapsed);
+    }
     Ok(Reparameterized {
         speed_after: new_track.speed_stats(),
         track: new_track,
@@ -495,26 +531,28 @@ impl Motion<'_> {
     }
 
     /// Adds keys inside intervals whose Hermite midpoint is off the true motion by more than
-    /// [`CUBIC_TOLERANCE`] of the length, halving them (at most [`MAX_REFINE`] times).
-    fn refine_cubic(&self, keys: Vec<CubicKey>) -> (Vec<CubicKey>, f64) {
+    /// [`CUBIC_TOLERANCE`] of the length, halving them (at most [`MAX_REFINE`] times, and at
+    /// most `budget` keys in all).
+    fn refine_cubic(&self, keys: Vec<CubicKey>, budget: &mut usize) -> (Vec<CubicKey>, f64) {
         let mut out = Vec::with_capacity(keys.len());
         let mut residual: f64 = 0.0;
         for pair in keys.windows(2) {
             out.push(pair[0]);
-            self.split_cubic(pair[0], pair[1], 0, &mut out, &mut residual);
+            self.split_cubic(pair[0], pair[1], 0, &mut out, &mut residual, budget);
         }
         out.push(*keys.last().expect("at least start and end"));
         (out, residual)
     }
 
     /// Adds keys inside intervals whose chord midpoint is off the true motion by more than
-    /// [`LINEAR_TOLERANCE`] of the length, halving them (at most [`MAX_REFINE`] times).
-    fn refine_linear(&self, keys: Vec<Sample>) -> (Vec<Sample>, f64) {
+    /// [`LINEAR_TOLERANCE`] of the length, halving them (at most [`MAX_REFINE`] times, and at
+    /// most `budget` keys in all).
+    fn refine_linear(&self, keys: Vec<Sample>, budget: &mut usize) -> (Vec<Sample>, f64) {
         let mut out = Vec::with_capacity(keys.len());
         let mut residual: f64 = 0.0;
         for pair in keys.windows(2) {
             out.push(pair[0]);
-            self.split_linear(pair[0], pair[1], 0, &mut out, &mut residual);
+            self.split_linear(pair[0], pair[1], 0, &mut out, &mut residual, budget);
         }
         out.push(*keys.last().expect("at least start and end"));
         (out, residual)
@@ -527,10 +565,10 @@ impl Motion<'_> {
         depth: u32,
         out: &mut Vec<Sample>,
         residual: &mut f64,
+        budget: &mut usize,
     ) {
         let mid = (0.5 * (f64::from(a.time) + f64::from(b.time))) as f32;
-        let full = out.len() >= MAX_KEYS;
-        if full || depth >= MAX_REFINE || mid <= a.time || mid >= b.time {
+        if *budget == 0 || depth >= MAX_REFINE || mid <= a.time || mid >= b.time {
             return;
         }
         let (m, r) = self.sample_at(mid);
@@ -540,9 +578,13 @@ impl Motion<'_> {
             return;
         }
         *residual = residual.max(r);
-        self.split_linear(a, m, depth + 1, out, residual);
+        self.split_linear(a, m, depth + 1, out, residual, budget);
+        if *budget == 0 {
+            return;
+        }
+        *budget -= 1;
         out.push(m);
-        self.split_linear(m, b, depth + 1, out, residual);
+        self.split_linear(m, b, depth + 1, out, residual, budget);
     }
 
     fn split_cubic(
@@ -552,11 +594,11 @@ impl Motion<'_> {
         depth: u32,
         out: &mut Vec<CubicKey>,
         residual: &mut f64,
+        budget: &mut usize,
     ) {
         let (ta, tb) = (f64::from(a.sample.time), f64::from(b.sample.time));
         let mid = (0.5 * (ta + tb)) as f32;
-        let full = out.len() >= MAX_KEYS;
-        if full || depth >= MAX_REFINE || mid <= a.sample.time || mid >= b.sample.time {
+        if *budget == 0 || depth >= MAX_REFINE || mid <= a.sample.time || mid >= b.sample.time {
             return;
         }
         let h = tb - ta;
@@ -577,9 +619,13 @@ impl Motion<'_> {
         if !key.rate.is_finite() {
             key.rate = (b.sample.s - a.sample.s) / h;
         }
-        self.split_cubic(a, key, depth + 1, out, residual);
+        self.split_cubic(a, key, depth + 1, out, residual, budget);
+        if *budget == 0 {
+            return;
+        }
+        *budget -= 1;
         out.push(key);
-        self.split_cubic(key, b, depth + 1, out, residual);
+        self.split_cubic(key, b, depth + 1, out, residual, budget);
     }
 }
 
@@ -603,38 +649,73 @@ fn fix_infinite_rates(keys: &mut [CubicKey]) {
 
 /// Adds keys inside intervals of LINEAR output where the straight interpolation of the
 /// distance strays from `S(τ)` by more than [`LINEAR_TOLERANCE`] (at the midpoint, where a
-/// smooth `S` strays most), halving them at most [`MAX_REFINE`] times. With constant speed
-/// nothing is added; eased curves on short clips get a few keys where `S` bends most.
+/// smooth `S` strays most), halving them at most [`MAX_REFINE`] times and adding at most
+/// `budget` keys. With constant speed nothing is added; eased curves on short clips get a few
+/// keys where `S` bends most.
 fn refine_profile(
     keys: Vec<(f64, Kind)>,
     speed: &SpeedCurve,
     t0: f64,
     duration: f64,
+    budget: &mut usize,
 ) -> Vec<(f64, Kind)> {
     if *speed == SpeedCurve::Constant {
         return keys;
     }
     let s = |t: f64| speed.eval(((f64::from(t as f32) - t0) / duration).clamp(0.0, 1.0));
-    fn split(a: f64, b: f64, depth: u32, s: &impl Fn(f64) -> f64, out: &mut Vec<(f64, Kind)>) {
+    fn split(
+        a: f64,
+        b: f64,
+        depth: u32,
+        s: &impl Fn(f64) -> f64,
+        out: &mut Vec<(f64, Kind)>,
+        budget: &mut usize,
+    ) {
         let mid = 0.5 * (a + b);
-        let full = out.len() >= MAX_KEYS;
-        if full || depth >= MAX_REFINE || mid as f32 <= a as f32 || mid as f32 >= b as f32 {
+        if *budget == 0 || depth >= MAX_REFINE || mid as f32 <= a as f32 || mid as f32 >= b as f32 {
             return;
         }
         if (s(mid) - 0.5 * (s(a) + s(b))).abs() <= LINEAR_TOLERANCE {
             return;
         }
-        split(a, mid, depth + 1, s, out);
+        split(a, mid, depth + 1, s, out, budget);
+        if *budget == 0 {
+            return;
+        }
+        *budget -= 1;
         out.push((mid, Kind::Grid));
-        split(mid, b, depth + 1, s, out);
+        split(mid, b, depth + 1, s, out, budget);
     }
     let mut out = Vec::with_capacity(keys.len());
     for pair in keys.windows(2) {
         out.push(pair[0]);
-        split(pair[0].0, pair[1].0, 0, &s, &mut out);
+        split(pair[0].0, pair[1].0, 0, &s, &mut out, budget);
     }
     out.push(*keys.last().expect("at least start and end"));
     out
+}
+
+/// The most keys [`reparameterize`] (or [`reparameterize_path`]) writes for a motion of
+/// `duration` seconds at `fps` along a path of `source_keys` keys (segments + 1): the grid, a
+/// key per interior source key (corners) and the start and end keys, and when the output may be
+/// refined (`refines`: an eased speed curve, a curved path or CUBICSPLINE output) as many again
+/// plus [`REFINE_EXTRA`], never more than [`MAX_KEYS`]. Zero when the motion would be skipped
+/// (no duration, collapsed, or too many keys).
+///
+/// It needs nothing but these four numbers, so a bake can be bounded before any work is done.
+pub fn key_bound(duration: f64, fps: f64, source_keys: usize, refines: bool) -> usize {
+    let frames = duration * fps;
+    if !(frames.is_finite() && frames >= MERGE_FRACTION)
+        || frames + source_keys as f64 > MAX_KEYS as f64
+    {
+        return 0;
+    }
+    let base = frames.floor() as usize + source_keys + 2;
+    if refines {
+        (2 * base + REFINE_EXTRA).min(base.max(MAX_KEYS))
+    } else {
+        base
+    }
 }
 
 /// Whether the extent of `values` is under [`PRECISION_ULPS`] `f32` steps of their largest

@@ -39,6 +39,28 @@ pub enum Reason {
     OutOfRange,
     /// The output would need more keys than one channel may have.
     TooManyKeys,
+    /// The path's length overflows: coordinates too large to measure it.
+    LengthOverflow,
+    /// The motion lasts less than 1e-3 of a frame: its keys would collapse into one.
+    Collapsed,
+}
+
+impl From<crate::reparam::Skip> for Reason {
+    fn from(skip: crate::reparam::Skip) -> Self {
+        use crate::reparam::Skip;
+        match skip {
+            Skip::Step => Reason::Step,
+            Skip::SingleKey => Reason::SingleKey,
+            Skip::ZeroLength => Reason::ZeroLength,
+            Skip::BelowPrecision => Reason::BelowPrecision,
+            Skip::ZeroDuration => Reason::ZeroDuration,
+            Skip::DurationOutOfRange => Reason::DurationOutOfRange,
+            Skip::TooManyKeys => Reason::TooManyKeys,
+            Skip::OutOfRange => Reason::OutOfRange,
+            Skip::LengthOverflow => Reason::LengthOverflow,
+            Skip::Collapsed => Reason::Collapsed,
+        }
+    }
 }
 
 /// One channel's line of the report.

@@ -10,6 +10,7 @@ use crate::bake::BakeOptions;
 use crate::follow::{FollowOverrides, FollowSpec};
 use crate::io::SaveOptions;
 use crate::reparam::{OutputInterpolation, Timing};
+use crate::size::ByteSize;
 use crate::speed::SpeedCurve;
 
 /// One layer of settings; `None` leaves the field to the layers below.
@@ -44,6 +45,8 @@ pub struct Settings {
     pub node: Option<Vec<String>>,
     /// `--follow PATH=MOVER` bindings.
     pub follow: Option<Vec<String>>,
+    /// `--max-output`: most bytes of new animation data a bake may write.
+    pub max_output: Option<ByteSize>,
 }
 
 impl Settings {
@@ -72,6 +75,7 @@ impl Settings {
             animation: pick(&self.animation, &over.animation),
             node: pick(&self.node, &over.node),
             follow: pick(&self.follow, &over.follow),
+            max_output: pick(&self.max_output, &over.max_output),
         }
     }
 
@@ -92,6 +96,7 @@ impl Settings {
             animation: Some(Vec::new()),
             node: Some(Vec::new()),
             follow: Some(Vec::new()),
+            max_output: Some(ByteSize(crate::estimate::DEFAULT_MAX_OUTPUT)),
         };
         defaults.then(self)
     }
@@ -166,6 +171,7 @@ impl Settings {
             }
         }
         bake.keep_original = self.keep_original.unwrap_or(false);
+        bake.max_output = self.max_output.map(|b| b.0);
         bake.animations = self.animation.clone().unwrap_or_default();
         bake.nodes = self.node.clone().unwrap_or_default();
         bake.follow = self

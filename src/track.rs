@@ -257,6 +257,27 @@ impl Track {
         self.times[self.times.len() - 1]
     }
 
+    /// Whether the track never moves: every value the same and, for CUBICSPLINE, every tangent
+    /// zero (its path has zero length).
+    pub fn is_still(&self) -> bool {
+        let first = self.values[0];
+        self.values.iter().all(|&v| v == first)
+            && (self.interpolation != Interpolation::CubicSpline
+                || self
+                    .in_tangents
+                    .iter()
+                    .chain(&self.out_tangents)
+                    .all(|&t| t == Vec3::ZERO))
+    }
+
+    /// An upper bound of the path's arc length (see [`Cubic::length_bound`]), from the keys
+    /// alone, without building the path: exact for LINEAR and STEP (the polyline).
+    pub fn length_bound(&self) -> f64 {
+        (0..self.times.len() - 1)
+            .map(|k| self.segment(k).length_bound())
+            .sum()
+    }
+
     /// The glTF output elements: values, or `[in, value, out]` triples for CUBICSPLINE.
     pub fn outputs(&self) -> Vec<Vec3> {
         if self.interpolation != Interpolation::CubicSpline {

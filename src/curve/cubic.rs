@@ -71,6 +71,12 @@ impl Cubic {
         6.0 * self.c[3]
     }
 
+    /// An upper bound of the arc length on `[0, 1]`: `|c1| + |c2| + |c3|`, since
+    /// `|P'(x)| ≤ |c1| + 2x|c2| + 3x²|c3|` (exact for a straight segment).
+    pub fn length_bound(&self) -> f64 {
+        self.c[1].length() + self.c[2].length() + self.c[3].length()
+    }
+
     /// Whether the segment is a straight line traversed at constant speed (`c2 = c3 = 0`).
     #[inline]
     pub fn is_line(&self) -> bool {

@@ -45,6 +45,12 @@ impl Path {
         &self.segments
     }
 
+    /// An upper bound of the path's arc length (the sum of [`Cubic::length_bound`]), computed
+    /// without integrating: for bounding the work of a resampling before it starts.
+    pub fn length_bound(&self) -> f64 {
+        self.segments.iter().map(Cubic::length_bound).sum()
+    }
+
     /// Number of segments `n`; the domain is `u ∈ [0, n]`.
     pub fn segment_count(&self) -> usize {
         self.segments.len()

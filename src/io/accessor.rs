@@ -71,7 +71,7 @@ fn decode(bytes: &[u8], component_type: u64, normalized: bool) -> f32 {
 }
 
 /// What an accessor read can go wrong with, with the index of the object at fault.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub(crate) enum ReadError {
     Accessor(usize, String),
     BufferView(usize, String),

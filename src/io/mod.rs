@@ -7,6 +7,7 @@
 
 pub(crate) mod accessor;
 pub(crate) mod buffer;
+pub(crate) mod cache;
 pub(crate) mod edit;
 mod glb;
 pub(crate) mod json;

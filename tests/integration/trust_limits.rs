@@ -9,7 +9,7 @@ use std::path::Path;
 
 use serde_json::Value;
 
-use crate::util::{file_report, out_dir, run_ok, scratch};
+use crate::util::{file_report, out_dir, run, run_ok, scratch};
 
 /// Bakes `input` to `out` with `--report`, asserting success, and returns the file's report.
 fn bake_report(input: &Path, out: &Path, extra: &[&str]) -> Value {
@@ -56,4 +56,288 @@ fn deep_node_chain_is_checked_in_linear_time() {
         (f64::from(x) - (depth - 1) as f64 * 0.001).abs() < 1e-3,
         "the mover starts at x = {x}"
     );
+}
+
+/// Runs `arcbake ARGS` that must fail on `input`: exit 1, exactly one line starting with
+/// `error: ` and it names the file, no panic, `out` not written, the input unchanged.
+fn refused(input: &Path, out: &Path, args: &[&str]) -> String {
+    let before = std::fs::read(input).unwrap();
+    let r = run(args);
+    assert_eq!(r.code, 1, "{args:?}: {}", r.stderr);
+    let errors: Vec<&str> = r
+        .stderr
+        .lines()
+        .filter(|l| l.starts_with("error: "))
+        .collect();
+    assert_eq!(errors.len(), 1, "one error line: {}", r.stderr);
+    let name = input.file_name().unwrap().to_string_lossy();
+    assert!(
+        errors[0].contains(name.as_ref()),
+        "names the file: {}",
+        errors[0]
+    );
+    assert!(!r.stderr.contains("panicked"), "{}", r.stderr);
+    assert!(!out.exists(), "{} was written", out.display());
+    assert_eq!(std::fs::read(input).unwrap(), before, "the input changed");
+    errors[0].to_string()
+}
+
+/// The samplers of an animation, as `(input, output)` accessor pairs.
+fn sampler_accessors(doc: &Value) -> Vec<(u64, u64)> {
+    doc["animations"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .flat_map(|a| a["samplers"].as_array().into_iter().flatten())
+        .map(|s| (s["input"].as_u64().unwrap(), s["output"].as_u64().unwrap()))
+        .collect()
+}
+
+/// 201 samplers over one 1,000,000-key time accessor and one output accessor decoded the
+/// accessors and resampled the motion once per sampler, and held 201 results: 3.5 GB, then an
+/// allocation failure. Accessors are now decoded once per bake and identical samplers (same
+/// accessors and interpolation) resampled once, every sampler written with the one result: 0.5
+/// s and 474 MB for that file (`cargo bench --bench large`). Here 201 × 20,000 keys: one pair of
+/// new accessors serves every sampler.
+#[test]
+fn samplers_sharing_accessors_are_decoded_and_baked_once() {
+    let dir = scratch("limits_shared");
+    let input = dir.join("shared.glb");
+    hostile::shared_accessors(20_000, 201).write_glb(&input);
+    let out = out_dir("limits_shared").join("shared.glb");
+    let v = bake_report(&input, &out, &[]);
+    assert_eq!(v["totals"]["baked"], 201);
+    let keys = v["channels"][0]["keys_out"].as_u64().unwrap();
+    for c in v["channels"].as_array().unwrap() {
+        assert_eq!(c["status"], "baked");
+        assert_eq!(c["keys_out"], keys, "every channel has the one result");
+    }
+    let baked = arcbake::load(&out).unwrap();
+    let pairs = sampler_accessors(baked.json());
+    assert_eq!(pairs.len(), 201);
+    assert!(
+        pairs.iter().all(|p| *p == pairs[0]),
+        "one result: {pairs:?}"
+    );
+    // The new data is there once: 16 bytes a LINEAR key.
+    let bytes = baked.json()["buffers"][0]["byteLength"].as_u64().unwrap();
+    assert!(bytes < keys * 16 + 1024, "{bytes} bytes for {keys} keys");
+    let source = arcbake::load(&input).unwrap();
+    let channels = baked.channels().unwrap();
+    let first = source.track(&source.channels().unwrap()[0]).unwrap();
+    let track = baked.track(&channels[200]).unwrap();
+    assert_eq!((track.start(), track.end()), (first.start(), first.end()));
+}
+
+/// 200 movers along a spline for 33,000 s each (a 16 kB file) asked for 200 million keys: the
+/// bake ran for 83 s and aborted on a failed allocation at 3.5 GB. The bake now bounds what it
+/// can write from the durations, key rate and path keys before it resamples anything, and
+/// refuses the file: the bound, the limit and the largest part are in the message.
+#[test]
+fn long_motions_are_refused_before_any_resampling() {
+    let dir = scratch("limits_movers");
+    let input = dir.join("movers.glb");
+    hostile::long_movers(200, 33_000.0).write_glb(&input);
+    let out = dir.join("out.glb");
+    let args = ["bake", input.to_str().unwrap(), "-o", out.to_str().unwrap()];
+    let line = refused(&input, &out, &args);
+    assert!(
+        line.contains("could write up to 5.9 GiB of new animation data")
+            && line.contains("more than the limit of 4.0 GiB (--max-output)")
+            && line.contains("node 1 (\"m0\") following node 0 (\"Rail\")"),
+        "{line}"
+    );
+}
+
+/// Nothing bounded the output: now `--max-output SIZE` (and `max-output` in arcbake.toml) set
+/// the limit, in binary or decimal units or bytes, and a size that does not parse is a usage
+/// error.
+#[test]
+fn max_output_flag_and_config_key_set_the_limit() {
+    let dir = scratch("limits_max_output");
+    let input = dir.join("move.glb");
+    // 10 s at 30 fps: at most 304 keys of 16 bytes, under 5 kB.
+    hostile::one_channel(&[0.0, 10.0], &[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]).write_glb(&input);
+    let out = dir.join("out.glb");
+    let (i, o) = (input.to_str().unwrap(), out.to_str().unwrap());
+    let line = refused(&input, &out, &["bake", i, "-o", o, "--max-output", "1KiB"]);
+    assert!(
+        line.contains("more than the limit of 1.0 KiB")
+            && line.contains("animation 0 (\"Move\") channel 0: up to 304 keys"),
+        "{line}"
+    );
+    std::fs::write(dir.join("arcbake.toml"), "max-output = 4000\n").unwrap();
+    let line = refused(&input, &out, &["bake", i, "-o", o]);
+    assert!(line.contains("more than the limit of 3.9 KiB"), "{line}");
+    std::fs::write(dir.join("arcbake.toml"), "max-output = \"1MB\"\n").unwrap();
+    let ok = out_dir("limits_max_output").join("move.glb");
+    let v = bake_report(&input, &ok, &[]);
+    assert_eq!(v["channels"][0]["status"], "baked");
+    assert_eq!(v["options"]["max-output"], "1000000");
+    let r = run(["bake", i, "-o", o, "--max-output", "4 parsecs"]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("expected a size such as 4GiB"),
+        "{}",
+        r.stderr
+    );
+}
+
+/// 2,000 channels over accessors without buffer views (all zeros, 300,000 keys each, in a
+/// 0.5 MB file) expanded 2.4 billion zeros and built an arc-length table over each: 110 s. All
+/// accessors without buffer views of a bake may now together expand to what the file can
+/// justify (4 values a byte): the file is refused at once, naming the accessor.
+#[test]
+fn accessors_without_buffer_views_are_bounded_in_all() {
+    let dir = scratch("limits_viewless");
+    let input = dir.join("zeros.glb");
+    hostile::viewless_channels(2000, 300_000).write_glb(&input);
+    let out = dir.join("out.glb");
+    let args = ["bake", input.to_str().unwrap(), "-o", out.to_str().unwrap()];
+    let line = refused(&input, &out, &args);
+    assert!(
+        line.contains("without a bufferView would need 300000 values")
+            && line.contains("more than the file can justify"),
+        "{line}"
+    );
+}
+
+/// Still channels (here 2,000 over small accessors without buffer views) each built a path and
+/// an arc-length table before they were found to have zero length. Still and instant tracks are
+/// now told from their keys alone; the moving channel beside them is baked.
+#[test]
+fn many_still_channels_are_skipped_from_their_keys() {
+    let dir = scratch("limits_still");
+    let input = dir.join("still.glb");
+    hostile::viewless_channels(2000, 100).write_glb(&input);
+    let out = out_dir("limits_still").join("still.glb");
+    let v = bake_report(&input, &out, &[]);
+    let channels = v["channels"].as_array().unwrap();
+    assert_eq!(channels[0]["status"], "baked");
+    assert_eq!(channels.len(), 2001);
+    assert!(
+        channels[1..].iter().all(|c| c["reason"] == "zero-length"),
+        "{:#}",
+        channels[1]
+    );
+}
+
+/// Keys a subnormal `f32` apart (0, 1e-45, 3e-45 s) were resampled into a single key and the
+/// channel reported as baked. A motion shorter than 1e-3 of a frame is now skipped as
+/// `collapsed` (it is the file's data), and left exactly as it was.
+#[test]
+fn subnormal_key_times_are_skipped_not_baked_to_one_key() {
+    let dir = scratch("limits_subnormal");
+    let input = dir.join("tiny.glb");
+    let points = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0]];
+    hostile::one_channel(&[0.0, 1e-45, 3e-45], &points).write_glb(&input);
+    let out = out_dir("limits_subnormal").join("tiny.glb");
+    let v = bake_report(&input, &out, &[]);
+    let c = &v["channels"][0];
+    assert_eq!(
+        (&c["status"], &c["reason"]),
+        (&"skipped".into(), &"collapsed".into())
+    );
+    assert!(
+        c["message"].as_str().unwrap().contains("collapse into one"),
+        "{c:#}"
+    );
+    let (a, b) = (arcbake::load(&input).unwrap(), arcbake::load(&out).unwrap());
+    let (ca, cb) = (&a.channels().unwrap()[0], &b.channels().unwrap()[0]);
+    assert_eq!(a.channel_data(ca).unwrap(), b.channel_data(cb).unwrap());
+}
+
+/// A mover whose `extras.follow_path` asks for 1e-30 s was written as one key at time 0 and
+/// reported as followed. It is now skipped with the reason `collapsed` and a `warning:` line;
+/// the file's other content is baked.
+#[test]
+fn tiny_mover_duration_in_the_file_is_skipped_with_a_reason() {
+    let dir = scratch("limits_tiny_mover");
+    let input = dir.join("rail.glb");
+    hostile::long_movers(1, 1e-30).write_glb(&input);
+    let out = out_dir("limits_tiny_mover").join("rail.glb");
+    let report = out.with_extension("json");
+    let (i, o, rp) = (
+        input.to_str().unwrap(),
+        out.to_str().unwrap(),
+        report.to_str().unwrap(),
+    );
+    let r = run_ok(["bake", i, "-o", o, "--report", rp]);
+    let warning = "m0 cannot follow Rail: the motion lasts less than 1e-3";
+    assert!(r.stderr.contains(warning), "{}", r.stderr);
+    let v = file_report(&report);
+    assert_eq!(v["follow"][0]["status"], "skipped");
+    assert_eq!(v["follow"][0]["reason"], "collapsed");
+    assert!(
+        arcbake::load(&out)
+            .unwrap()
+            .json()
+            .get("animations")
+            .is_none()
+    );
+}
+
+/// `--duration 1e-30` (or a velocity that makes the motion as short) baked every channel to a
+/// single key and reported success. When the user's own option collapses a motion the file is
+/// now refused: exit 1, an `error:` line naming the file and the option, nothing written.
+#[test]
+fn duration_option_that_collapses_the_motion_is_refused() {
+    let dir = scratch("limits_duration");
+    let channel = dir.join("move.glb");
+    let points = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0]];
+    hostile::one_channel(&[0.0, 1.0, 2.0], &points).write_glb(&channel);
+    let movers = dir.join("rail.glb");
+    hostile::long_movers(1, 8.0).write_glb(&movers);
+    let out = dir.join("out.glb");
+    let o = out.to_str().unwrap();
+    for (input, flag, value, asked) in [
+        (
+            &channel,
+            "--duration",
+            "1e-30",
+            "the duration asked for (1e-30 s)",
+        ),
+        (
+            &channel,
+            "--velocity",
+            "1e30",
+            "the velocity asked for (1e30 units/s)",
+        ),
+        (
+            &movers,
+            "--duration",
+            "1e-30",
+            "the duration asked for (1e-30 s)",
+        ),
+    ] {
+        let i = input.to_str().unwrap();
+        let line = refused(input, &out, &["bake", i, "-o", o, flag, value]);
+        assert!(
+            line.contains(asked) && line.contains("would collapse into one"),
+            "{line}"
+        );
+    }
+}
+
+/// A spline whose points are near the end of the f64 range (1e300) has an infinite or NaN
+/// length, and the mover was skipped because "the path has zero length". It is now skipped as
+/// `length-overflow`, which says what happened.
+#[test]
+fn overflowed_path_is_not_called_zero_length() {
+    let dir = scratch("limits_overflow");
+    let input = dir.join("far.glb");
+    let mut b = hostile::long_movers(1, 2.0);
+    b.doc["nodes"][0]["extras"]["path"]["points"] =
+        serde_json::json!([[0, 0, 0], [1e300, 0, 0], [1e300, 1e300, 0]]);
+    b.write_glb(&input);
+    let out = out_dir("limits_overflow").join("far.glb");
+    let v = bake_report(&input, &out, &[]);
+    let f = &v["follow"][0];
+    assert_eq!(
+        (&f["status"], &f["reason"]),
+        (&"skipped".into(), &"length-overflow".into())
+    );
+    let message = f["message"].as_str().unwrap();
+    assert!(!message.contains("zero length"), "{message}");
+    assert!(message.contains("overflows"), "{message}");
 }

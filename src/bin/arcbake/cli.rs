@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use arcbake::{DEFAULT_MAX_CV, FollowSpec, Settings, Shard, SpeedCurve, SpeedError};
+use arcbake::{ByteSize, DEFAULT_MAX_CV, FollowSpec, Settings, Shard, SpeedCurve, SpeedError};
 use clap::{ArgGroup, Args, Parser, Subcommand, ValueEnum};
 
 /// Bake glTF translation animation to arc-length parameterized motion.
@@ -167,6 +167,13 @@ pub(crate) struct MotionArgs {
     /// M chords per segment (forward differencing).
     #[arg(long, value_name = "METHOD", value_parser = parse_method, help_heading = "Accuracy")]
     pub method: Option<String>,
+
+    /// Most new animation data a bake may write [default: 4GiB].
+    ///
+    /// A file that could need more (e.g. long motions at the key rate asked) is refused before
+    /// anything is resampled, with the estimate. Sizes: 4GiB, 512MiB, 100MB, or bytes.
+    #[arg(long, value_name = "SIZE", help_heading = "Limits")]
+    pub max_output: Option<ByteSize>,
 }
 
 impl MotionArgs {
@@ -191,6 +198,7 @@ impl MotionArgs {
             animation: list(&self.animations),
             node: list(&self.nodes),
             follow: list(&self.follow),
+            max_output: self.max_output,
         }
     }
 }

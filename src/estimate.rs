@@ -1,0 +1,126 @@
+//! Bounding a bake before it starts: the most bytes of new animation data it can write, from the
+//! key times and the settings alone, against a limit.
+//!
+//! A small file can ask for a great deal (200 movers along a spline for 33,000 s each are 200
+//! million keys): the bake refuses such a file with the estimate in the message, instead of
+//! running for minutes and ending in a failed allocation.
+
+use std::collections::{BTreeMap, BTreeSet, HashSet};
+
+use crate::anim::{ChannelInfo, Target};
+use crate::bake::{BakeOptions, read_error, read_track_from};
+use crate::error::ErrorKind;
+use crate::follow::Planned;
+use crate::io::cache::AccessorCache;
+use crate::io::{Asset, json};
+use crate::reparam::{OutputInterpolation, Timing, key_bound};
+use crate::speed::SpeedCurve;
+use crate::track::Interpolation;
+
+/// The default limit of [`BakeOptions::max_output`]: 4 GiB (also the largest GLB).
+pub const DEFAULT_MAX_OUTPUT: u64 = 4 << 30;
+
+/// Refuses a bake whose new animation data could exceed `options.max_output`
+/// ([`DEFAULT_MAX_OUTPUT`] when unset).
+///
+/// The bound adds, for every distinct source sampler among the `selected` translation
+/// `channels` (those a binding will replace left out) and every `planned` binding,
+/// [`key_bound`] keys (from its duration, key rate and source keys) of 16 bytes (LINEAR: a time
+/// and a position) or 40 bytes (CUBICSPLINE: a time, a position and two tangents). It reads
+/// only the samplers' key times (and with a velocity their values, for an upper bound of the
+/// length); nothing is resampled.
+///
+/// # Errors
+///
+/// [`ErrorKind::OutputLimit`] with the bound, the limit and the largest contributor; the error
+/// of a sampler whose times cannot be read.
+pub(crate) fn check(
+    asset: &Asset,
+    channels: &[ChannelInfo],
+    selected: &[bool],
+    planned: &[Planned],
+    options: &BakeOptions,
+) -> Result<(), ErrorKind> {
+    let limit = options.max_output.unwrap_or(DEFAULT_MAX_OUTPUT);
+    let o = &options.reparam;
+    let cubic = o.interpolation == OutputInterpolation::Cubic;
+    let per_key: u64 = if cubic { 40 } else { 16 };
+    let mut total: u64 = 0;
+    let mut largest: (u64, String, usize) = (0, String::new(), 0);
+    let mut count = |bytes: u64, place: &dyn Fn() -> String, keys: usize| {
+        total = total.saturating_add(bytes);
+        if bytes > largest.0 {
+            largest = (bytes, place(), keys);
+        }
+    };
+    for p in planned {
+        let (keys, bytes) = p.key_bound();
+        count(keys as u64 * bytes as u64, &|| p.place(&asset.doc), keys);
+    }
+    // The translation channels bindings replace are not baked on their own.
+    let animation_named: BTreeMap<&str, usize> = json::array(&asset.doc, "animations")
+        .iter()
+        .enumerate()
+        .rev()
+        .filter_map(|(a, v)| Some((v.get("name")?.as_str()?, a)))
+        .collect();
+    let replaced: BTreeSet<(usize, usize)> = planned
+        .iter()
+        .filter_map(|p| Some((*animation_named.get(p.animation())?, p.mover())))
+        .collect();
+    let mut sources = HashSet::new();
+    let mut works = Vec::new();
+    for (ch, &sel) in channels.iter().zip(selected) {
+        let replaced = ch.node.is_some_and(|n| {
+            ch.target == Target::Translation && replaced.contains(&(ch.animation, n))
+        });
+        if sel
+            && !replaced
+            && ch.interpolation != Interpolation::Step
+            && sources.insert((ch.input, ch.output, ch.interpolation))
+        {
+            works.push(ch);
+        }
+    }
+    let velocity = matches!(o.timing, Timing::Velocity(_));
+    let plan = works.iter().flat_map(|ch| {
+        [Some(ch.input), velocity.then_some(ch.output)]
+            .into_iter()
+            .flatten()
+    });
+    let cache = AccessorCache::new(asset.reader(), plan);
+    for ch in works {
+        let (keys, duration) = if velocity {
+            let track = read_track_from(&cache, ch)?;
+            let Timing::Velocity(v) = o.timing else {
+                unreachable!("velocity timing")
+            };
+            (track.len(), track.length_bound() / v)
+        } else {
+            let times = cache.read(ch.input, &["SCALAR"]).map_err(read_error)?;
+            let (first, last) = (times.data[0], times.data[times.data.len() - 1]);
+            let duration = match o.timing {
+                Timing::Duration(d) => d,
+                _ => f64::from(last) - f64::from(first),
+            };
+            (times.data.len(), duration)
+        };
+        if keys < 2 {
+            continue;
+        }
+        let refines = cubic
+            || o.speed != SpeedCurve::Constant
+            || ch.interpolation == Interpolation::CubicSpline;
+        let bound = key_bound(duration, o.fps, keys, refines);
+        count(bound as u64 * per_key, &|| ch.place(), bound);
+    }
+    if total > limit {
+        let (_, place, keys) = largest;
+        return Err(ErrorKind::OutputLimit {
+            bytes: total,
+            limit,
+            largest: format!("{place}: up to {keys} keys"),
+        });
+    }
+    Ok(())
+}
