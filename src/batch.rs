@@ -12,6 +12,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::config::{CONFIG_FILE, Config};
+use crate::error::FileError;
 use crate::io::{Asset, uri};
 use crate::report::{Report, Status, VERSION};
 use crate::settings::Settings;
@@ -136,7 +137,7 @@ pub struct FileOutcome {
     /// Baked, skipped or failed.
     pub status: FileStatus,
     /// The error, for a failed file.
-    pub error: Option<String>,
+    pub error: Option<FileError>,
     /// Seconds spent on it.
     pub seconds: f64,
     /// Pictures written for it.
@@ -522,13 +523,11 @@ fn bake_one(
         report: None,
     };
     let entry_key = manifest_key(input);
-    let result = (|| -> Result<Option<CacheEntry>, String> {
+    let result = (|| -> Result<Option<CacheEntry>, FileError> {
         let settings = job.found.settings(&options.settings);
         outcome.options = Some(settings.with_defaults());
-        let (bake, mut save) = settings
-            .options()
-            .map_err(|e| format!("{}: {e}", input.display()))?;
-        let mut asset = crate::load(input).map_err(|e| e.to_string())?;
+        let (bake, mut save) = settings.options().map_err(|e| FileError::new(input, e))?;
+        let mut asset = crate::load(input)?;
         // A .gltf written from an embedded .gltf stays embedded.
         save.embed = settings.embed.unwrap_or_else(|| asset.is_embedded());
         let plot = options.plot.as_ref().map(|d| plot_file(d, job));
@@ -542,30 +541,27 @@ fn bake_one(
             }
         }
         let before = plot.as_ref().map(|_| asset.clone());
-        let report = crate::bake(&mut asset, &bake).map_err(|e| e.to_string())?;
+        let report = crate::bake(&mut asset, &bake)?;
         if matches!(options.output, Output::Dir(_)) {
             if let Some(parent) = job.output.parent().filter(|p| !p.as_os_str().is_empty()) {
                 std::fs::create_dir_all(parent)
-                    .map_err(|e| format!("'{}': cannot create folder: {e}", parent.display()))?;
+                    .map_err(|e| FileError::new(parent, format!("cannot create folder: {e}")))?;
             }
         }
-        asset.save(&job.output, &save).map_err(|e| e.to_string())?;
+        asset.save(&job.output, &save)?;
         if let (Some(file), Some(before)) = (&plot, &before) {
             if let Some(p) = file.parent() {
                 std::fs::create_dir_all(p)
-                    .map_err(|e| format!("'{}': cannot create folder: {e}", p.display()))?;
+                    .map_err(|e| FileError::new(p, format!("cannot create folder: {e}")))?;
             }
-            let pages = crate::plot::plot(before, &asset, &bake.reparam.speed, file)
-                .map_err(|e| e.to_string())?;
+            let pages = crate::plot::plot(before, &asset, &bake.reparam.speed, file)?;
             outcome.plots = pages.iter().map(|p| p.display().to_string()).collect();
         }
         outcome.status = FileStatus::Baked;
         outcome.report = Some(report);
         // In place, the next run reads what was just written: remember that.
         let key = match (&key, &options.output) {
-            (Some(_), Output::InPlace) => {
-                Some(key_of(&crate::load(input).map_err(|e| e.to_string())?))
-            }
+            (Some(_), Output::InPlace) => Some(key_of(&crate::load(input)?)),
             _ => key,
         };
         Ok(key.map(|key| CacheEntry {

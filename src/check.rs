@@ -161,7 +161,7 @@ pub struct FileCheck {
     /// Its translation channels, or nothing when it could not be read.
     pub channels: Vec<ChannelCheck>,
     /// Why it could not be read.
-    pub error: Option<String>,
+    pub error: Option<crate::FileError>,
 }
 
 /// Totals of a check.
@@ -225,10 +225,10 @@ pub fn check_files(options: &CheckOptions) -> std::result::Result<CheckReport, S
                     .as_deref()
                     .map(crate::settings::parse_speed)
                     .transpose()
-                    .map_err(|e| format!("{}: {e}", f.input.display()))
+                    .map_err(|e| crate::FileError::new(&f.input, e))
                     .and_then(|speed| {
-                        let asset = crate::load(&f.input).map_err(|e| e.to_string())?;
-                        check(&asset, speed.as_ref(), options.max_cv).map_err(|e| e.to_string())
+                        let asset = crate::load(&f.input)?;
+                        Ok(check(&asset, speed.as_ref(), options.max_cv)?)
                     });
                 match result {
                     Ok(c) => out.channels = c,

@@ -42,8 +42,70 @@ impl Error {
 }
 
 impl fmt::Display for Error {
+    /// `FILE: problem`, the file name with its control characters escaped
+    /// ([`escape_path`](crate::escape_path)).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.path.display(), self.kind)
+        write!(f, "{}: {}", crate::text::escape_path(&self.path), self.kind)
+    }
+}
+
+/// Why one file of a batch failed: the file the message is about (the input itself, or its
+/// output, a sidecar, a config) and the message, kept apart so that a line about the input can
+/// always start with the input's name.
+///
+/// It is written (and serialized in reports) as `FILE: message`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct FileError {
+    /// The file the message is about.
+    pub file: PathBuf,
+    /// What is wrong (without the file's name).
+    pub message: String,
+}
+
+impl FileError {
+    /// A message about `file`.
+    pub fn new(file: impl Into<PathBuf>, message: impl Into<String>) -> Self {
+        FileError {
+            file: file.into(),
+            message: message.into(),
+        }
+    }
+
+    /// The message after the name of `input`, for a line that starts with it: the message
+    /// alone when it is about `input`, else `OTHER_FILE: message`.
+    pub fn after(&self, input: &Path) -> String {
+        if self.file == input {
+            self.message.clone()
+        } else {
+            format!("{}: {}", crate::text::escape_path(&self.file), self.message)
+        }
+    }
+}
+
+impl From<Error> for FileError {
+    fn from(e: Error) -> Self {
+        FileError {
+            message: e.kind.to_string(),
+            file: e.path,
+        }
+    }
+}
+
+impl fmt::Display for FileError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}: {}",
+            crate::text::escape_path(&self.file),
+            self.message
+        )
+    }
+}
+
+impl serde::Serialize for FileError {
+    /// `FILE: message`, the name as it is (JSON escapes what needs it).
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        s.collect_str(&format_args!("{}: {}", self.file.display(), self.message))
     }
 }
 

@@ -472,7 +472,10 @@ fn line_mesh(asset: &Asset, node: usize) -> Result<Option<(Vec<DVec3>, bool)>, E
                 if f >= 0.0 && f.fract() == 0.0 && i < verts.len() {
                     Ok(i)
                 } else {
-                    Err(fail(format!("line index {f} is not a vertex")))
+                    Err(fail(format!(
+                        "line index {} is not a vertex",
+                        text::short_number32(f)
+                    )))
                 }
             })
             .collect::<Result<_, _>>()?,

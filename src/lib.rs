@@ -61,7 +61,7 @@ pub use check::{
 pub use config::{CONFIG_FILE, Config};
 pub use curve::cubic::{Cubic, Hodograph, Side};
 pub use curve::path::Path;
-pub use error::{Error, ErrorKind, Result};
+pub use error::{Error, ErrorKind, FileError, Result};
 pub use estimate::DEFAULT_MAX_OUTPUT;
 pub use follow::{
     BindingInfo, DEFAULT_FOLLOW_ANIMATION, DEFAULT_FOLLOW_DURATION, FollowOverrides, FollowReport,
@@ -81,7 +81,7 @@ pub use settings::{Settings, parse_method, parse_speed};
 pub use size::ByteSize;
 pub use speed::{CubicBezier, SpeedCurve, SpeedError, SpeedTable, TableError};
 pub use spline::{SplineError, SplineKind, bspline, catmull_rom, spline_path};
-pub use text::short_number;
+pub use text::{escape_name, escape_path, short_number};
 pub use track::{Interpolation, SpeedStats, Track, TrackError};
 
 /// The README's examples, compiled and run as doctests.

@@ -12,6 +12,7 @@ use crate::io::SaveOptions;
 use crate::reparam::{OutputInterpolation, Timing};
 use crate::size::ByteSize;
 use crate::speed::SpeedCurve;
+use crate::text::short_number as short;
 
 /// One layer of settings; `None` leaves the field to the layers below.
 ///
@@ -129,7 +130,7 @@ impl Settings {
         }
         if let Some(fps) = self.fps {
             if !(fps.is_finite() && fps > 0.0) {
-                return Err(format!("fps must be positive, found {fps}"));
+                return Err(format!("fps must be positive, found {}", short(fps)));
             }
             r.fps = fps;
         }
@@ -147,7 +148,7 @@ impl Settings {
         for (name, v) in [("duration", self.duration), ("velocity", self.velocity)] {
             if let Some(v) = v {
                 if !(v.is_finite() && v > 0.0) {
-                    return Err(format!("{name} must be positive, found {v}"));
+                    return Err(format!("{name} must be positive, found {}", short(v)));
                 }
             }
         }
@@ -158,7 +159,10 @@ impl Settings {
         };
         if let Some(a) = self.accuracy {
             if !(a.is_finite() && a > 0.0 && a < 1.0) {
-                return Err(format!("accuracy must be between 0 and 1, found {a}"));
+                return Err(format!(
+                    "accuracy must be between 0 and 1, found {}",
+                    short(a)
+                ));
             }
             r.accuracy = a;
         }
@@ -167,7 +171,7 @@ impl Settings {
         }
         if let Some(s) = self.start {
             if !s.is_finite() {
-                return Err(format!("start must be a number, found {s}"));
+                return Err(format!("start must be a number, found {}", short(s)));
             }
         }
         bake.keep_original = self.keep_original.unwrap_or(false);

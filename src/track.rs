@@ -63,7 +63,7 @@ pub enum TrackError {
         expected: usize,
     },
     /// A key time is NaN or infinite.
-    #[error("key time {index} is not finite ({value})")]
+    #[error("key time {index} is not finite ({})", crate::text::short_number32(*.value))]
     NonFiniteTime {
         /// Key index.
         index: usize,
@@ -77,7 +77,11 @@ pub enum TrackError {
         index: usize,
     },
     /// Key times go backwards.
-    #[error("key times decrease at key {index} ({before} then {after})")]
+    #[error(
+        "key times decrease at key {index} ({} then {})",
+        crate::text::short_number32(*.before),
+        crate::text::short_number32(*.after)
+    )]
     DecreasingTime {
         /// Index of the key whose time is smaller than its predecessor's.
         index: usize,

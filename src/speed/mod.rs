@@ -352,7 +352,11 @@ fn phases(spec: &str, body: &str) -> Result<(f64, f64), SpeedError> {
     if !(0.0 <= a && a <= b && b <= 1.0) {
         return Err(SpeedError::Parameters {
             spec: spec.to_string(),
-            problem: format!("needs 0 ≤ A ≤ B ≤ 1, found A = {a}, B = {b}"),
+            problem: format!(
+                "needs 0 ≤ A ≤ B ≤ 1, found A = {}, B = {}",
+                crate::text::short_number(a),
+                crate::text::short_number(b)
+            ),
         });
     }
     Ok((a, b))

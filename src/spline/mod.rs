@@ -66,7 +66,7 @@ pub enum SplineError {
         handles: usize,
     },
     /// A Catmull–Rom alpha outside `[0, 1]`.
-    #[error("catmull-rom alpha must be in [0, 1], found {0}")]
+    #[error("catmull-rom alpha must be in [0, 1], found {}", crate::text::short_number(*.0))]
     Alpha(f64),
 }
 

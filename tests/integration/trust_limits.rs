@@ -248,8 +248,8 @@ fn subnormal_key_times_are_skipped_not_baked_to_one_key() {
 }
 
 /// A mover whose `extras.follow_path` asks for 1e-30 s was written as one key at time 0 and
-/// reported as followed. It is now skipped with the reason `collapsed` and a `warning:` line;
-/// the file's other content is baked.
+/// reported as followed. It is now skipped with the reason `collapsed` and a `warning:` line
+/// that names the file; the file's other content is baked.
 #[test]
 fn tiny_mover_duration_in_the_file_is_skipped_with_a_reason() {
     let dir = scratch("limits_tiny_mover");
@@ -263,8 +263,8 @@ fn tiny_mover_duration_in_the_file_is_skipped_with_a_reason() {
         report.to_str().unwrap(),
     );
     let r = run_ok(["bake", i, "-o", o, "--report", rp]);
-    let warning = "m0 cannot follow Rail: the motion lasts less than 1e-3";
-    assert!(r.stderr.contains(warning), "{}", r.stderr);
+    let warning = format!("warning: {i}: m0 cannot follow Rail: the motion lasts less than 1e-3");
+    assert!(r.stderr.contains(&warning), "{}", r.stderr);
     let v = file_report(&report);
     assert_eq!(v["follow"][0]["status"], "skipped");
     assert_eq!(v["follow"][0]["reason"], "collapsed");
@@ -340,4 +340,123 @@ fn overflowed_path_is_not_called_zero_length() {
     let message = f["message"].as_str().unwrap();
     assert!(!message.contains("zero length"), "{message}");
     assert!(message.contains("overflows"), "{message}");
+}
+
+/// A file named `bad\nerror: forged.glb` printed its name raw, so its one error made two
+/// `error:` lines, the second one forged. Every `error:` and `warning:` line of bake, check,
+/// inspect and plot now shows names with control characters escaped (`\n`).
+#[test]
+fn newline_in_a_file_name_cannot_forge_an_error_line() {
+    let dir = scratch("limits_newline");
+    let broken = dir.join("bad\nerror: forged.glb");
+    std::fs::write(&broken, b"glTF").unwrap();
+    let b = broken.to_str().unwrap();
+    let shown = "bad\\nerror: forged.glb";
+    let out = dir.join("out.glb");
+    let png = dir.join("p.png");
+    let tree = dir.join("o");
+    let (o, d, t, p) = (
+        out.to_str().unwrap(),
+        dir.to_str().unwrap(),
+        tree.to_str().unwrap(),
+        png.to_str().unwrap(),
+    );
+    let commands: [Vec<&str>; 5] = [
+        vec!["bake", b, "-o", o],
+        vec!["bake", d, "--out-dir", t],
+        vec!["check", b],
+        vec!["inspect", b],
+        vec!["plot", b, "-o", p],
+    ];
+    for args in commands {
+        let r = run(&args);
+        assert_eq!(r.code, 1, "{args:?}: {}", r.stderr);
+        let errors: Vec<&str> = r
+            .stderr
+            .lines()
+            .filter(|l| l.starts_with("error:"))
+            .collect();
+        assert_eq!(errors.len(), 1, "{args:?}: {}", r.stderr);
+        assert!(errors[0].contains(shown), "{args:?}: {}", errors[0]);
+    }
+    // A warning names the file the same way.
+    let named = dir.join("rail\nerror: x.glb");
+    hostile::long_movers(1, 1e-30).write_glb(&named);
+    let r = run_ok(["bake", named.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert!(
+        !r.stderr.lines().any(|l| l.starts_with("error:")),
+        "{}",
+        r.stderr
+    );
+    assert!(
+        r.stderr
+            .lines()
+            .any(|l| l.starts_with("warning: ") && l.contains("rail\\nerror: x.glb: m0")),
+        "{}",
+        r.stderr
+    );
+}
+
+/// `bake m.glb -o m.glb-out.glb`, where that output is a folder, printed
+/// `error: …/m.glb-out.glb: the output is a folder`: the input's name was left out because it
+/// occurs inside the message. The line now starts with the input, then the file the message is
+/// about.
+#[test]
+fn input_name_is_kept_when_the_message_contains_it() {
+    let dir = scratch("limits_input_name");
+    let input = dir.join("m.glb");
+    hostile::one_channel(&[0.0, 1.0], &[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]).write_glb(&input);
+    let out = dir.join("m.glb-out.glb");
+    std::fs::create_dir(&out).unwrap();
+    let (i, o) = (input.to_str().unwrap(), out.to_str().unwrap());
+    let r = run(["bake", i, "-o", o]);
+    assert_eq!(r.code, 1);
+    let expected = format!("error: {i}: {o}: the output is a folder");
+    assert!(r.stderr.lines().any(|l| l == expected), "{}", r.stderr);
+    // The report keeps the error as the file it is about and what is wrong.
+    let report = dir.join("r.json");
+    run([
+        "bake",
+        i,
+        "-o",
+        o,
+        "-q",
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    let v = file_report(&report);
+    assert_eq!(v["error"], format!("{o}: the output is a folder"));
+}
+
+/// A time of 3e38 before 1e38 was reported with every digit of both (`300000000000000000…`),
+/// `fps = -1e300` in arcbake.toml with 301 digits, and a path of length 2e39 with 40 digits
+/// and six decimals. Numbers in messages are now short: `3e38`, `-1e300`, `2.141e39`.
+#[test]
+fn numbers_in_messages_are_short() {
+    let dir = scratch("limits_numbers");
+    let input = dir.join("late.glb");
+    let points = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]];
+    hostile::one_channel(&[3e38, 1e38], &points).write_glb(&input);
+    let out = dir.join("out.glb");
+    let (i, o) = (input.to_str().unwrap(), out.to_str().unwrap());
+    let line = refused(&input, &out, &["bake", i, "-o", o]);
+    assert!(
+        line.contains("key times decrease at key 1 (3e38 then 1e38)"),
+        "{line}"
+    );
+
+    std::fs::write(dir.join("arcbake.toml"), "fps = -1e300\n").unwrap();
+    let line = refused(&input, &out, &["bake", i, "-o", o]);
+    assert!(
+        line.contains("fps must be positive, found -1e300"),
+        "{line}"
+    );
+    std::fs::remove_file(dir.join("arcbake.toml")).unwrap();
+
+    let far = dir.join("far.glb");
+    let m = f32::MAX;
+    hostile::one_channel(&[0.0, 1.0, 2.0], &[[-m, -m, -m], [m, m, m], [-m, m, -m]]).write_glb(&far);
+    let r = run_ok(["bake", far.to_str().unwrap(), "-o", o, "-v"]);
+    assert!(r.stderr.contains("length 2.141e39,"), "{}", r.stderr);
+    assert!(r.stderr.lines().all(|l| l.len() < 200), "{}", r.stderr);
 }

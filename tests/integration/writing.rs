@@ -183,12 +183,11 @@ fn unknown_extensions_keep_old_data_and_say_so() {
     let input = crate::util::samples().join("extras_extensions.gltf");
     let out = out_dir("writing_unknown").join("crate.gltf");
     let r = run_ok(["bake", input.to_str().unwrap(), "-o", out.to_str().unwrap()]);
-    assert!(
-        r.stderr
-            .contains("warning: kept the replaced animation data"),
-        "{}",
-        r.stderr
+    let warning = format!(
+        "warning: {}: kept the replaced animation data",
+        input.display()
     );
+    assert!(r.stderr.contains(&warning), "{}", r.stderr);
     assert!(r.stderr.contains("VENDOR_tool_metadata"));
     let (a, b) = (json_of(&input), json_of(&out));
     assert_eq!(

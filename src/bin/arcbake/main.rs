@@ -32,7 +32,7 @@ fn main() -> ExitCode {
             {
                 return ExitCode::SUCCESS;
             }
-            eprintln!("error: {err:#}");
+            eprintln!("{}", lines("error: ", &format!("{err:#}")));
             ExitCode::from(1)
         }
     }
@@ -44,6 +44,36 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Check(args) => check(&args),
         Command::Plot(args) => plot(&args),
         Command::Inspect(args) => inspect(&args),
+    }
+}
+
+/// `text` after `prefix`, with every further line of it indented, so that no line of a message
+/// can pass for a line of its own (`error: …`).
+fn lines(prefix: &str, text: &str) -> String {
+    let mut out = String::from(prefix);
+    for (i, line) in text.lines().enumerate() {
+        if i > 0 {
+            out.push_str("\n  ");
+        }
+        out.push_str(line);
+    }
+    out
+}
+
+/// A file name as every line shows it: control characters escaped.
+fn name(file: impl AsRef<Path>) -> String {
+    arcbake::escape_path(file.as_ref())
+}
+
+/// `x` with `decimals` decimals, or in short exponent form when that would be long (a length of
+/// 1e39 is `1.000e39`, not forty digits).
+fn fixed(x: f64, decimals: usize) -> String {
+    if x.is_finite() && x.abs() < 1e9 {
+        format!("{x:.decimals$}")
+    } else if x.is_finite() {
+        format!("{x:.3e}")
+    } else {
+        format!("{x}")
     }
 }
 
@@ -136,22 +166,14 @@ fn print_outcomes(args: &BakeArgs, report: &BatchReport) -> anyhow::Result<()> {
     let single = report.files.len() == 1;
     for f in &report.files {
         if let Some(e) = &f.error {
-            if e.contains(&f.input) {
-                writeln!(err, "error: {e}")?;
-            } else {
-                writeln!(err, "error: {}: {e}", f.input)?;
-            }
+            let line = format!("{}: {}", name(&f.input), e.after(Path::new(&f.input)));
+            writeln!(err, "{}", lines("error: ", &line))?;
             continue;
         }
         if args.quiet {
             continue;
         }
-        let prefix = if single {
-            String::new()
-        } else {
-            format!("{}: ", f.input)
-        };
-        print_file(&mut err, f, &prefix, args.verbose, single)?;
+        print_file(&mut err, f, args.verbose, single)?;
     }
     if args.quiet {
         return Ok(());
@@ -181,10 +203,12 @@ fn print_outcomes(args: &BakeArgs, report: &BatchReport) -> anyhow::Result<()> {
 fn print_file(
     err: &mut impl Write,
     file: &FileOutcome,
-    prefix: &str,
     verbose: bool,
     single: bool,
 ) -> anyhow::Result<()> {
+    // Warnings always name the file; other lines do when there are several files.
+    let named = format!("{}: ", name(&file.input));
+    let prefix = if single { "" } else { named.as_str() };
     if file.status == FileStatus::Skipped {
         if verbose || single {
             writeln!(
@@ -199,11 +223,11 @@ fn print_file(
         return Ok(());
     };
     for note in &report.notes {
-        writeln!(err, "warning: {prefix}{note}")?;
+        writeln!(err, "{}", lines("warning: ", &format!("{named}{note}")))?;
     }
     if verbose {
         if !single {
-            writeln!(err, "{}:", file.input)?;
+            writeln!(err, "{}:", name(&file.input))?;
         }
         for c in &report.channels {
             let anim = short_label(c.animation_name.as_deref(), Some(c.animation));
@@ -211,14 +235,14 @@ fn print_file(
             match c.status {
                 Status::Baked => writeln!(
                     err,
-                    "  baked    {anim} / {node}: {} → {}, {} → {} keys, length {:.6}, speed cv {:.4} → {:.4}, arc-length error {:.1e}",
+                    "  baked    {anim} / {node}: {} → {}, {} → {} keys, length {}, speed cv {} → {}, arc-length error {:.1e}",
                     c.interpolation_in,
                     c.interpolation_out.as_deref().unwrap_or("?"),
                     c.keys_in.unwrap_or(0),
                     c.keys_out.unwrap_or(0),
-                    c.path_length.unwrap_or(0.0),
-                    c.speed_cv_before.unwrap_or(0.0),
-                    c.speed_cv_after.unwrap_or(0.0),
+                    fixed(c.path_length.unwrap_or(0.0), 6),
+                    fixed(c.speed_cv_before.unwrap_or(0.0), 4),
+                    fixed(c.speed_cv_after.unwrap_or(0.0), 4),
                     c.arclen_error.unwrap_or(0.0),
                 )?,
                 Status::Skipped => writeln!(
@@ -236,18 +260,24 @@ fn print_file(
         match f.status {
             Status::Baked if verbose => writeln!(
                 err,
-                "  followed {mover} along {path} ({}): {} keys, {:.3}–{:.3} s, length {:.6}, into '{}'",
+                "  followed {mover} along {path} ({}): {} keys, {}–{} s, length {}, into '{}'",
                 f.kind,
                 f.keys_out.unwrap_or(0),
-                f.t0_out.unwrap_or(0.0),
-                f.t1_out.unwrap_or(0.0),
-                f.path_length.unwrap_or(0.0),
+                fixed(f.t0_out.unwrap_or(0.0).into(), 3),
+                fixed(f.t1_out.unwrap_or(0.0).into(), 3),
+                fixed(f.path_length.unwrap_or(0.0), 6),
                 f.binding.animation
             )?,
             Status::Skipped => writeln!(
                 err,
-                "warning: {prefix}{mover} cannot follow {path}: {}",
-                f.message.as_deref().unwrap_or("skipped")
+                "{}",
+                lines(
+                    "warning: ",
+                    &format!(
+                        "{named}{mover} cannot follow {path}: {}",
+                        f.message.as_deref().unwrap_or("skipped")
+                    )
+                )
             )?,
             Status::Baked => {}
         }
@@ -311,7 +341,8 @@ fn check(args: &CheckArgs) -> anyhow::Result<ExitCode> {
         let mut failed_files = 0;
         for f in &report.files {
             if let Some(e) = &f.error {
-                writeln!(err, "error: {e}")?;
+                let line = format!("{}: {}", name(&f.input), e.after(Path::new(&f.input)));
+                writeln!(err, "{}", lines("error: ", &line))?;
                 continue;
             }
             let measured: Vec<_> = f
@@ -327,11 +358,11 @@ fn check(args: &CheckArgs) -> anyhow::Result<ExitCode> {
             for c in &failing {
                 writeln!(
                     out,
-                    "FAIL {}: {} / {}: speed cv {:.4} > {} ({}, {} speed)",
-                    f.input,
+                    "FAIL {}: {} / {}: speed cv {} > {} ({}, {} speed)",
+                    name(&f.input),
                     short_label(c.animation_name.as_deref(), Some(c.animation)),
                     short_label(c.node_name.as_deref(), c.node),
-                    c.cv,
+                    fixed(c.cv, 4),
                     report.max_cv,
                     c.interpolation.as_gltf(),
                     c.speed
@@ -341,9 +372,10 @@ fn check(args: &CheckArgs) -> anyhow::Result<ExitCode> {
                 let worst = measured.iter().map(|c| c.cv).fold(0.0, f64::max);
                 writeln!(
                     out,
-                    "ok   {}: {}, worst speed cv {worst:.4}",
-                    f.input,
-                    plural(measured.len(), "channel", "channels")
+                    "ok   {}: {}, worst speed cv {}",
+                    name(&f.input),
+                    plural(measured.len(), "channel", "channels"),
+                    fixed(worst, 4)
                 )?;
             }
         }
@@ -395,7 +427,7 @@ fn plot(args: &PlotArgs) -> anyhow::Result<ExitCode> {
     );
     let (options, _) = settings
         .options()
-        .map_err(|e| anyhow::anyhow!("{}: {e}", args.input.display()))?;
+        .map_err(|e| anyhow::anyhow!("{}: {e}", name(&args.input)))?;
     let before = arcbake::load(&args.input)?;
     let after = match &args.baked {
         Some(path) => arcbake::load(path)?,
@@ -435,7 +467,7 @@ fn inspect(args: &InspectArgs) -> anyhow::Result<ExitCode> {
     }
     let paths = &inspection.paths;
     if paths.is_empty() {
-        writeln!(out, "{}: no translation channels", args.input.display())?;
+        writeln!(out, "{}: no translation channels", name(&args.input))?;
     } else {
         print_table(&mut out, paths)?;
     }
@@ -444,13 +476,13 @@ fn inspect(args: &InspectArgs) -> anyhow::Result<ExitCode> {
         for s in &inspection.splines {
             writeln!(
                 out,
-                "  {}: {} from {}, {} points, {}, length {:.4}",
+                "  {}: {} from {}, {} points, {}, length {}",
                 label(s.node_name.as_deref(), Some(s.node)),
                 s.kind,
                 s.source,
                 s.points,
                 if s.closed { "closed" } else { "open" },
-                s.length
+                fixed(s.length, 4)
             )?;
         }
     }
@@ -458,8 +490,8 @@ fn inspect(args: &InspectArgs) -> anyhow::Result<ExitCode> {
         writeln!(out, "\nbindings:")?;
         for b in &inspection.bindings {
             let time = match (b.duration, b.velocity) {
-                (Some(d), _) => format!("{d} s"),
-                (None, Some(v)) => format!("{v} units/s"),
+                (Some(d), _) => format!("{} s", arcbake::short_number(d)),
+                (None, Some(v)) => format!("{} units/s", arcbake::short_number(v)),
                 (None, None) => format!("{} s (default)", arcbake::DEFAULT_FOLLOW_DURATION),
             };
             writeln!(
@@ -467,7 +499,7 @@ fn inspect(args: &InspectArgs) -> anyhow::Result<ExitCode> {
                 "  {} follows {}: {time} from {} s, {}, into '{}'",
                 label(b.mover_name.as_deref(), Some(b.mover)),
                 label(b.path_name.as_deref(), Some(b.path)),
-                b.start,
+                arcbake::short_number(b.start),
                 b.speed,
                 b.animation
             )?;
@@ -485,13 +517,13 @@ fn print_table(out: &mut impl Write, paths: &[arcbake::PathInfo]) -> anyhow::Res
                 label(p.node_name.as_deref(), p.node),
                 p.interpolation.clone(),
                 p.keys.to_string(),
-                format!("{:.3}", p.t0),
-                format!("{:.3}", p.t1),
-                format!("{:.4}", p.length),
-                format!("{:.4}", p.speed.min),
-                format!("{:.4}", p.speed.mean),
-                format!("{:.4}", p.speed.max),
-                format!("{:.4}", p.speed.cv),
+                fixed(p.t0.into(), 3),
+                fixed(p.t1.into(), 3),
+                fixed(p.length, 4),
+                fixed(p.speed.min, 4),
+                fixed(p.speed.mean, 4),
+                fixed(p.speed.max, 4),
+                fixed(p.speed.cv, 4),
             ]
         })
         .collect();
