@@ -468,6 +468,40 @@ pub(crate) fn read_track_from(
     })
 }
 
+/// Reads the track of every distinct source among `channels` once (the samplers that read the
+/// same accessors with the same interpolation share one), in file order, and calls `f` with it
+/// and the indices (into `channels`) of the channels that read it. One track is held at a time.
+///
+/// # Errors
+///
+/// The first source's read error, named after its first channel; or `f`'s.
+pub(crate) fn tracks_by_source(
+    asset: &Asset,
+    channels: &[&ChannelInfo],
+    mut f: impl FnMut(&Track, &[usize]) -> Result<(), ErrorKind>,
+) -> Result<(), ErrorKind> {
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    let mut by_source: HashMap<(usize, usize, Interpolation), usize> = HashMap::new();
+    for (i, ch) in channels.iter().enumerate() {
+        let g = *by_source
+            .entry((ch.input, ch.output, ch.interpolation))
+            .or_insert_with(|| {
+                groups.push(Vec::new());
+                groups.len() - 1
+            });
+        groups[g].push(i);
+    }
+    let plan = groups
+        .iter()
+        .flat_map(|g| [channels[g[0]].input, channels[g[0]].output]);
+    let cache = AccessorCache::new(asset.reader(), plan);
+    for g in &groups {
+        let track = read_track_from(&cache, channels[g[0]])?;
+        f(&track, g)?;
+    }
+    Ok(())
+}
+
 /// The two accessors of a baked sampler, encoded.
 fn new_accessors(t: &Track) -> [NewAccessor; 2] {
     let outputs = if t.interpolation() == Interpolation::CubicSpline {

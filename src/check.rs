@@ -93,49 +93,66 @@ pub fn check(asset: &Asset, speed: Option<&SpeedCurve>, max_cv: f64) -> Result<V
         let copy = crate::bake::baked_name(names[a].as_deref(), a);
         names.iter().any(|n| n.as_deref() == Some(copy.as_str()))
     };
-    let mut out = Vec::new();
-    for ch in channels.iter().filter(|c| c.target == Target::Translation) {
-        let track = asset.track(ch)?;
-        let path = track.path();
-        let length = ArclenTable::new(&path, Method::Gauss, DEFAULT_ACCURACY).length();
-        let ignore = if track.interpolation() == Interpolation::Step {
-            Some("STEP interpolation")
-        } else if track.len() < 2 {
-            Some("one key")
-        } else if !(length > 0.0) || crate::reparam::below_precision(track.values()) {
-            Some("the path does not move")
-        } else if !(track.end() > track.start()) {
-            Some("the motion takes no time")
-        } else if kept(ch.animation) {
-            Some("original kept next to its baked copy")
-        } else {
-            None
-        };
-        let curve = curve_of(ch);
-        let cv = if ignore.is_some() {
+    let translation: Vec<_> = channels
+        .iter()
+        .filter(|c| c.target == Target::Translation)
+        .collect();
+    let mut out: Vec<Option<ChannelCheck>> = vec![None; translation.len()];
+    // Samplers that read the same data are measured once (per speed curve).
+    crate::bake::tracks_by_source(asset, &translation, |track, users| {
+        let length = if track.is_still() {
             0.0
         } else {
-            track.speed_deviation(&curve, length)
+            ArclenTable::new(&track.path(), Method::Gauss, DEFAULT_ACCURACY).length()
         };
-        out.push(ChannelCheck {
-            animation: ch.animation,
-            animation_name: ch.animation_name.clone(),
-            channel: ch.channel,
-            node: ch.node,
-            node_name: ch.node_name.clone(),
-            interpolation: track.interpolation(),
-            length,
-            cv,
-            speed: curve.to_string(),
-            verdict: match ignore {
-                Some(_) => Verdict::Ignored,
-                None if cv > max_cv => Verdict::Fail,
-                None => Verdict::Pass,
-            },
-            reason: ignore.map(str::to_string),
-        });
-    }
-    Ok(out)
+        let mut cv_of: Vec<(SpeedCurve, f64)> = Vec::new();
+        for &i in users {
+            let ch = translation[i];
+            let ignore = if track.interpolation() == Interpolation::Step {
+                Some("STEP interpolation")
+            } else if track.len() < 2 {
+                Some("one key")
+            } else if !(length > 0.0) || crate::reparam::below_precision(track.values()) {
+                Some("the path does not move")
+            } else if !(track.end() > track.start()) {
+                Some("the motion takes no time")
+            } else if kept(ch.animation) {
+                Some("original kept next to its baked copy")
+            } else {
+                None
+            };
+            let curve = curve_of(ch);
+            let cv = if ignore.is_some() {
+                0.0
+            } else if let Some((_, cv)) = cv_of.iter().find(|(c, _)| *c == curve) {
+                *cv
+            } else {
+                let cv = track.speed_deviation(&curve, length);
+                cv_of.push((curve.clone(), cv));
+                cv
+            };
+            out[i] = Some(ChannelCheck {
+                animation: ch.animation,
+                animation_name: ch.animation_name.clone(),
+                channel: ch.channel,
+                node: ch.node,
+                node_name: ch.node_name.clone(),
+                interpolation: track.interpolation(),
+                length,
+                cv,
+                speed: curve.to_string(),
+                verdict: match ignore {
+                    Some(_) => Verdict::Ignored,
+                    None if cv > max_cv => Verdict::Fail,
+                    None => Verdict::Pass,
+                },
+                reason: ignore.map(str::to_string),
+            });
+        }
+        Ok(())
+    })
+    .map_err(|kind| crate::error::Error::new(asset.path(), kind))?;
+    Ok(out.into_iter().flatten().collect())
 }
 
 /// Options of [`check_files`].

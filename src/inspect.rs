@@ -4,7 +4,7 @@ use serde::Serialize;
 
 use crate::anim::{self, Target};
 use crate::arclen::{ArclenTable, DEFAULT_ACCURACY, Method};
-use crate::bake::read_track;
+use crate::bake::tracks_by_source;
 use crate::error::{Error, Result};
 use crate::follow::{self, BindingInfo, SplineInfo};
 use crate::io::Asset;
@@ -93,23 +93,37 @@ pub fn inspect(asset: &Asset) -> Result<Inspection> {
 fn motion_paths(asset: &Asset) -> Result<Vec<PathInfo>> {
     let fail = |kind| Error::new(asset.path(), kind);
     let channels = anim::channels(asset.json()).map_err(fail)?;
-    let mut out = Vec::new();
-    for ch in channels.iter().filter(|c| c.target == Target::Translation) {
-        let track = read_track(asset, ch).map_err(fail)?;
-        let table = ArclenTable::new(&track.path(), Method::Gauss, DEFAULT_ACCURACY);
-        out.push(PathInfo {
-            animation: ch.animation,
-            animation_name: ch.animation_name.clone(),
-            channel: ch.channel,
-            node: ch.node,
-            node_name: ch.node_name.clone(),
-            interpolation: ch.interpolation.as_gltf().to_string(),
-            keys: track.len(),
-            t0: track.start(),
-            t1: track.end(),
-            length: table.length(),
-            speed: track.speed_stats(),
-        });
-    }
-    Ok(out)
+    let translation: Vec<_> = channels
+        .iter()
+        .filter(|c| c.target == Target::Translation)
+        .collect();
+    let mut out: Vec<Option<PathInfo>> = vec![None; translation.len()];
+    // Samplers that read the same data are measured once.
+    tracks_by_source(asset, &translation, |track, users| {
+        let length = if track.is_still() {
+            0.0
+        } else {
+            ArclenTable::new(&track.path(), Method::Gauss, DEFAULT_ACCURACY).length()
+        };
+        let speed = track.speed_stats();
+        for &i in users {
+            let ch = translation[i];
+            out[i] = Some(PathInfo {
+                animation: ch.animation,
+                animation_name: ch.animation_name.clone(),
+                channel: ch.channel,
+                node: ch.node,
+                node_name: ch.node_name.clone(),
+                interpolation: ch.interpolation.as_gltf().to_string(),
+                keys: track.len(),
+                t0: track.start(),
+                t1: track.end(),
+                length,
+                speed,
+            });
+        }
+        Ok(())
+    })
+    .map_err(fail)?;
+    Ok(out.into_iter().flatten().collect())
 }
