@@ -202,7 +202,7 @@ pub enum ErrorKind {
     Filter(String),
     /// The bake could write more new animation data than the limit (`--max-output`) allows.
     #[error(
-        "the bake could write up to {} of new animation data, more than the limit of {} \
+        "the bake could need up to {} for its new animation data, more than the limit of {} \
          (--max-output); the largest part is {largest}",
         crate::size::human(*bytes),
         crate::size::human(*limit)
@@ -212,7 +212,8 @@ pub enum ErrorKind {
         bytes: u64,
         /// The limit, bytes.
         limit: u64,
-        /// The channel or binding that could write the most, with its bound in keys.
+        /// The channel or binding that could write the most, with its bound in keys (or the
+        /// largest chord table of the `uniform` method).
         largest: String,
     },
 }

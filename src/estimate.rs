@@ -8,6 +8,7 @@
 use std::collections::{BTreeMap, BTreeSet, HashSet};
 
 use crate::anim::{ChannelInfo, Target};
+use crate::arclen::Method;
 use crate::bake::{BakeOptions, read_error, read_track_from};
 use crate::error::ErrorKind;
 use crate::follow::Planned;
@@ -26,9 +27,10 @@ pub const DEFAULT_MAX_OUTPUT: u64 = 4 << 30;
 /// The bound adds, for every distinct source sampler among the `selected` translation
 /// `channels` (those a binding will replace left out) and every `planned` binding,
 /// [`key_bound`] keys (from its duration, key rate and source keys) of 16 bytes (LINEAR: a time
-/// and a position) or 40 bytes (CUBICSPLINE: a time, a position and two tangents). It reads
-/// only the samplers' key times (and with a velocity their values, for an upper bound of the
-/// length); nothing is resampled.
+/// and a position) or 40 bytes (CUBICSPLINE: a time, a position and two tangents); with the
+/// `uniform:M` method, the largest chord table (16 bytes an entry, `M` entries a segment) is
+/// added. It reads only the samplers' key times (and with a velocity their values, for an
+/// upper bound of the length); nothing is resampled.
 ///
 /// # Errors
 ///
@@ -46,16 +48,38 @@ pub(crate) fn check(
     let cubic = o.interpolation == OutputInterpolation::Cubic;
     let per_key: u64 = if cubic { 40 } else { 16 };
     let mut total: u64 = 0;
-    let mut largest: (u64, String, usize) = (0, String::new(), 0);
-    let mut count = |bytes: u64, place: &dyn Fn() -> String, keys: usize| {
+    let mut largest: (u64, String) = (0, String::new());
+    // The uniform chord method builds a table of `steps` entries per segment, one path at a time.
+    let steps = match o.method {
+        Method::Uniform { steps } => Some(u64::from(steps.clamp(1, 1 << 16))),
+        _ => None,
+    };
+    let mut table: (u64, String) = (0, String::new());
+    let mut count = |bytes: u64, place: &dyn Fn() -> String, keys: usize, segments: usize| {
         total = total.saturating_add(bytes);
         if bytes > largest.0 {
-            largest = (bytes, place(), keys);
+            largest = (bytes, format!("{}: up to {keys} keys", place()));
+        }
+        if let Some(steps) = steps {
+            let entries = (segments as u64).saturating_mul(steps).saturating_add(1);
+            let bytes = entries.saturating_mul(16);
+            if bytes > table.0 {
+                table = (
+                    bytes,
+                    format!("{}: a uniform:{steps} table of {entries} entries", place()),
+                );
+            }
         }
     };
     for p in planned {
         let (keys, bytes) = p.key_bound();
-        count(keys as u64 * bytes as u64, &|| p.place(&asset.doc), keys);
+        let segments = p.segments();
+        count(
+            keys as u64 * bytes as u64,
+            &|| p.place(&asset.doc),
+            keys,
+            segments,
+        );
     }
     // The translation channels bindings replace are not baked on their own.
     let animation_named: BTreeMap<&str, usize> = json::array(&asset.doc, "animations")
@@ -112,14 +136,15 @@ pub(crate) fn check(
             || o.speed != SpeedCurve::Constant
             || ch.interpolation == Interpolation::CubicSpline;
         let bound = key_bound(duration, o.fps, keys, refines);
-        count(bound as u64 * per_key, &|| ch.place(), bound);
+        count(bound as u64 * per_key, &|| ch.place(), bound, keys - 1);
     }
-    if total > limit {
-        let (_, place, keys) = largest;
+    let bytes = total.saturating_add(table.0);
+    if bytes > limit {
+        let (_, largest) = if table.0 > largest.0 { table } else { largest };
         return Err(ErrorKind::OutputLimit {
-            bytes: total,
+            bytes,
             limit,
-            largest: format!("{place}: up to {keys} keys"),
+            largest,
         });
     }
     Ok(())

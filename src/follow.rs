@@ -846,6 +846,11 @@ impl Planned {
         )
     }
 
+    /// Segments of the path in world space.
+    pub(crate) fn segments(&self) -> usize {
+        self.world.segment_count()
+    }
+
     /// The most keys the bake of this binding writes, and the bytes each takes (see
     /// [`crate::reparam::key_bound`]; with a velocity, the duration from an upper bound of the
     /// length).

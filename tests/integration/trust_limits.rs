@@ -142,7 +142,7 @@ fn long_motions_are_refused_before_any_resampling() {
     let args = ["bake", input.to_str().unwrap(), "-o", out.to_str().unwrap()];
     let line = refused(&input, &out, &args);
     assert!(
-        line.contains("could write up to 5.9 GiB of new animation data")
+        line.contains("could need up to 5.9 GiB for its new animation data")
             && line.contains("more than the limit of 4.0 GiB (--max-output)")
             && line.contains("node 1 (\"m0\") following node 0 (\"Rail\")"),
         "{line}"
@@ -459,4 +459,30 @@ fn numbers_in_messages_are_short() {
     let r = run_ok(["bake", far.to_str().unwrap(), "-o", o, "-v"]);
     assert!(r.stderr.contains("length 2.141e39,"), "{}", r.stderr);
     assert!(r.stderr.lines().all(|l| l.len() < 200), "{}", r.stderr);
+}
+
+/// `--method uniform:65536` on a path of 5,000 keys built a chord table of 328 million entries
+/// (5.2 GB) without a question. That table now counts against `--max-output` like the output,
+/// and the message names it.
+#[test]
+fn uniform_chord_tables_count_against_the_limit() {
+    let dir = scratch("limits_uniform");
+    let input = dir.join("long.glb");
+    let times: Vec<f32> = (0..5000).map(|i| i as f32 / 30.0).collect();
+    let points: Vec<[f32; 3]> = (0..5000).map(|i| [i as f32, (i % 2) as f32, 0.0]).collect();
+    hostile::one_channel(&times, &points).write_glb(&input);
+    let out = dir.join("out.glb");
+    let (i, o) = (input.to_str().unwrap(), out.to_str().unwrap());
+    let line = refused(
+        &input,
+        &out,
+        &["bake", i, "-o", o, "--method", "uniform:65536"],
+    );
+    assert!(
+        line.contains("a uniform:65536 table of 327614465 entries"),
+        "{line}"
+    );
+    let ok = out_dir("limits_uniform").join("long.glb");
+    let v = bake_report(&input, &ok, &["--method", "uniform:4"]);
+    assert_eq!(v["channels"][0]["status"], "baked");
 }
