@@ -3,15 +3,25 @@
 //! `cargo bench --bench large`. Generates in a temporary folder:
 //!
 //! - `big.glb`: about 500 MB, nearly all of it one mesh's vertex data, with 4 animated nodes;
-//! - `crowd.glb`: 10,000 animated nodes with 300 LINEAR translation keys each.
+//! - `crowd.glb`: 10,000 animated nodes with 300 LINEAR translation keys each;
 //!
-//! Each is baked by the release binary under `/usr/bin/time`, which reports the child's peak
+//! and small files that ask for a lot (`tests/support/hostile.rs`), each baked and inspected:
+//!
+//! - `chain.glb`: a chain of 300,000 nodes with a mover at the bottom (hierarchy checks);
+//! - `shared.glb`: 201 samplers over one 1,000,000-key time accessor and one output accessor;
+//! - `still.glb`: 2,000 still channels over accessors without buffer views (100 keys each);
+//! - `zeros.glb`: 2,000 channels over accessors without buffer views of 300,000 keys (refused);
+//! - `movers.glb`: 200 movers along a spline for 33,000 s each (refused by `--max-output`).
+//!
+//! Each is run by the release binary under `/usr/bin/time`, which reports the child's peak
 //! resident memory; the goal is a peak below twice the file size plus a small constant.
 //! `ARCBAKE_BENCH_BIG_MB` changes the size of the first file; `ARCBAKE_BENCH_KEEP=DIR` keeps a
 //! copy of the generated inputs.
 
 #[path = "../tests/support/builder.rs"]
 mod builder;
+#[path = "../tests/support/hostile.rs"]
+mod hostile;
 
 use std::path::Path;
 use std::process::Command;
@@ -91,22 +101,34 @@ fn crowd(path: &Path) {
 
 /// `(seconds, peak resident MB)` of one bake.
 fn measure(input: &Path, output: &Path) -> (f64, f64) {
+    let output = output.to_str().expect("a UTF-8 path");
+    run(
+        &[
+            "bake",
+            input.to_str().expect("a UTF-8 path"),
+            "-o",
+            output,
+            "-q",
+        ],
+        true,
+    )
+}
+
+/// `(seconds, peak resident MB)` of `arcbake ARGS`, which must succeed (or fail, with
+/// `ok: false`: a refusal, with an `error:` line).
+fn run(args: &[&str], ok: bool) -> (f64, f64) {
     let out = Command::new("/usr/bin/time")
         .args(["-f", "%e %M"])
         .arg(env!("CARGO_BIN_EXE_arcbake"))
-        .arg("bake")
-        .arg(input)
-        .arg("-o")
-        .arg(output)
-        .arg("-q")
+        .args(args)
         .output()
         .expect("/usr/bin/time runs arcbake");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let text = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        out.status.success() == ok && (ok || text.contains("error: ")),
+        "arcbake {}: {text}",
+        args.join(" ")
+    );
     let last = text.lines().last().unwrap_or("");
     let mut parts = last.split_whitespace();
     let secs: f64 = parts
@@ -161,6 +183,70 @@ fn main() {
             secs,
             peak_max,
             peak_max / size
+        );
+    }
+    hostile_files(dir.path());
+}
+
+/// The small hostile files: bake and inspect each, median time of 3 runs and the largest peak.
+fn hostile_files(dir: &Path) {
+    println!();
+    println!("hostile files: `arcbake bake` and `arcbake inspect` (release), median of 3 runs");
+    println!(
+        "{:<12} {:>10} {:>10} {:>12} {:>12} {:>12}  outcome",
+        "file", "size MB", "bake s", "bake MB", "inspect s", "inspect MB"
+    );
+    type Make = Box<dyn Fn() -> builder::Builder>;
+    let files: [(&str, Make, bool); 5] = [
+        ("chain.glb", Box::new(|| hostile::node_chain(300_000)), true),
+        (
+            "shared.glb",
+            Box::new(|| hostile::shared_accessors(1_000_000, 201)),
+            true,
+        ),
+        (
+            "still.glb",
+            Box::new(|| hostile::viewless_channels(2000, 100)),
+            true,
+        ),
+        (
+            "zeros.glb",
+            Box::new(|| hostile::viewless_channels(2000, 300_000)),
+            false,
+        ),
+        (
+            "movers.glb",
+            Box::new(|| hostile::long_movers(200, 33_000.0)),
+            false,
+        ),
+    ];
+    for (name, make, ok) in files {
+        let input = dir.join(name);
+        make().write_glb(&input);
+        let size = std::fs::metadata(&input).map_or(0.0, |m| m.len() as f64 / 1_048_576.0);
+        let output = dir.join(format!("baked_{name}"));
+        let (i, o) = (
+            input.to_str().expect("a UTF-8 path"),
+            output.to_str().expect("a UTF-8 path"),
+        );
+        let median = |args: &[&str], ok: bool| {
+            let mut runs: Vec<(f64, f64)> = (0..3).map(|_| run(args, ok)).collect();
+            runs.sort_by(|a, b| a.0.total_cmp(&b.0));
+            (runs[1].0, runs.iter().map(|r| r.1).fold(0.0, f64::max))
+        };
+        let bake = median(&["bake", i, "-o", o, "-q"], ok);
+        // Inspect reads what bake reads; a file bake refuses for its data, inspect refuses too.
+        let inspect_ok = ok || name != "zeros.glb";
+        let inspect = median(&["inspect", i], inspect_ok);
+        println!(
+            "{:<12} {:>10.1} {:>10.2} {:>12.1} {:>12.2} {:>12.1}  {}",
+            name,
+            size,
+            bake.0,
+            bake.1,
+            inspect.0,
+            inspect.1,
+            if ok { "baked" } else { "refused" }
         );
     }
 }
