@@ -1,7 +1,5 @@
 //! A user's speed-control curve: `(τ, S)` keys joined by monotone cubic interpolation.
 
-use crate::text::short_number as short;
-
 /// Why a speed table is not usable.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum TableError {
@@ -16,11 +14,7 @@ pub enum TableError {
     NonFinite(usize),
     /// The first key is not `(0, 0)` or the last not `(1, 1)`.
     #[error(
-        "must start at [0, 0] and end at [1, 1]; found start [{}, {}] and end [{}, {}]",
-        short(*.start_t),
-        short(*.start_s),
-        short(*.end_t),
-        short(*.end_s)
+        "must start at [0, 0] and end at [1, 1]; found start [{start_t}, {start_s}] and end [{end_t}, {end_s}]"
     )]
     Ends {
         /// τ of the first key.
@@ -33,11 +27,7 @@ pub enum TableError {
         end_s: f64,
     },
     /// τ does not increase strictly.
-    #[error(
-        "times must increase: key {index} has t = {} after {}",
-        short(*.t),
-        short(*.previous)
-    )]
+    #[error("times must increase: key {index} has t = {t} after {previous}")]
     TimeNotIncreasing {
         /// Key index.
         index: usize,
@@ -47,11 +37,7 @@ pub enum TableError {
         previous: f64,
     },
     /// S decreases.
-    #[error(
-        "distance must never decrease: key {index} has s = {} after {}",
-        short(*.s),
-        short(*.previous)
-    )]
+    #[error("distance must never decrease: key {index} has s = {s} after {previous}")]
     Decreasing {
         /// Key index.
         index: usize,
