@@ -20,6 +20,7 @@ use crate::bake::BakeOptions;
 use crate::curve::cubic::Cubic;
 use crate::curve::path::Path;
 use crate::error::ErrorKind;
+use crate::io::cache::AccessorCache;
 use crate::io::edit::{self, NewAccessor};
 use crate::io::{Asset, json};
 use crate::reparam::{
@@ -217,19 +218,24 @@ fn check_keys(obj: &Value, allowed: &[&str], what: &str) -> Result<(), String> {
     }
 }
 
-/// The spline of `node`, if it has one.
+/// The spline of `node`, if it has one, with accessors read through `cache` (whose bound on
+/// accessors without a buffer view then holds for all the splines of a document together).
 ///
 /// # Errors
 ///
 /// [`ErrorKind::Spline`] when `extras.path` or the line mesh is malformed.
-pub(crate) fn spline_of(asset: &Asset, node: usize) -> Result<Option<SplineDef>, ErrorKind> {
+pub(crate) fn spline_of(
+    asset: &Asset,
+    cache: &AccessorCache<'_>,
+    node: usize,
+) -> Result<Option<SplineDef>, ErrorKind> {
     let doc = &asset.doc;
     let fail = |p: String| spline_err(doc, node, p);
     let Some(n) = json::item(doc, "nodes", node) else {
         return Ok(None);
     };
     let spec = n.get("extras").and_then(|e| e.get("path"));
-    let line = line_mesh(asset, node)?;
+    let line = line_mesh(asset, cache, node)?;
     let Some(spec) = spec else {
         return Ok(line.map(|(points, closed)| SplineDef {
             kind: SplineKind::Linear,
@@ -247,7 +253,7 @@ pub(crate) fn spline_of(asset: &Asset, node: usize) -> Result<Option<SplineDef>,
     let (points, closed, source) = match (spec.get("points"), spec.get("source")) {
         (Some(_), Some(_)) => return Err(fail("extras.path has both points and source".into())),
         (Some(p), None) => (
-            points_of(asset, p).map_err(&fail)?,
+            points_of(cache, p).map_err(&fail)?,
             closed_given.unwrap_or(false),
             "extras",
         ),
@@ -335,18 +341,15 @@ pub(crate) fn spline_of(asset: &Asset, node: usize) -> Result<Option<SplineDef>,
 }
 
 /// Inline `[[x, y, z], …]` points, or the index of a `VEC3` accessor.
-fn points_of(asset: &Asset, v: &Value) -> Result<Vec<DVec3>, String> {
+fn points_of(cache: &AccessorCache<'_>, v: &Value) -> Result<Vec<DVec3>, String> {
     if let Some(i) = v.as_u64() {
-        let data = asset
-            .reader()
-            .read(i as usize, &["VEC3"])
-            .map_err(|e| match e {
-                crate::io::accessor::ReadError::Accessor(i, m)
-                | crate::io::accessor::ReadError::BufferView(i, m)
-                | crate::io::accessor::ReadError::Buffer(i, m) => {
-                    format!("points accessor ({i}): {m}")
-                }
-            })?;
+        let data = cache.read(i as usize, &["VEC3"]).map_err(|e| match e {
+            crate::io::accessor::ReadError::Accessor(i, m)
+            | crate::io::accessor::ReadError::BufferView(i, m)
+            | crate::io::accessor::ReadError::Buffer(i, m) => {
+                format!("points accessor ({i}): {m}")
+            }
+        })?;
         return Ok(data
             .data
             .chunks_exact(3)
@@ -425,7 +428,11 @@ fn children_points(doc: &Value, node: usize, order: &str) -> Result<Vec<DVec3>, 
 
 /// The polyline a node's mesh draws, if its first line primitive makes one path:
 /// `(vertices, closed)`.
-fn line_mesh(asset: &Asset, node: usize) -> Result<Option<(Vec<DVec3>, bool)>, ErrorKind> {
+fn line_mesh(
+    asset: &Asset,
+    cache: &AccessorCache<'_>,
+    node: usize,
+) -> Result<Option<(Vec<DVec3>, bool)>, ErrorKind> {
     let doc = &asset.doc;
     let fail = |p: String| spline_err(doc, node, p);
     let Some(mesh) = json::item(doc, "nodes", node).and_then(|n| json::index_field(n, "mesh"))
@@ -442,9 +449,8 @@ fn line_mesh(asset: &Asset, node: usize) -> Result<Option<(Vec<DVec3>, bool)>, E
         return Ok(None);
     };
     let mode = json::u64_field(prim, "mode").expect("found by mode");
-    let reader = asset.reader();
     let read = |i: usize, types: &[&str]| {
-        reader.read(i, types).map_err(|e| match e {
+        cache.read(i, types).map_err(|e| match e {
             crate::io::accessor::ReadError::Accessor(i, m)
             | crate::io::accessor::ReadError::BufferView(i, m)
             | crate::io::accessor::ReadError::Buffer(i, m) => {
@@ -532,8 +538,9 @@ fn chain_lines(indices: &[usize]) -> Result<(Vec<usize>, bool), String> {
 /// Every spline node of the document.
 pub(crate) fn splines(asset: &Asset) -> Result<Vec<(usize, SplineDef)>, ErrorKind> {
     let mut out = Vec::new();
+    let cache = AccessorCache::new(asset.reader(), []);
     for n in 0..json::array(&asset.doc, "nodes").len() {
-        if let Some(def) = spline_of(asset, n)? {
+        if let Some(def) = spline_of(asset, &cache, n)? {
             out.push((n, def));
         }
     }
@@ -894,6 +901,7 @@ pub(crate) fn plan(asset: &Asset, options: &BakeOptions) -> Result<Vec<Planned>,
         }
     }
     let animated_above = hierarchy.nearest_marked(&animated);
+    let cache = AccessorCache::new(asset.reader(), []);
     let mut out = Vec::with_capacity(bindings.len());
     for b in bindings {
         let info = b.info.clone();
@@ -912,7 +920,7 @@ pub(crate) fn plan(asset: &Asset, options: &BakeOptions) -> Result<Vec<Planned>,
                     .into(),
             ));
         }
-        let def = spline_of(asset, info.path)?
+        let def = spline_of(asset, &cache, info.path)?
             .ok_or_else(|| fail("the path node has no extras.path and draws no lines".into()))?;
         let local = def.path().map_err(&fail)?;
         let to_world = hierarchy.world(info.path);

@@ -185,8 +185,9 @@ fn max_output_flag_and_config_key_set_the_limit() {
 
 /// 2,000 channels over accessors without buffer views (all zeros, 300,000 keys each, in a
 /// 0.5 MB file) expanded 2.4 billion zeros and built an arc-length table over each: 110 s. All
-/// accessors without buffer views of a bake may now together expand to what the file can
-/// justify (4 values a byte): the file is refused at once, naming the accessor.
+/// accessors without buffer views that a bake (or `inspect`, `check`) reads may now together
+/// expand to what the file can justify (4 values a byte): the file is refused at once, naming
+/// the accessor. The same holds for the line meshes of 2,000 spline nodes.
 #[test]
 fn accessors_without_buffer_views_are_bounded_in_all() {
     let dir = scratch("limits_viewless");
@@ -198,6 +199,14 @@ fn accessors_without_buffer_views_are_bounded_in_all() {
     assert!(
         line.contains("without a bufferView would need 300000 values")
             && line.contains("more than the file can justify"),
+        "{line}"
+    );
+    // Line meshes of spline nodes are read under the same bound, by inspect too.
+    let lines = dir.join("lines.glb");
+    hostile::viewless_line_meshes(2000, 100_000).write_glb(&lines);
+    let line = refused(&lines, &out, &["inspect", lines.to_str().unwrap()]);
+    assert!(
+        line.contains("line mesh data") && line.contains("more than the file can justify"),
         "{line}"
     );
 }

@@ -117,6 +117,27 @@ pub fn viewless_channels(channels: usize, count: usize) -> Builder {
     b
 }
 
+/// `nodes` spline nodes, each drawing a `LINE_STRIP` over its own accessor without a buffer view
+/// (all zeros) of `count` vertices.
+pub fn viewless_line_meshes(nodes: usize, count: usize) -> Builder {
+    let mut b = Builder::new("arcbake tests");
+    let mut roots = Vec::new();
+    for n in 0..nodes {
+        let position = b.push(
+            "accessors",
+            json!({ "componentType": 5126, "count": count, "type": "VEC3",
+                    "min": [0, 0, 0], "max": [0, 0, 0] }),
+        );
+        let mesh = b.push(
+            "meshes",
+            json!({ "primitives": [{ "attributes": { "POSITION": position }, "mode": 3 }] }),
+        );
+        roots.push(b.node(json!({ "name": format!("line{n}"), "mesh": mesh })));
+    }
+    b.scene(&roots);
+    b
+}
+
 /// One LINEAR translation channel over `times` and `points`.
 pub fn one_channel(times: &[f32], points: &[[f32; 3]]) -> Builder {
     let mut b = Builder::new("arcbake tests");
