@@ -32,14 +32,15 @@ fn bake_report(input: &Path, out: &Path, extra: &[&str]) -> Value {
 /// bottom took 110 s to bake: the cycle check walked every node's whole ancestry, and each world
 /// matrix its own. The checks and world matrices now take one pass from the roots down (1.2 s
 /// for 300,000 nodes in a release build; `cargo bench --bench large`). Here a chain of 30,000,
-/// whose mover must land where the composed transforms put the rail.
+/// whose mover must land where the composed transforms put the rail. (The output is not left
+/// for the glTF-Validator, which walks the hierarchy recursively and overflows its stack.)
 #[test]
 fn deep_node_chain_is_checked_in_linear_time() {
     let depth = 30_000;
     let dir = scratch("limits_chain");
     let input = dir.join("chain.glb");
     hostile::node_chain(depth).write_glb(&input);
-    let out = out_dir("limits_chain").join("chain.glb");
+    let out = dir.join("baked.glb");
     let v = bake_report(&input, &out, &[]);
     assert_eq!(v["follow"][0]["status"], "baked", "{:#}", v["follow"]);
     assert_eq!(v["follow"][0]["mover"], depth + 1);
