@@ -36,9 +36,10 @@ pub struct BakeOptions {
     pub follow: Vec<FollowSpec>,
     /// Settings that win over every binding's own.
     pub follow_overrides: FollowOverrides,
-    /// Most bytes of new animation data the bake may write; a file that could need more is
-    /// refused before anything is resampled (see [`crate::estimate::check`]). `None`:
-    /// [`DEFAULT_MAX_OUTPUT`](crate::DEFAULT_MAX_OUTPUT).
+    /// Most bytes of new animation data the bake may write: a file that could need more (by an
+    /// upper bound from every channel's and mover's duration, key rate and source keys, see
+    /// [`key_bound`](crate::key_bound)) is refused with [`ErrorKind::OutputLimit`] before
+    /// anything is resampled. `None`: [`DEFAULT_MAX_OUTPUT`](crate::DEFAULT_MAX_OUTPUT).
     pub max_output: Option<u64>,
 }
 
@@ -48,13 +49,18 @@ pub struct BakeOptions {
 /// to `/nodes/N/translation`) that passes the filters is resampled with
 /// [`reparameterize`]. Everything else stays exactly as it was, including rotation, scale and
 /// weights channels that share a time accessor with a baked one. A sampler shared with a
-/// channel that is not baked is never modified: the baked channel gets a new sampler.
+/// channel that is not baked is never modified: the baked channel gets a new sampler. Each
+/// accessor is decoded once, and samplers that read the same accessors with the same
+/// interpolation are resampled once and share the new accessors.
 ///
 /// # Errors
 ///
 /// An [`Error`] naming the asset's file when an animation is malformed, a baked channel's data
-/// cannot be read or is not a valid track, or a filter matches nothing. The asset is unchanged
-/// then.
+/// cannot be read or is not a valid track, a filter matches nothing, the new animation data
+/// could exceed [`BakeOptions::max_output`] ([`ErrorKind::OutputLimit`]), or the duration or
+/// velocity asked for would collapse a motion into one key ([`ErrorKind::Output`]). The asset
+/// is unchanged then, except that the channels of movers along splines may already be written
+/// when the error is in a regular channel (the limit is checked before either).
 pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
     let file = asset.path.clone();
     let fail = |kind: ErrorKind| Error::new(&file, kind);
