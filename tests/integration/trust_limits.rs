@@ -95,11 +95,11 @@ fn sampler_accessors(doc: &Value) -> Vec<(u64, u64)> {
 }
 
 /// 201 samplers over one 1,000,000-key time accessor and one output accessor decoded the
-/// accessors and resampled the motion once per sampler, and held 201 results: 3.5 GB, then an
-/// allocation failure. Accessors are now decoded once per bake and identical samplers (same
-/// accessors and interpolation) resampled once, every sampler written with the one result: 0.5
-/// s and 474 MB for that file (`cargo bench --bench large`). Here 201 × 20,000 keys: one pair of
-/// new accessors serves every sampler.
+/// accessors and resampled the motion once per sampler, and held 201 results: 54 s and 7.2 GB
+/// (an allocation failure at 3.5 GB on a smaller machine). Accessors are now decoded once per
+/// bake and identical samplers (same accessors and interpolation) resampled once, every sampler
+/// written with the one result: 0.5 s and 464 MB for that file (`cargo bench --bench large`).
+/// Here 201 × 20,000 keys: one pair of new accessors serves every sampler.
 #[test]
 fn samplers_sharing_accessors_are_decoded_and_baked_once() {
     let dir = scratch("limits_shared");
@@ -131,7 +131,8 @@ fn samplers_sharing_accessors_are_decoded_and_baked_once() {
 }
 
 /// 200 movers along a spline for 33,000 s each (a 16 kB file) asked for 200 million keys: the
-/// bake ran for 83 s and aborted on a failed allocation at 3.5 GB. The bake now bounds what it
+/// bake ran for 73 s at 6.2 GB (and aborted on a failed allocation at 3.5 GB on a smaller
+/// machine). The bake now bounds what it
 /// can write from the durations, key rate and path keys before it resamples anything, and
 /// refuses the file: the bound, the limit and the largest part are in the message.
 #[test]
