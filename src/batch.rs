@@ -13,6 +13,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::config::{CONFIG_FILE, Config};
+use crate::error::FileError;
 use crate::io::access::{self, Access};
 use crate::io::atomic::Staged;
 use crate::io::{Asset, overwrite, uri};
@@ -150,7 +151,7 @@ pub struct FileOutcome {
     /// Baked, skipped or failed.
     pub status: FileStatus,
     /// The error, for a failed file.
-    pub error: Option<String>,
+    pub error: Option<FileError>,
     /// Seconds spent on it.
     pub seconds: f64,
     /// Pictures written for it.
@@ -645,14 +646,12 @@ fn bake_one(
         outcome.status = FileStatus::Cancelled;
         return (outcome, None);
     }
-    let result = (|| -> Result<Option<CacheEntry>, String> {
+    let result = (|| -> Result<Option<CacheEntry>, Failure> {
         let settings = job.found.settings(&options.settings);
         outcome.options = Some(settings.with_defaults());
-        let (bake, mut save) = settings
-            .options()
-            .map_err(|e| format!("{}: {e}", input.display()))?;
+        let (bake, mut save) = settings.options().map_err(|e| FileError::new(input, e))?;
         let access = job.found.access(&settings);
-        let mut asset = crate::load_with(input, &access).map_err(|e| e.to_string())?;
+        let mut asset = crate::load_with(input, &access)?;
         // A .gltf written from an embedded .gltf stays embedded.
         save.embed = settings.embed.unwrap_or_else(|| asset.is_embedded());
         let plot = options.plot.as_ref().map(|d| plot_file(d, job));
@@ -666,39 +665,36 @@ fn bake_one(
             }
         }
         let before = plot.as_ref().map(|_| asset.clone());
-        let mut report = crate::bake(&mut asset, &bake).map_err(|e| e.to_string())?;
+        let mut report = crate::bake(&mut asset, &bake)?;
         // What loading noticed comes first among the notes.
         report.notes.splice(0..0, asset.notes().iter().cloned());
         if matches!(options.output, Output::Dir(_)) {
             if let Some(parent) = job.output.parent().filter(|p| !p.as_os_str().is_empty()) {
                 std::fs::create_dir_all(parent)
-                    .map_err(|e| format!("'{}': cannot create folder: {e}", parent.display()))?;
+                    .map_err(|e| FileError::new(parent, format!("cannot create folder: {e}")))?;
             }
         }
         // Every file is written in full (the picture drawn) before any is put in place, so a
         // failure leaves nothing and the outcome says what is on disk.
-        let mut staged = asset.stage(&job.output, &save).map_err(|e| e.to_string())?;
+        let mut staged = asset.stage(&job.output, &save)?;
         if let (Some(file), Some(before)) = (&plot, &before) {
             if let Some(p) = file.parent() {
                 std::fs::create_dir_all(p)
-                    .map_err(|e| format!("'{}': cannot create folder: {e}", p.display()))?;
+                    .map_err(|e| FileError::new(p, format!("cannot create folder: {e}")))?;
             }
-            let (pages, pictures) = crate::plot::stage(before, &asset, &bake.reparam.speed, file)
-                .map_err(|e| e.to_string())?;
+            let (pages, pictures) = crate::plot::stage(before, &asset, &bake.reparam.speed, file)?;
             staged.append(pictures);
             outcome.plots = pages.iter().map(|p| p.display().to_string()).collect();
         }
         if cancelled() {
-            return Err(CANCELLED.into());
+            return Err(Failure::Cancelled);
         }
         commit(staged)?;
         outcome.status = FileStatus::Baked;
         outcome.report = Some(report);
         // In place, the next run reads what was just written: remember that.
         let key = match (&key, &options.output) {
-            (Some(_), Output::InPlace) => Some(key_of(
-                &crate::load_with(input, &access).map_err(|e| e.to_string())?,
-            )),
+            (Some(_), Output::InPlace) => Some(key_of(&crate::load_with(input, &access)?)),
             _ => key,
         };
         Ok(key.map(|key| CacheEntry {
@@ -709,12 +705,12 @@ fn bake_one(
     outcome.seconds = started.elapsed().as_secs_f64();
     match result {
         Ok(entry) => (outcome, entry),
-        Err(e) if e == CANCELLED => {
+        Err(Failure::Cancelled) => {
             outcome.status = FileStatus::Cancelled;
             outcome.plots.clear();
             (outcome, None)
         }
-        Err(e) => {
+        Err(Failure::Error(e)) => {
             outcome.status = FileStatus::Failed;
             outcome.error = Some(e);
             outcome.report = None;
@@ -724,14 +720,30 @@ fn bake_one(
     }
 }
 
-/// The error of a file whose run was cancelled before its output was put in place.
-const CANCELLED: &str = "cancelled";
+/// Why a file was not baked: the run was cancelled before its output was put in place, or an
+/// error.
+enum Failure {
+    Cancelled,
+    Error(FileError),
+}
+
+impl From<FileError> for Failure {
+    fn from(e: FileError) -> Self {
+        Failure::Error(e)
+    }
+}
+
+impl From<crate::Error> for Failure {
+    fn from(e: crate::Error) -> Self {
+        Failure::Error(e.into())
+    }
+}
 
 /// Puts a file's written files in place.
-fn commit(staged: Staged) -> Result<(), String> {
+fn commit(staged: Staged) -> Result<(), FileError> {
     staged
         .commit()
-        .map_err(|(at, e)| format!("{}: cannot write: {e}", at.display()))
+        .map_err(|(at, e)| FileError::new(at, format!("cannot write: {e}")))
 }
 
 #[cfg(test)]

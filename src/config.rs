@@ -17,6 +17,10 @@
 //! separators (`*` within a folder, `**` across folders). `table:FILE` speed curves and
 //! `allow-outside` folders are relative to the config's folder; a table must lie inside the
 //! config's input root or a folder allowed. Unknown keys are an error that gives the line.
+//! `accuracy`, `method`, `keep-original`, `embed`, `animation`, `node`, `follow`, `max-output`);
+//! globs match the file's path below the input folder it was found in, with `/` separators (`*`
+//! within a folder, `**` across folders). `table:FILE` speed curves are relative to the config's folder. Unknown
+//! keys are an error that gives the line.
 
 use std::path::{Path, PathBuf};
 
@@ -49,6 +53,7 @@ macro_rules! settings_struct {
             node: Option<Vec<String>>,
             follow: Option<Vec<String>>,
             allow_outside: Option<Vec<String>>,
+            max_output: Option<crate::size::ByteSize>,
         }
 
         impl $name {
@@ -68,6 +73,7 @@ macro_rules! settings_struct {
                     node: self.node.clone(),
                     follow: self.follow.clone(),
                     allow_outside: self.allow_outside.clone(),
+                    max_output: self.max_output,
                 }
             }
         }

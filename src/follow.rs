@@ -11,22 +11,27 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::str::FromStr;
 
 use glam::{DMat4, DVec3, Vec3};
+use rayon::prelude::*;
 use serde::Serialize;
 use serde_json::Value;
 
-use crate::anim::{self, Target};
+use crate::anim::{self, ChannelInfo, Target};
 use crate::bake::BakeOptions;
 use crate::curve::cubic::Cubic;
 use crate::curve::path::Path;
 use crate::error::ErrorKind;
+use crate::io::cache::AccessorCache;
 use crate::io::document::Document;
 use crate::io::edit::{self, NewAccessor};
 use crate::io::{Asset, json};
-use crate::reparam::{ReparamOptions, Reparameterized, Skip, Timing, reparameterize_path};
-use crate::report::Status;
+use crate::reparam::{
+    OutputInterpolation, ReparamOptions, Skip, Timing, key_bound, reparameterize_path,
+};
+use crate::report::{Reason, Status};
 use crate::scene::Hierarchy;
 use crate::speed::SpeedCurve;
 use crate::spline::{SplineKind, spline_path};
+use crate::text;
 use crate::track::{Interpolation, Track};
 
 /// Name of the animation bindings write to when they name none.
@@ -131,6 +136,8 @@ pub struct FollowReport {
     pub status: Status,
     /// Why it was skipped.
     pub message: Option<String>,
+    /// Why it was skipped, as a code (those of the channels).
+    pub reason: Option<Reason>,
     /// Keys written.
     pub keys_out: Option<usize>,
     /// Start and end time written.
@@ -212,19 +219,24 @@ fn check_keys(obj: &Value, allowed: &[&str], what: &str) -> Result<(), String> {
     }
 }
 
-/// The spline of `node`, if it has one.
+/// The spline of `node`, if it has one, with accessors read through `cache` (whose bound on
+/// accessors without a buffer view then holds for all the splines of a document together).
 ///
 /// # Errors
 ///
 /// [`ErrorKind::Spline`] when `extras.path` or the line mesh is malformed.
-pub(crate) fn spline_of(asset: &Asset, node: usize) -> Result<Option<SplineDef>, ErrorKind> {
+pub(crate) fn spline_of(
+    asset: &Asset,
+    cache: &AccessorCache<'_>,
+    node: usize,
+) -> Result<Option<SplineDef>, ErrorKind> {
     let doc = &asset.doc;
     let fail = |p: String| spline_err(doc, node, p);
     let Some(n) = doc.item("nodes", node) else {
         return Ok(None);
     };
     let spec = n.get("extras").and_then(|e| e.get("path"));
-    let line = line_mesh(asset, node)?;
+    let line = line_mesh(asset, cache, node)?;
     let Some(spec) = spec else {
         return Ok(line.map(|(points, closed)| SplineDef {
             kind: SplineKind::Linear,
@@ -242,7 +254,7 @@ pub(crate) fn spline_of(asset: &Asset, node: usize) -> Result<Option<SplineDef>,
     let (points, closed, source) = match (spec.get("points"), spec.get("source")) {
         (Some(_), Some(_)) => return Err(fail("extras.path has both points and source".into())),
         (Some(p), None) => (
-            points_of(asset, p).map_err(&fail)?,
+            points_of(cache, p).map_err(&fail)?,
             closed_given.unwrap_or(false),
             "extras",
         ),
@@ -330,18 +342,15 @@ pub(crate) fn spline_of(asset: &Asset, node: usize) -> Result<Option<SplineDef>,
 }
 
 /// Inline `[[x, y, z], …]` points, or the index of a `VEC3` accessor.
-fn points_of(asset: &Asset, v: &Value) -> Result<Vec<DVec3>, String> {
+fn points_of(cache: &AccessorCache<'_>, v: &Value) -> Result<Vec<DVec3>, String> {
     if let Some(i) = v.as_u64() {
-        let data = asset
-            .reader()
-            .read(i as usize, &["VEC3"])
-            .map_err(|e| match e {
-                crate::io::accessor::ReadError::Accessor(i, m)
-                | crate::io::accessor::ReadError::BufferView(i, m)
-                | crate::io::accessor::ReadError::Buffer(i, m) => {
-                    format!("points accessor ({i}): {m}")
-                }
-            })?;
+        let data = cache.read(i as usize, &["VEC3"]).map_err(|e| match e {
+            crate::io::accessor::ReadError::Accessor(i, m)
+            | crate::io::accessor::ReadError::BufferView(i, m)
+            | crate::io::accessor::ReadError::Buffer(i, m) => {
+                format!("points accessor ({i}): {m}")
+            }
+        })?;
         return Ok(data
             .data
             .chunks_exact(3)
@@ -421,7 +430,11 @@ fn children_points(doc: &Document, node: usize, order: &str) -> Result<Vec<DVec3
 
 /// The polyline a node's mesh draws, if its first line primitive makes one path:
 /// `(vertices, closed)`.
-fn line_mesh(asset: &Asset, node: usize) -> Result<Option<(Vec<DVec3>, bool)>, ErrorKind> {
+fn line_mesh(
+    asset: &Asset,
+    cache: &AccessorCache<'_>,
+    node: usize,
+) -> Result<Option<(Vec<DVec3>, bool)>, ErrorKind> {
     let doc = &asset.doc;
     let fail = |p: String| spline_err(doc, node, p);
     let Some(mesh) = doc
@@ -440,9 +453,8 @@ fn line_mesh(asset: &Asset, node: usize) -> Result<Option<(Vec<DVec3>, bool)>, E
         return Ok(None);
     };
     let mode = json::u64_field(prim, "mode").expect("found by mode");
-    let reader = asset.reader();
     let read = |i: usize, types: &[&str]| {
-        reader.read(i, types).map_err(|e| match e {
+        cache.read(i, types).map_err(|e| match e {
             crate::io::accessor::ReadError::Accessor(i, m)
             | crate::io::accessor::ReadError::BufferView(i, m)
             | crate::io::accessor::ReadError::Buffer(i, m) => {
@@ -470,7 +482,10 @@ fn line_mesh(asset: &Asset, node: usize) -> Result<Option<(Vec<DVec3>, bool)>, E
                 if f >= 0.0 && f.fract() == 0.0 && i < verts.len() {
                     Ok(i)
                 } else {
-                    Err(fail(format!("line index {f} is not a vertex")))
+                    Err(fail(format!(
+                        "line index {} is not a vertex",
+                        text::short_number32(f)
+                    )))
                 }
             })
             .collect::<Result<_, _>>()?,
@@ -527,28 +542,46 @@ fn chain_lines(indices: &[usize]) -> Result<(Vec<usize>, bool), String> {
 /// Every spline node of the document.
 pub(crate) fn splines(asset: &Asset) -> Result<Vec<(usize, SplineDef)>, ErrorKind> {
     let mut out = Vec::new();
+    let cache = AccessorCache::new(asset.reader(), []);
     for n in 0..asset.doc.len("nodes") {
-        if let Some(def) = spline_of(asset, n)? {
+        if let Some(def) = spline_of(asset, &cache, n)? {
             out.push((n, def));
         }
     }
     Ok(out)
 }
 
-/// A node named `name`, or with that index when no node has the name.
-fn find_node(doc: &Document, name: &str) -> Result<usize, String> {
-    let count = doc.len("nodes");
-    let named: Vec<usize> = (0..count)
-        .filter(|&i| doc.name("nodes", i).as_deref() == Some(name))
-        .collect();
-    match named.as_slice() {
-        [one] => Ok(*one),
-        [] => name
-            .parse::<usize>()
-            .ok()
-            .filter(|&i| i < count)
-            .ok_or_else(|| format!("no node named {name:?}")),
-        many => Err(format!("{} nodes are named {name:?}", many.len())),
+/// The nodes of a document by name, read once (so that finding a node does not scan them all).
+struct NodeNames {
+    count: usize,
+    by_name: BTreeMap<String, Vec<usize>>,
+}
+
+impl NodeNames {
+    fn new(doc: &Document) -> Self {
+        let mut by_name: BTreeMap<String, Vec<usize>> = BTreeMap::new();
+        for (i, n) in doc.items("nodes").enumerate() {
+            if let Some(name) = n.get("name").and_then(Value::as_str) {
+                by_name.entry(name.to_string()).or_default().push(i);
+            }
+        }
+        NodeNames {
+            count: doc.len("nodes"),
+            by_name,
+        }
+    }
+
+    /// A node named `name`, or with that index when no node has the name.
+    fn find(&self, name: &str) -> Result<usize, String> {
+        match self.by_name.get(name).map(Vec::as_slice).unwrap_or(&[]) {
+            [one] => Ok(*one),
+            [] => name
+                .parse::<usize>()
+                .ok()
+                .filter(|&i| i < self.count)
+                .ok_or_else(|| format!("no node named {name:?}")),
+            many => Err(format!("{} nodes are named {name:?}", many.len())),
+        }
     }
 }
 
@@ -557,6 +590,8 @@ fn find_node(doc: &Document, name: &str) -> Result<usize, String> {
 pub(crate) struct Binding {
     pub info: BindingInfo,
     pub speed: SpeedCurve,
+    /// Whether the duration or velocity is an override's, not the binding's own.
+    pub timing_asked: bool,
 }
 
 /// The bindings of the document (`extras.follow_path` on movers) merged with `cli` (which wins,
@@ -567,6 +602,7 @@ pub(crate) fn bindings(
     overrides: &FollowOverrides,
 ) -> Result<Vec<Binding>, ErrorKind> {
     let doc = &asset.doc;
+    let names = NodeNames::new(doc);
     let mut out: BTreeMap<usize, Binding> = BTreeMap::new();
     for (mover, node) in doc.items("nodes").enumerate() {
         let Some(spec) = node.get("extras").and_then(|e| e.get("follow_path")) else {
@@ -578,7 +614,7 @@ pub(crate) fn bindings(
         };
         check_keys(spec, FOLLOW_KEYS, "follow_path").map_err(&fail)?;
         let path = match spec.get("path") {
-            Some(Value::String(s)) => find_node(doc, s).map_err(&fail)?,
+            Some(Value::String(s)) => names.find(s).map_err(&fail)?,
             Some(v) => v
                 .as_u64()
                 .map(|i| i as usize)
@@ -624,14 +660,15 @@ pub(crate) fn bindings(
                     from: "extras",
                 },
                 speed,
+                timing_asked: false,
             },
         );
     }
     for spec in cli {
         let fail =
             |p: String| ErrorKind::Filter(format!("--follow {}={}: {p}", spec.path, spec.mover));
-        let path = find_node(doc, &spec.path).map_err(&fail)?;
-        let mover = find_node(doc, &spec.mover).map_err(&fail)?;
+        let path = names.find(&spec.path).map_err(&fail)?;
+        let mover = names.find(&spec.mover).map_err(&fail)?;
         let previous = out.remove(&mover);
         let (duration, velocity, start, speed, speed_text, animation) = match previous {
             Some(b) => (
@@ -667,6 +704,7 @@ pub(crate) fn bindings(
                     from: "command-line",
                 },
                 speed,
+                timing_asked: false,
             },
         );
     }
@@ -676,6 +714,7 @@ pub(crate) fn bindings(
             if overrides.duration.is_some() || overrides.velocity.is_some() {
                 b.info.duration = overrides.duration;
                 b.info.velocity = overrides.velocity;
+                b.timing_asked = true;
             }
             if let Some(s) = overrides.start {
                 b.info.start = s;
@@ -727,6 +766,53 @@ fn transform_track(t: &Track, m: &DMat4) -> Option<Track> {
     out.ok()
 }
 
+/// Most animated nodes named in the notes of one binding; more are counted.
+const MAX_NOTED: usize = 8;
+
+/// Notes on the animated nodes among `starts` and their ancestors (whose rest pose placed the
+/// path), nearest first, without repeats; at most [`MAX_NOTED`] by name, the rest counted. The
+/// walk jumps from animated node to animated node, so its cost is that of the notes.
+fn rest_pose_notes(
+    doc: &Document,
+    hierarchy: &Hierarchy,
+    animated_above: &[Option<usize>],
+    starts: [Option<usize>; 2],
+) -> Vec<String> {
+    let mut seen = BTreeSet::new();
+    let mut named = Vec::new();
+    let mut more = false;
+    for start in starts {
+        let mut at = start.and_then(|n| animated_above[n]);
+        while let Some(n) = at {
+            if !seen.insert(n) {
+                break; // the rest of this chain was walked from the other start
+            }
+            if named.len() == MAX_NOTED {
+                more = true;
+                break;
+            }
+            named.push(n);
+            at = hierarchy.parent(n).and_then(|p| animated_above[p]);
+        }
+    }
+    let mut notes: Vec<String> = named
+        .iter()
+        .map(|&n| {
+            format!(
+                "{} is animated; its rest pose was used to place the path",
+                node_place(doc, n)
+            )
+        })
+        .collect();
+    if more {
+        notes.push(format!(
+            "more animated nodes above these (only the first {MAX_NOTED} are named); their rest \
+             poses were used too"
+        ));
+    }
+    notes
+}
+
 /// What [`apply`] did.
 #[derive(Debug, Default)]
 pub(crate) struct Outcome {
@@ -736,25 +822,91 @@ pub(crate) struct Outcome {
     pub notes: Vec<String>,
 }
 
-/// Bakes every binding into its animation.
-pub(crate) fn apply(asset: &mut Asset, options: &BakeOptions) -> Result<Outcome, ErrorKind> {
+/// A binding ready to be baked: its path in world space and how to resample it, with nothing
+/// resampled yet (so that the bake can bound its output first).
+pub(crate) struct Planned {
+    info: BindingInfo,
+    kind: &'static str,
+    world: Path,
+    corners: Vec<usize>,
+    /// The inverse of the mover's parent's world matrix.
+    to_parent: DMat4,
+    reparam: ReparamOptions,
+    notes: Vec<String>,
+    /// Whether the duration or velocity is the caller's (an override), not the file's.
+    timing_asked: bool,
+}
+
+impl Planned {
+    /// The mover.
+    pub(crate) fn mover(&self) -> usize {
+        self.info.mover
+    }
+
+    /// The name of the animation the binding writes to.
+    pub(crate) fn animation(&self) -> &str {
+        &self.info.animation
+    }
+
+    /// `node 3 ("Cam") following node 0 ("Rail")`, for messages.
+    pub(crate) fn place(&self, doc: &Document) -> String {
+        format!(
+            "{} following {}",
+            node_place(doc, self.info.mover),
+            node_place(doc, self.info.path)
+        )
+    }
+
+    /// Segments of the path in world space.
+    pub(crate) fn segments(&self) -> usize {
+        self.world.segment_count()
+    }
+
+    /// The most keys the bake of this binding writes, and the bytes each takes (see
+    /// [`crate::reparam::key_bound`]; with a velocity, the duration from an upper bound of the
+    /// length).
+    pub(crate) fn key_bound(&self) -> (usize, usize) {
+        let o = &self.reparam;
+        let duration = match o.timing {
+            Timing::Duration(d) => d,
+            Timing::Velocity(v) => self.world.length_bound() / v,
+            Timing::Keep => self.world.end(),
+        };
+        let cubic = o.interpolation == OutputInterpolation::Cubic;
+        let refines = cubic
+            || o.speed != SpeedCurve::Constant
+            || !self.world.segments().iter().all(Cubic::is_line);
+        let keys = key_bound(duration, o.fps, self.world.segment_count() + 1, refines);
+        (keys, if cubic { 40 } else { 16 })
+    }
+}
+
+/// Resolves every binding: spline, world-space path, parent transform, settings.
+///
+/// # Errors
+///
+/// [`ErrorKind::Spline`] when a binding or its spline is malformed, the mover is the path node
+/// or one of its ancestors, or the mover's parent transform cannot be inverted.
+pub(crate) fn plan(asset: &Asset, options: &BakeOptions) -> Result<Vec<Planned>, ErrorKind> {
     let bindings = bindings(asset, &options.follow, &options.follow_overrides)?;
-    let mut outcome = Outcome::default();
     if bindings.is_empty() {
-        return Ok(outcome);
+        return Ok(Vec::new());
     }
     let hierarchy = Hierarchy::new(&asset.doc)?;
-    let animated: BTreeSet<usize> = anim::channels(&asset.doc)?
-        .iter()
-        .filter(|c| {
-            matches!(
-                c.target,
-                Target::Translation | Target::Rotation | Target::Scale
-            )
-        })
-        .filter_map(|c| c.node)
-        .collect();
-    let mut baked: Vec<(BindingInfo, Reparameterized)> = Vec::new();
+    let mut animated = vec![false; asset.doc.len("nodes")];
+    for c in anim::channels(&asset.doc)? {
+        if matches!(
+            c.target,
+            Target::Translation | Target::Rotation | Target::Scale
+        ) {
+            if let Some(n) = c.node {
+                animated[n] = true;
+            }
+        }
+    }
+    let animated_above = hierarchy.nearest_marked(&animated);
+    let cache = AccessorCache::new(asset.reader(), []);
+    let mut out = Vec::with_capacity(bindings.len());
     for b in bindings {
         let info = b.info.clone();
         let place = format!(
@@ -766,13 +918,13 @@ pub(crate) fn apply(asset: &mut Asset, options: &BakeOptions) -> Result<Outcome,
             place: place.clone(),
             problem: p,
         };
-        if hierarchy.chain(info.path).contains(&info.mover) {
+        if hierarchy.is_ancestor_or_self(info.mover, info.path) {
             return Err(fail(
                 "the mover is the path node or one of its ancestors, so it would move its own path"
                     .into(),
             ));
         }
-        let def = spline_of(asset, info.path)?
+        let def = spline_of(asset, &cache, info.path)?
             .ok_or_else(|| fail("the path node has no extras.path and draws no lines".into()))?;
         let local = def.path().map_err(&fail)?;
         let to_world = hierarchy.world(info.path);
@@ -784,15 +936,12 @@ pub(crate) fn apply(asset: &mut Asset, options: &BakeOptions) -> Result<Outcome,
         }
         let world = transform_path(&local, &to_world);
         let corners = world.corners();
-        let mut notes = Vec::new();
-        let mut chain = hierarchy.chain(info.path);
-        chain.extend(hierarchy.chain(info.mover).into_iter().skip(1));
-        for n in chain.into_iter().filter(|n| animated.contains(n)) {
-            notes.push(format!(
-                "{} is animated; its rest pose was used to place the path",
-                node_place(&asset.doc, n)
-            ));
-        }
+        let notes = rest_pose_notes(
+            &asset.doc,
+            &hierarchy,
+            &animated_above,
+            [Some(info.path), hierarchy.parent(info.mover)],
+        );
         let reparam = ReparamOptions {
             speed: b.speed.clone(),
             timing: match (info.duration, info.velocity) {
@@ -802,82 +951,170 @@ pub(crate) fn apply(asset: &mut Asset, options: &BakeOptions) -> Result<Outcome,
             },
             ..options.reparam.clone()
         };
-        let mut report = FollowReport {
-            binding: info.clone(),
+        out.push(Planned {
+            info,
             kind: def.kind.name(),
-            status: Status::Skipped,
-            message: None,
-            keys_out: None,
-            t0_out: None,
-            t1_out: None,
-            path_length: None,
-            speed_cv_after: None,
-            arclen_error: None,
-            corner_keys: None,
+            world,
+            corners,
+            to_parent: parent.inverse(),
+            reparam,
             notes,
-        };
-        let start = info.start as f32;
-        let result = reparameterize_path(&world, &corners, start, &reparam).and_then(|mut r| {
-            r.track = transform_track(&r.track, &parent.inverse()).ok_or(Skip::OutOfRange)?;
-            Ok(r)
+            timing_asked: b.timing_asked,
         });
-        match result {
-            Err(skip) => report.message = Some(skip.to_string()),
-            Ok(r) => {
-                report.status = Status::Baked;
-                report.keys_out = Some(r.track.len());
-                report.t0_out = Some(r.track.start());
-                report.t1_out = Some(r.track.end());
-                report.path_length = Some(r.length);
-                report.speed_cv_after = Some(r.speed_after.cv);
-                report.arclen_error = Some(r.arclen_error);
-                report.corner_keys = Some(r.corners);
-                baked.push((info, r));
+    }
+    Ok(out)
+}
+
+/// A binding's new keys, encoded, and what the report says of them.
+struct Baked {
+    info: BindingInfo,
+    interpolation: Interpolation,
+    encoded: [NewAccessor; 2],
+}
+
+/// Bakes every planned binding into its animation (on all cores; each result is encoded at once
+/// and its track dropped, so that many movers hold their keys once).
+///
+/// # Errors
+///
+/// [`ErrorKind::Output`] when the duration or velocity the caller asked for would collapse a
+/// motion to one key; otherwise as [`edit::place`].
+pub(crate) fn apply(asset: &mut Asset, planned: Vec<Planned>) -> Result<Outcome, ErrorKind> {
+    let mut outcome = Outcome::default();
+    if planned.is_empty() {
+        return Ok(outcome);
+    }
+    let results: Vec<Result<(FollowReport, Option<Baked>), ErrorKind>> = planned
+        .into_par_iter()
+        .map(|p| {
+            let mut report = FollowReport {
+                binding: p.info.clone(),
+                kind: p.kind,
+                status: Status::Skipped,
+                message: None,
+                reason: None,
+                keys_out: None,
+                t0_out: None,
+                t1_out: None,
+                path_length: None,
+                speed_cv_after: None,
+                arclen_error: None,
+                corner_keys: None,
+                notes: p.notes,
+            };
+            let start = p.info.start as f32;
+            let result =
+                reparameterize_path(&p.world, &p.corners, start, &p.reparam).and_then(|mut r| {
+                    r.track = transform_track(&r.track, &p.to_parent).ok_or(Skip::OutOfRange)?;
+                    Ok(r)
+                });
+            match result {
+                Err(Skip::Collapsed) if p.timing_asked => Err(ErrorKind::Output(format!(
+                    "{}: {}",
+                    node_place(&asset.doc, p.info.mover),
+                    collapsed_by_options(&p.reparam)
+                ))),
+                Err(skip) => {
+                    report.reason = Some(Reason::from(skip));
+                    report.message = Some(skip.to_string());
+                    Ok((report, None))
+                }
+                Ok(r) => {
+                    let t = &r.track;
+                    report.status = Status::Baked;
+                    report.keys_out = Some(t.len());
+                    report.t0_out = Some(t.start());
+                    report.t1_out = Some(t.end());
+                    report.path_length = Some(r.length);
+                    report.speed_cv_after = Some(r.speed_after.cv);
+                    report.arclen_error = Some(r.arclen_error);
+                    report.corner_keys = Some(r.corners);
+                    let outputs = if t.interpolation() == Interpolation::CubicSpline {
+                        let (a, v, b) = (t.in_tangents(), t.values(), t.out_tangents());
+                        NewAccessor::vec3s((0..3 * t.len()).map(|i| [a, v, b][i % 3][i / 3]))
+                    } else {
+                        NewAccessor::vec3s(t.values().iter().copied())
+                    };
+                    let baked = Baked {
+                        info: p.info,
+                        interpolation: t.interpolation(),
+                        encoded: [NewAccessor::times(t.times()), outputs],
+                    };
+                    Ok((report, Some(baked)))
+                }
             }
-        }
+        })
+        .collect();
+    let mut baked = Vec::new();
+    for r in results {
+        let (report, b) = r?;
         outcome.reports.push(report);
+        baked.extend(b);
     }
     write(asset, baked, &mut outcome)?;
     Ok(outcome)
 }
 
+/// Why a motion collapsed when the caller's duration or velocity made it so.
+pub(crate) fn collapsed_by_options(o: &ReparamOptions) -> String {
+    let asked = match o.timing {
+        Timing::Duration(d) => format!("the duration asked for ({} s)", text::short_number(d)),
+        Timing::Velocity(v) => {
+            format!("the velocity asked for ({} units/s)", text::short_number(v))
+        }
+        Timing::Keep => "the timing asked for".to_string(),
+    };
+    format!(
+        "{asked} makes the motion last less than 1e-3 of a frame at {} fps, so its keys would \
+         collapse into one",
+        text::short_number(o.fps)
+    )
+}
+
 /// Writes the baked bindings' channels: into the named animation (created if missing), replacing
 /// a channel that already moves the mover there.
-fn write(
-    asset: &mut Asset,
-    baked: Vec<(BindingInfo, Reparameterized)>,
-    outcome: &mut Outcome,
-) -> Result<(), ErrorKind> {
+fn write(asset: &mut Asset, baked: Vec<Baked>, outcome: &mut Outcome) -> Result<(), ErrorKind> {
     let mut requests = Vec::new();
     let mut candidates = BTreeSet::new();
     let mut rewritten = BTreeSet::new();
     let mut plan = Vec::new();
     let channels = anim::channels(&asset.doc)?;
-    for (info, r) in &baked {
-        let anim = match (0..asset.doc.len("animations"))
-            .position(|a| asset.doc.name("animations", a).as_deref() == Some(&info.animation))
-        {
-            Some(a) => a,
-            None => asset.doc.push(
-                "animations",
-                json::object([
-                    ("name", Value::from(info.animation.clone())),
-                    ("channels", Value::Array(Vec::new())),
-                    ("samplers", Value::Array(Vec::new())),
-                ]),
-            ),
+    // Read once: the first translation channel of each (animation, node), the users of each
+    // sampler, and the first animation of each name.
+    let mut translation_of: BTreeMap<(usize, usize), &ChannelInfo> = BTreeMap::new();
+    let mut users: BTreeMap<(usize, usize), usize> = BTreeMap::new();
+    for c in &channels {
+        *users.entry((c.animation, c.sampler)).or_default() += 1;
+        if let (Some(n), Target::Translation) = (c.node, &c.target) {
+            translation_of.entry((c.animation, n)).or_insert(c);
+        }
+    }
+    let mut animation_named: BTreeMap<String, usize> = BTreeMap::new();
+    for a in (0..asset.doc.len("animations")).rev() {
+        if let Some(name) = asset.doc.name("animations", a) {
+            animation_named.insert(name, a);
+        }
+    }
+    for b in baked {
+        let info = &b.info;
+        let anim = match animation_named.get(&info.animation) {
+            Some(&a) => a,
+            None => {
+                let a = asset.doc.push(
+                    "animations",
+                    json::object([
+                        ("name", Value::from(info.animation.clone())),
+                        ("channels", Value::Array(Vec::new())),
+                        ("samplers", Value::Array(Vec::new())),
+                    ]),
+                );
+                animation_named.insert(info.animation.clone(), a);
+                a
+            }
         };
-        let existing = channels.iter().find(|c| {
-            c.animation == anim && c.node == Some(info.mover) && c.target == Target::Translation
-        });
+        let existing = translation_of.get(&(anim, info.mover)).copied();
         // The old sampler is rewritten in place when nothing else uses it.
-        let in_place = existing.filter(|c| {
-            channels
-                .iter()
-                .filter(|o| o.animation == anim && o.sampler == c.sampler)
-                .count()
-                == 1
-        });
+        let in_place = existing.filter(|c| users[&(anim, c.sampler)] == 1);
         if let Some(c) = in_place {
             candidates.insert(c.input);
             candidates.insert(c.output);
@@ -887,24 +1124,18 @@ fn write(
             anim,
             existing.map(|c| (c.channel, c.sampler)),
             in_place.is_some(),
+            info.mover,
+            b.interpolation,
         ));
-        let t = &r.track;
-        let outputs = if t.interpolation() == Interpolation::CubicSpline {
-            let (a, v, b) = (t.in_tangents(), t.values(), t.out_tangents());
-            NewAccessor::vec3s((0..3 * t.len()).map(|i| [a, v, b][i % 3][i / 3]))
-        } else {
-            NewAccessor::vec3s(t.values().iter().copied())
-        };
-        requests.push(NewAccessor::times(t.times()));
-        requests.push(outputs);
+        requests.extend(b.encoded);
     }
     let placed = edit::place(asset, requests, &candidates, |a, s| {
         rewritten.contains(&(a, s))
     })?;
     outcome.notes.extend(placed.notes);
-    for (n, ((info, r), (anim, existing, in_place))) in baked.iter().zip(plan).enumerate() {
+    for (n, (anim, existing, in_place, mover, interpolation)) in plan.into_iter().enumerate() {
         let (input, output) = (placed.indices[2 * n], placed.indices[2 * n + 1]);
-        let interp = r.track.interpolation().as_gltf();
+        let interp = interpolation.as_gltf();
         let animation = asset.doc.item_mut("animations", anim).expect("exists");
         let sampler = json::object([
             ("input", Value::from(input as u64)),
@@ -937,7 +1168,7 @@ fn write(
                     (
                         "target",
                         json::object([
-                            ("node", Value::from(info.mover as u64)),
+                            ("node", Value::from(mover as u64)),
                             ("path", Value::from("translation")),
                         ]),
                     ),

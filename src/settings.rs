@@ -11,7 +11,9 @@ use crate::follow::{FollowOverrides, FollowSpec};
 use crate::io::SaveOptions;
 use crate::io::access::{self, Access};
 use crate::reparam::{OutputInterpolation, Timing};
+use crate::size::ByteSize;
 use crate::speed::SpeedCurve;
+use crate::text::short_number as short;
 
 /// One layer of settings; `None` leaves the field to the layers below.
 ///
@@ -48,6 +50,8 @@ pub struct Settings {
     /// `--allow-outside`: folders a file's URIs and speed tables may reach besides its input
     /// root (already resolved); the folders of every layer add up.
     pub allow_outside: Option<Vec<String>>,
+    /// `--max-output`: most bytes of new animation data a bake may write.
+    pub max_output: Option<ByteSize>,
 }
 
 impl Settings {
@@ -84,6 +88,7 @@ impl Settings {
                 }
                 (a, b) => pick(a, b),
             },
+            max_output: pick(&self.max_output, &over.max_output),
         }
     }
 
@@ -105,6 +110,7 @@ impl Settings {
             node: Some(Vec::new()),
             follow: Some(Vec::new()),
             allow_outside: Some(Vec::new()),
+            max_output: Some(ByteSize(crate::estimate::DEFAULT_MAX_OUTPUT)),
         };
         defaults.then(self)
     }
@@ -170,7 +176,7 @@ impl Settings {
         }
         if let Some(fps) = self.fps {
             if !(fps.is_finite() && fps > 0.0) {
-                return Err(format!("fps must be positive, found {fps}"));
+                return Err(format!("fps must be positive, found {}", short(fps)));
             }
             r.fps = fps;
         }
@@ -188,7 +194,7 @@ impl Settings {
         for (name, v) in [("duration", self.duration), ("velocity", self.velocity)] {
             if let Some(v) = v {
                 if !(v.is_finite() && v > 0.0) {
-                    return Err(format!("{name} must be positive, found {v}"));
+                    return Err(format!("{name} must be positive, found {}", short(v)));
                 }
             }
         }
@@ -199,7 +205,10 @@ impl Settings {
         };
         if let Some(a) = self.accuracy {
             if !(a.is_finite() && a > 0.0 && a < 1.0) {
-                return Err(format!("accuracy must be between 0 and 1, found {a}"));
+                return Err(format!(
+                    "accuracy must be between 0 and 1, found {}",
+                    short(a)
+                ));
             }
             r.accuracy = a;
         }
@@ -208,10 +217,11 @@ impl Settings {
         }
         if let Some(s) = self.start {
             if !s.is_finite() {
-                return Err(format!("start must be a number, found {s}"));
+                return Err(format!("start must be a number, found {}", short(s)));
             }
         }
         bake.keep_original = self.keep_original.unwrap_or(false);
+        bake.max_output = self.max_output.map(|b| b.0);
         bake.animations = self.animation.clone().unwrap_or_default();
         bake.nodes = self.node.clone().unwrap_or_default();
         bake.follow = self

@@ -63,7 +63,7 @@ pub enum TrackError {
         expected: usize,
     },
     /// A key time is NaN or infinite.
-    #[error("key time {index} is not finite ({value})")]
+    #[error("key time {index} is not finite ({})", crate::text::short_number32(*.value))]
     NonFiniteTime {
         /// Key index.
         index: usize,
@@ -77,7 +77,11 @@ pub enum TrackError {
         index: usize,
     },
     /// Key times go backwards.
-    #[error("key times decrease at key {index} ({before} then {after})")]
+    #[error(
+        "key times decrease at key {index} ({} then {})",
+        crate::text::short_number32(*.before),
+        crate::text::short_number32(*.after)
+    )]
     DecreasingTime {
         /// Index of the key whose time is smaller than its predecessor's.
         index: usize,
@@ -255,6 +259,27 @@ impl Track {
     /// Time of the last key.
     pub fn end(&self) -> f32 {
         self.times[self.times.len() - 1]
+    }
+
+    /// Whether the track never moves: every value the same and, for CUBICSPLINE, every tangent
+    /// zero (its path has zero length).
+    pub fn is_still(&self) -> bool {
+        let first = self.values[0];
+        self.values.iter().all(|&v| v == first)
+            && (self.interpolation != Interpolation::CubicSpline
+                || self
+                    .in_tangents
+                    .iter()
+                    .chain(&self.out_tangents)
+                    .all(|&t| t == Vec3::ZERO))
+    }
+
+    /// An upper bound of the path's arc length (see [`Cubic::length_bound`]), from the keys
+    /// alone, without building the path: exact for LINEAR and STEP (the polyline).
+    pub fn length_bound(&self) -> f64 {
+        (0..self.times.len() - 1)
+            .map(|k| self.segment(k).length_bound())
+            .sum()
     }
 
     /// The glTF output elements: values, or `[in, value, out]` triples for CUBICSPLINE.

@@ -9,6 +9,7 @@ pub(crate) mod access;
 pub(crate) mod accessor;
 pub(crate) mod atomic;
 pub(crate) mod buffer;
+pub(crate) mod cache;
 pub(crate) mod document;
 pub(crate) mod edit;
 mod external;

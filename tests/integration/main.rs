@@ -18,6 +18,7 @@
 //! - `writing`: what the writer does with shared data, filters, copies, folders and buffers.
 //! - `splines`: movers bound to every kind of spline node, checked in world space; three.js.
 //! - `properties`: invariants over generated tracks (proptest).
+//! - `trust_limits`: bounded work and memory, collapsed outputs and messages on hostile files.
 
 #[path = "../support/builder.rs"]
 mod builder;
@@ -40,6 +41,7 @@ mod roundtrip;
 mod samples;
 mod splines;
 mod trust_json;
+mod trust_limits;
 mod trust_reads;
 mod trust_writes;
 mod util;
