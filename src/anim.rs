@@ -89,10 +89,11 @@ pub(crate) fn animation_place(index: usize, name: Option<&str>) -> String {
 pub(crate) fn channels(doc: &Document) -> Result<Vec<ChannelInfo>, ErrorKind> {
     let nodes = doc.len("nodes");
     let accessors = doc.len("accessors");
-    let count_of = |i: usize| {
-        doc.item("accessors", i)
-            .and_then(|a| json::u64_field(&a, "count"))
-    };
+    #[derive(serde::Deserialize)]
+    struct Count {
+        count: Option<u64>,
+    }
+    let count_of = |i: usize| doc.item_as::<Count>("accessors", i).and_then(|a| a.count);
     let mut out = Vec::new();
     for (a, anim) in doc.items("animations").enumerate() {
         let anim = &*anim;

@@ -13,8 +13,9 @@ use std::borrow::Cow;
 use std::fmt;
 use std::io::{self, Write};
 use std::ops::Range;
+use std::sync::Arc;
 
-use serde::de::{self, DeserializeSeed, MapAccess, SeqAccess, Visitor};
+use serde::de::{self, DeserializeOwned, DeserializeSeed, MapAccess, SeqAccess, Visitor};
 use serde_json::Value;
 use serde_json::value::RawValue;
 
@@ -41,8 +42,9 @@ enum Member {
 enum Item {
     /// Untouched text of an element.
     Raw(Range<usize>),
-    /// An element edited or added (boxed, so that untouched elements cost 24 bytes each).
-    Value(Box<Value>),
+    /// An element edited or added (shared, so that untouched elements cost 24 bytes each and
+    /// a copy of the document copies no edited element until it is edited again).
+    Value(Arc<Value>),
 }
 
 /// How [`Document::write`] lays out the text.
@@ -194,12 +196,29 @@ impl Document {
         }
     }
 
+    /// Element `index` of the top-level array `key` read straight into `T` (fields `T` does not
+    /// name are skipped, not built), or `None` when there is no such element or it does not
+    /// fit `T`. Much cheaper than [`Document::item`] for a few fields of a large element.
+    pub(crate) fn item_as<T: DeserializeOwned>(&self, key: &str, index: usize) -> Option<T> {
+        match self.member(key)? {
+            Member::Array(items) => match items.get(index)? {
+                Item::Raw(r) => serde_json::from_slice(&self.text[r.clone()]).ok(),
+                Item::Value(v) => T::deserialize(&**v).ok(),
+            },
+            Member::Raw(_) => None,
+        }
+    }
+
     /// The `name` of element `index` of `key`, if it has one.
     pub(crate) fn name(&self, key: &str, index: usize) -> Option<String> {
-        self.item(key, index)?
-            .get("name")?
-            .as_str()
-            .map(str::to_string)
+        #[derive(serde::Deserialize)]
+        struct Named {
+            name: Option<Value>,
+        }
+        match self.item_as::<Named>(key, index)?.name? {
+            Value::String(s) => Some(s),
+            _ => None,
+        }
     }
 
     /// Element `index` of the top-level array `key`, to edit (parsed once, then kept).
@@ -216,10 +235,10 @@ impl Document {
         let item = items.get_mut(index)?;
         if let Item::Raw(r) = item {
             let v = serde_json::from_slice(&text[r.clone()]).unwrap_or(Value::Null);
-            *item = Item::Value(Box::new(v));
+            *item = Item::Value(Arc::new(v));
         }
         match item {
-            Item::Value(v) => Some(v),
+            Item::Value(v) => Some(Arc::make_mut(v)),
             Item::Raw(_) => None,
         }
     }
@@ -248,7 +267,7 @@ impl Document {
     /// Appends `value` to the top-level array `key` (created if absent); returns its index.
     pub(crate) fn push(&mut self, key: &str, value: Value) -> usize {
         let items = self.array_mut(key);
-        items.push(Item::Value(Box::new(value)));
+        items.push(Item::Value(Arc::new(value)));
         items.len() - 1
     }
 
@@ -258,7 +277,7 @@ impl Document {
     ///
     /// When there is no such element (callers replace elements they found).
     pub(crate) fn replace(&mut self, key: &str, index: usize, value: Value) {
-        self.array_mut(key)[index] = Item::Value(Box::new(value));
+        self.array_mut(key)[index] = Item::Value(Arc::new(value));
     }
 
     /// Keeps the elements of the top-level array `key` whose index `keep` accepts.
