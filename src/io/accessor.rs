@@ -20,6 +20,20 @@ pub(crate) struct Decoded {
     pub data: Vec<f32>,
 }
 
+/// The members of an accessor that reading it looks at.
+const ACCESSOR_FIELDS: &[&str] = &[
+    "bufferView",
+    "byteOffset",
+    "componentType",
+    "count",
+    "normalized",
+    "sparse",
+    "type",
+];
+
+/// The members of a buffer view that reading an accessor looks at.
+const VIEW_FIELDS: &[&str] = &["buffer", "byteOffset", "byteLength", "byteStride"];
+
 /// Component type codes.
 pub(crate) const FLOAT: u64 = 5126;
 
@@ -98,9 +112,9 @@ impl Reader<'_> {
         let err = |m: String| ReadError::Accessor(index, m);
         let acc = self
             .doc
-            .item("accessors", index)
+            .item_pick("accessors", index, ACCESSOR_FIELDS)
             .ok_or_else(|| err("does not exist".into()))?;
-        let acc = &*acc;
+        let acc = &acc;
         let component_type = json::u64_field(acc, "componentType")
             .ok_or_else(|| err("has no valid componentType".into()))?;
         let size = component_size(component_type)
@@ -197,10 +211,13 @@ impl Reader<'_> {
         accessor: usize,
     ) -> Result<Layout<'_>, ReadError> {
         let verr = |m: String| ReadError::BufferView(view, m);
-        let bv = self.doc.item("bufferViews", view).ok_or_else(|| {
-            ReadError::Accessor(accessor, format!("bufferView {view} does not exist"))
-        })?;
-        let bv = &*bv;
+        let bv = self
+            .doc
+            .item_pick("bufferViews", view, VIEW_FIELDS)
+            .ok_or_else(|| {
+                ReadError::Accessor(accessor, format!("bufferView {view} does not exist"))
+            })?;
+        let bv = &bv;
         let buffer = json::u64_field(bv, "buffer")
             .ok_or_else(|| verr("has no valid buffer".into()))? as usize;
         let view_offset = json::u64_field(bv, "byteOffset").unwrap_or(0);

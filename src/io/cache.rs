@@ -12,7 +12,16 @@ use serde_json::Value;
 
 use super::accessor::{Decoded, ReadError, Reader, components};
 use super::document::Document;
-use super::json;
+
+/// The fields of an accessor the cache looks at, read without the rest of it.
+#[derive(serde::Deserialize)]
+struct Header {
+    #[serde(rename = "type")]
+    kind: Option<String>,
+    count: Option<u64>,
+    #[serde(rename = "bufferView")]
+    buffer_view: Option<Value>,
+}
 
 /// One accessor's decoded data, filled by the first reader.
 type Slot = Arc<OnceLock<Result<Arc<Decoded>, ReadError>>>;
@@ -69,8 +78,8 @@ impl<'a> AccessorCache<'a> {
         let kind = self
             .reader
             .doc
-            .item("accessors", index)
-            .and_then(|a| a.get("type").and_then(Value::as_str).map(str::to_string));
+            .item_as::<Header>("accessors", index)
+            .and_then(|a| a.kind);
         if let Some(kind) = kind.filter(|k| !types.contains(&k.as_str())) {
             return Err(ReadError::Accessor(
                 index,
@@ -105,18 +114,14 @@ impl<'a> AccessorCache<'a> {
     /// Counts what accessor `index` expands to when it has no buffer view, against what is left
     /// of the budget.
     fn charge_zeros(&self, index: usize) -> Result<(), ReadError> {
-        let Some(acc) = self.reader.doc.item("accessors", index) else {
+        let Some(acc) = self.reader.doc.item_as::<Header>("accessors", index) else {
             return Ok(());
         };
-        if acc.get("bufferView").is_some_and(|v| !v.is_null()) {
+        if acc.buffer_view.is_some_and(|v| !v.is_null()) {
             return Ok(());
         }
-        let n = acc
-            .get("type")
-            .and_then(Value::as_str)
-            .and_then(components)
-            .unwrap_or(1) as u64;
-        let count = json::u64_field(&acc, "count").unwrap_or(0);
+        let n = acc.kind.as_deref().and_then(components).unwrap_or(1) as u64;
+        let count = acc.count.unwrap_or(0);
         let values = count.saturating_mul(n);
         let mut left = self.zeros_left.lock().expect("no reader panics");
         if values > *left as u64 {

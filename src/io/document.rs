@@ -180,16 +180,17 @@ impl Document {
         items.iter().map(|i| self.item_value(i))
     }
 
-    /// Calls `f` with each top-level key and value; an array's elements are passed one at a
-    /// time, each parsed for the call only, so that a walk over everything costs no more than
-    /// the largest element.
-    pub(crate) fn for_each_member(&self, mut f: impl FnMut(&str, &Value)) {
+    /// Calls `f` with each top-level key and value, an array's elements one at a time (each
+    /// parsed for the call only, so that a walk costs no more than the largest element), passing
+    /// only the elements whose text may hold the JSON string `needle` (see
+    /// [`Document::items_containing`]).
+    pub(crate) fn for_each_member_containing(&self, needle: &str, mut f: impl FnMut(&str, &Value)) {
         for (key, member) in &self.members {
             match member {
                 Member::Raw(r) => f(key, &self.parse_raw(r)),
-                Member::Array(items) => {
-                    for item in items {
-                        f(key, &self.item_value(item));
+                Member::Array(_) => {
+                    for (_, item) in self.items_containing(key, needle) {
+                        f(key, &item);
                     }
                 }
             }
@@ -207,6 +208,57 @@ impl Document {
             },
             Member::Raw(_) => None,
         }
+    }
+
+    /// The elements of the top-level array `key` whose text may hold the JSON string `needle`
+    /// (an edited element, or one whose raw text contains it or any `\\` escape, which could
+    /// spell it otherwise), parsed, with their indices. The others cannot contain a key or
+    /// value `needle` and are skipped without parsing.
+    pub(crate) fn items_containing<'a>(
+        &'a self,
+        key: &str,
+        needle: &'a str,
+    ) -> impl Iterator<Item = (usize, Cow<'a, Value>)> + 'a {
+        let items: &[Item] = match self.member(key) {
+            Some(Member::Array(items)) => items,
+            _ => &[],
+        };
+        let quoted = format!("\"{needle}\"");
+        let finder = memchr::memmem::Finder::new(quoted.as_bytes()).into_owned();
+        items.iter().enumerate().filter_map(move |(i, item)| {
+            let keep = match item {
+                Item::Raw(r) => {
+                    let text = &self.text[r.clone()];
+                    memchr::memchr(b'\\', text).is_some() || finder.find(text).is_some()
+                }
+                Item::Value(_) => true,
+            };
+            keep.then(|| (i, self.item_value(item)))
+        })
+    }
+
+    /// Element `index` of the top-level array `key` (if it is an object) with only the members
+    /// named in `keys`, which are parsed; the others are skipped without being built. Reading a
+    /// few fields this way costs a fraction of [`Document::item`].
+    pub(crate) fn item_pick(&self, key: &str, index: usize, keys: &[&str]) -> Option<Value> {
+        let picked = match self.member(key)? {
+            Member::Array(items) => match items.get(index)? {
+                Item::Raw(r) => {
+                    let mut de = serde_json::Deserializer::from_slice(&self.text[r.clone()]);
+                    Pick(keys).deserialize(&mut de).ok()?
+                }
+                Item::Value(v) => {
+                    let map = v.as_object()?;
+                    Some(
+                        keys.iter()
+                            .filter_map(|k| Some((k.to_string(), map.get(*k)?.clone())))
+                            .collect(),
+                    )
+                }
+            },
+            Member::Raw(_) => None,
+        };
+        picked.map(Value::Object)
     }
 
     /// The `name` of element `index` of `key`, if it has one.
@@ -503,6 +555,65 @@ impl<'de: 'a, 'a> de::Deserialize<'de> for Top<'a> {
     }
 }
 
+/// Reads the members of a JSON object named by the keys, skipping the rest; `None` for a value
+/// that is not an object.
+struct Pick<'k>(&'k [&'k str]);
+
+impl<'de> DeserializeSeed<'de> for Pick<'_> {
+    type Value = Option<serde_json::Map<String, Value>>;
+    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
+        d.deserialize_any(self)
+    }
+}
+
+impl<'de> Visitor<'de> for Pick<'_> {
+    type Value = Option<serde_json::Map<String, Value>>;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a JSON value")
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+        let mut out = serde_json::Map::new();
+        while let Some(key) = map.next_key::<Cow<'de, str>>()? {
+            if key == NUMBER_TOKEN {
+                map.next_value::<de::IgnoredAny>()?;
+                return Ok(None);
+            }
+            if self.0.contains(&key.as_ref()) {
+                out.insert(key.into_owned(), map.next_value::<Value>()?);
+            } else {
+                map.next_value::<de::IgnoredAny>()?;
+            }
+        }
+        Ok(Some(out))
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
+        while seq.next_element::<de::IgnoredAny>()?.is_some() {}
+        Ok(None)
+    }
+
+    fn visit_bool<E>(self, _: bool) -> Result<Self::Value, E> {
+        Ok(None)
+    }
+    fn visit_i64<E>(self, _: i64) -> Result<Self::Value, E> {
+        Ok(None)
+    }
+    fn visit_u64<E>(self, _: u64) -> Result<Self::Value, E> {
+        Ok(None)
+    }
+    fn visit_f64<E>(self, _: f64) -> Result<Self::Value, E> {
+        Ok(None)
+    }
+    fn visit_str<E>(self, _: &str) -> Result<Self::Value, E> {
+        Ok(None)
+    }
+    fn visit_unit<E>(self) -> Result<Self::Value, E> {
+        Ok(None)
+    }
+}
+
 /// One step of a JSON pointer.
 enum Step {
     Key(String),
@@ -695,6 +806,30 @@ mod tests {
         d.retain("accessors", |i| i != 0);
         assert_eq!(d.len("accessors"), 2);
         assert!(d.item("meshes", 0).is_none());
+    }
+
+    #[test]
+    fn picking_members_skips_the_rest() {
+        let mut d = doc(r#"{"accessors":[{"count":2,"min":[1E5],"type":"VEC3"},[1],{"count":1}]}"#);
+        assert_eq!(
+            d.item_pick("accessors", 0, &["count", "type", "absent"]),
+            Some(serde_json::json!({"count": 2, "type": "VEC3"}))
+        );
+        assert_eq!(
+            d.item_pick("accessors", 1, &["count"]),
+            None,
+            "not an object"
+        );
+        assert_eq!(
+            d.item_pick("accessors", 3, &["count"]),
+            None,
+            "no such element"
+        );
+        d.item_mut("accessors", 2).unwrap()["count"] = Value::from(5);
+        assert_eq!(
+            d.item_pick("accessors", 2, &["count"]),
+            Some(serde_json::json!({"count": 5}))
+        );
     }
 
     #[test]

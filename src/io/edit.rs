@@ -18,6 +18,16 @@ use super::document::Document;
 use super::{Asset, accessor, json, refs};
 use crate::error::ErrorKind;
 
+/// The range fields of a buffer view, read without the rest of it.
+#[derive(serde::Deserialize)]
+struct ViewRange {
+    buffer: Option<u64>,
+    #[serde(rename = "byteOffset")]
+    byte_offset: Option<u64>,
+    #[serde(rename = "byteLength")]
+    byte_length: Option<u64>,
+}
+
 /// Alignment kept for everything after a removed byte range (a multiple of every component
 /// size and of the 16 bytes some extensions ask for).
 const SHIFT_ALIGN: usize = 16;
@@ -204,8 +214,8 @@ fn free_views(asset: &Asset, freed: &[usize]) -> Vec<usize> {
     let freed_set: BTreeSet<usize> = freed.iter().copied().collect();
     let mut live = vec![0usize; views];
     let mut candidates = BTreeSet::new();
-    for (i, acc) in doc.items("accessors").enumerate() {
-        for v in refs::accessor_views(&acc) {
+    for i in 0..doc.len("accessors") {
+        for v in refs::accessor_views_of(doc, i) {
             if freed_set.contains(&i) {
                 candidates.insert(v);
             } else if let Some(c) = live.get_mut(v) {
@@ -233,14 +243,13 @@ fn cut_bytes(asset: &mut Asset, views: &[usize]) -> usize {
         return 0;
     }
     let doc = &asset.doc;
-    let range_of = |v: &Value| -> Option<(usize, Range<usize>)> {
-        let b = json::index_field(v, "buffer")?;
-        let off = json::u64_field(v, "byteOffset").unwrap_or(0) as usize;
-        let len = json::u64_field(v, "byteLength")? as usize;
-        Some((b, off..off.checked_add(len)?))
-    };
-    let all: Vec<Option<(usize, Range<usize>)>> =
-        doc.items("bufferViews").map(|v| range_of(&v)).collect();
+    let all: Vec<Option<(usize, Range<usize>)>> = (0..doc.len("bufferViews"))
+        .map(|i| {
+            let v = doc.item_as::<ViewRange>("bufferViews", i)?;
+            let (b, off) = (v.buffer? as usize, v.byte_offset.unwrap_or(0) as usize);
+            Some((b, off..off.checked_add(v.byte_length? as usize)?))
+        })
+        .collect();
     let dead: BTreeSet<usize> = views.iter().copied().collect();
     let meshopt = refs::meshopt_ranges(doc);
     let mut removed_total = 0;
@@ -310,21 +319,17 @@ fn cut_bytes(asset: &mut Asset, views: &[usize]) -> usize {
         };
         let new_len = asset.buffers[b].as_ref().map_or(0, Buffer::len);
         // Only the views whose offsets move are parsed for editing.
-        let moves = |v: &Value| -> bool {
-            let own = json::index_field(v, "buffer") == Some(b)
-                && shift(json::u64_field(v, "byteOffset").unwrap_or(0))
-                    != json::u64_field(v, "byteOffset").unwrap_or(0);
-            let ext = v
-                .get("extensions")
-                .and_then(|e| e.get("EXT_meshopt_compression"))
-                .is_some_and(|e| json::index_field(e, "buffer") == Some(b));
-            own || ext
-        };
-        let moving: Vec<usize> = asset
-            .doc
-            .items("bufferViews")
+        let meshopt_views: BTreeSet<usize> =
+            meshopt.iter().filter(|m| m.1 == b).map(|m| m.0).collect();
+        let moving: Vec<usize> = all
+            .iter()
             .enumerate()
-            .filter(|(_, v)| moves(v))
+            .filter(|(i, v)| {
+                let own = v
+                    .as_ref()
+                    .is_some_and(|(vb, r)| *vb == b && shift(r.start as u64) != r.start as u64);
+                own || meshopt_views.contains(i)
+            })
             .map(|(i, _)| i)
             .collect();
         for i in moving {

@@ -77,7 +77,8 @@ pub(crate) fn extensions(doc: &Document) -> BTreeSet<String> {
             _ => {}
         }
     }
-    doc.for_each_member(|key, v| {
+    // Only elements whose text names "extensions" can hold one.
+    doc.for_each_member_containing("extensions", |key, v| {
         if key == "extensions" {
             if let Some(exts) = v.as_object() {
                 out.extend(exts.keys().cloned());
@@ -126,15 +127,41 @@ pub(crate) fn for_each_accessor_ref(
     for skin in doc.items("skins") {
         visit(skin.get("inverseBindMatrices"));
     }
-    for (a, anim) in doc.items("animations").enumerate() {
-        for (s, sampler) in json::array(&anim, "samplers").iter().enumerate() {
+    // Animations can be large: only their samplers' accessors are read.
+    #[derive(serde::Deserialize)]
+    struct Io {
+        input: Option<u64>,
+        output: Option<u64>,
+    }
+    #[derive(serde::Deserialize)]
+    struct Samplers {
+        #[serde(default)]
+        samplers: Vec<Io>,
+    }
+    for a in 0..doc.len("animations") {
+        let ios: Vec<[Option<u64>; 2]> = match doc.item_as::<Samplers>("animations", a) {
+            Some(s) => s.samplers.iter().map(|io| [io.input, io.output]).collect(),
+            None => doc
+                .item("animations", a)
+                .map(|anim| {
+                    json::array(&anim, "samplers")
+                        .iter()
+                        .map(|s| {
+                            [s.get("input"), s.get("output")].map(|v| v.and_then(Value::as_u64))
+                        })
+                        .collect()
+                })
+                .unwrap_or_default(),
+        };
+        for (s, io) in ios.into_iter().enumerate() {
             if !skip_sampler(a, s) {
-                visit(sampler.get("input"));
-                visit(sampler.get("output"));
+                for i in io.into_iter().flatten() {
+                    visit(Some(&Value::from(i)));
+                }
             }
         }
     }
-    for node in doc.items("nodes") {
+    for (_, node) in doc.items_containing("nodes", "EXT_mesh_gpu_instancing") {
         let inst = node
             .get("extensions")
             .and_then(|e| e.get("EXT_mesh_gpu_instancing"))
@@ -143,6 +170,41 @@ pub(crate) fn for_each_accessor_ref(
         if let Some(attrs) = inst {
             attrs.values().for_each(|v| visit(Some(v)));
         }
+    }
+}
+
+/// The buffer views accessor `index` of `doc` reads (its own and its sparse parts'), read
+/// without the rest of the accessor.
+pub(crate) fn accessor_views_of(doc: &Document, index: usize) -> Vec<usize> {
+    #[derive(serde::Deserialize)]
+    struct Part {
+        #[serde(rename = "bufferView")]
+        buffer_view: Option<u64>,
+    }
+    #[derive(serde::Deserialize)]
+    struct Sparse {
+        indices: Option<Part>,
+        values: Option<Part>,
+    }
+    #[derive(serde::Deserialize)]
+    struct Views {
+        #[serde(rename = "bufferView")]
+        buffer_view: Option<u64>,
+        sparse: Option<Sparse>,
+    }
+    match doc.item_as::<Views>("accessors", index) {
+        Some(v) => {
+            let sparse = v.sparse.map(|s| [s.indices, s.values]).unwrap_or_default();
+            std::iter::once(v.buffer_view)
+                .chain(sparse.into_iter().flatten().map(|p| p.buffer_view))
+                .flatten()
+                .map(|v| v as usize)
+                .collect()
+        }
+        None => doc
+            .item("accessors", index)
+            .map(|a| accessor_views(&a))
+            .unwrap_or_default(),
     }
 }
 
@@ -232,7 +294,7 @@ pub(crate) fn for_each_other_view_ref(doc: &Document, mut f: impl FnMut(usize)) 
             f(v);
         }
     }
-    for mesh in doc.items("meshes") {
+    for (_, mesh) in doc.items_containing("meshes", "KHR_draco_mesh_compression") {
         for prim in json::array(&mesh, "primitives") {
             let draco = prim
                 .get("extensions")
@@ -248,7 +310,7 @@ pub(crate) fn for_each_other_view_ref(doc: &Document, mut f: impl FnMut(usize)) 
 /// `EXT_meshopt_compression` data, as `(view index, buffer, offset, length)`.
 pub(crate) fn meshopt_ranges(doc: &Document) -> Vec<(usize, usize, u64, u64)> {
     let mut out = Vec::new();
-    for (i, view) in doc.items("bufferViews").enumerate() {
+    for (i, view) in doc.items_containing("bufferViews", "EXT_meshopt_compression") {
         let ext = view
             .get("extensions")
             .and_then(|e| e.get("EXT_meshopt_compression"));

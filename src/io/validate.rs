@@ -150,7 +150,13 @@ pub(crate) fn integers(doc: &Document) -> Result<(), ErrorKind> {
         }
     }
     for (key, paths) in INTEGER_FIELDS {
-        for (i, item) in doc.items(key).enumerate() {
+        // Only the members the paths start with are parsed.
+        let mut first: Vec<&str> = paths.iter().filter_map(|p| p.split('/').next()).collect();
+        first.dedup();
+        for i in 0..doc.len(key) {
+            let Some(item) = doc.item_pick(key, i, &first) else {
+                continue;
+            };
             for path in *paths {
                 let steps: Vec<&str> = path.split('/').collect();
                 check_path(&item, &steps, &mut format!("/{key}/{i}"))?;
@@ -207,8 +213,14 @@ fn check_path(v: &Value, steps: &[&str], at: &mut String) -> Result<(), ErrorKin
 pub(crate) fn structure(doc: &Document, buffers: &[Option<Buffer>]) -> Result<(), ErrorKind> {
     // Each view's (byteLength, byteStride), for the accessor checks below.
     let mut views: Vec<(u64, Option<u64>)> = Vec::with_capacity(doc.len("bufferViews"));
-    for (index, v) in doc.items("bufferViews").enumerate() {
-        let v = &*v;
+    for index in 0..doc.len("bufferViews") {
+        let v = &doc
+            .item_pick(
+                "bufferViews",
+                index,
+                &["buffer", "byteOffset", "byteLength", "byteStride"],
+            )
+            .unwrap_or(Value::Null);
         let fail = |problem: String| ErrorKind::BufferView { index, problem };
         if !v.is_object() {
             return Err(fail("is not an object".into()));
@@ -249,8 +261,21 @@ pub(crate) fn structure(doc: &Document, buffers: &[Option<Buffer>]) -> Result<()
         views.push((length, stride));
     }
     let view_len = |i: usize| views[i].0;
-    for (index, a) in doc.items("accessors").enumerate() {
-        let a = &*a;
+    for index in 0..doc.len("accessors") {
+        let a = &doc
+            .item_pick(
+                "accessors",
+                index,
+                &[
+                    "bufferView",
+                    "byteOffset",
+                    "componentType",
+                    "count",
+                    "sparse",
+                    "type",
+                ],
+            )
+            .unwrap_or(Value::Null);
         let fail = |problem: String| ErrorKind::Accessor { index, problem };
         if !a.is_object() {
             return Err(fail("is not an object".into()));
