@@ -363,9 +363,68 @@ impl Document {
     ///
     /// The writer's errors.
     pub(crate) fn write(&self, out: &mut impl Write, layout: Layout) -> io::Result<()> {
+        self.write_over(&Document::default_for(self), out, layout)
+    }
+
+    /// A document holding only the members `keys` of this one (sharing its text), to edit and
+    /// then write over it with [`Document::write_over`]: a save edits the few parts it changes
+    /// without copying the rest.
+    pub(crate) fn part(&self, keys: &[&str]) -> Document {
+        Document {
+            text: self.text.clone(),
+            members: self
+                .members
+                .iter()
+                .filter(|(k, _)| keys.contains(&k.as_str()))
+                .cloned()
+                .collect(),
+        }
+    }
+
+    /// Adds this document's member `key` to `part` (see [`Document::part`]) if it is not there.
+    pub(crate) fn lend(&self, part: &mut Document, key: &str) {
+        if part.member(key).is_none() {
+            if let Some((k, m)) = self.members.iter().find(|(k, _)| k == key) {
+                part.members.push((k.clone(), m.clone()));
+            }
+        }
+    }
+
+    /// An empty part of `doc`.
+    fn default_for(doc: &Document) -> Document {
+        Document {
+            text: doc.text.clone(),
+            members: Vec::new(),
+        }
+    }
+
+    /// Writes this document with the members of `over` (a [`Document::part`] of it) in place of
+    /// its own, in this document's order; members only `over` has come last, members `over`
+    /// removed from itself are written as `over` has them.
+    ///
+    /// # Errors
+    ///
+    /// The writer's errors.
+    pub(crate) fn write_over(
+        &self,
+        over: &Document,
+        out: &mut impl Write,
+        layout: Layout,
+    ) -> io::Result<()> {
+        let mut members: Vec<(&str, &Member)> = self
+            .members
+            .iter()
+            .map(|(k, m)| (k.as_str(), over.member(k).unwrap_or(m)))
+            .collect();
+        members.extend(
+            over.members
+                .iter()
+                .filter(|(k, _)| self.member(k).is_none())
+                .map(|(k, m)| (k.as_str(), m)),
+        );
         let mut w = Tokens::new(out, layout);
-        w.open(b'{', self.members.is_empty())?;
-        for (n, (key, member)) in self.members.iter().enumerate() {
+        w.open(b'{', members.is_empty())?;
+        for (n, (key, member)) in members.iter().enumerate() {
             w.separator(n)?;
             w.key(key)?;
             match member {
@@ -383,7 +442,7 @@ impl Document {
                 }
             }
         }
-        w.close(b'}', self.members.is_empty())?;
+        w.close(b'}', members.is_empty())?;
         if layout == Layout::Pretty {
             w.out.write_all(b"\n")?;
         }

@@ -89,7 +89,8 @@ impl Asset {
             )));
         }
         let out_dir = uri::normalize(&dir);
-        let mut doc = self.doc.clone();
+        // Only the parts writing changes are copied; the rest is written from the document.
+        let mut doc = self.doc.part(EDITED);
         let moved = out_dir != self.base;
         if moved {
             rewrite_uris(&mut doc, &self.base, &out_dir);
@@ -99,7 +100,7 @@ impl Asset {
         let merged;
         let mut main = self.buffers.first().and_then(Option::as_ref);
         if format == Format::Glb {
-            if let Some(m) = merge_data_buffers(&mut doc, &self.buffers) {
+            if let Some(m) = merge_data_buffers(&mut doc, &self.doc, &self.buffers) {
                 merged = m;
                 main = Some(&merged);
             }
@@ -130,7 +131,8 @@ impl Asset {
         let mut staged = Staged::default();
         match format {
             Format::Glb => {
-                let glb = GlbWriter::new(&doc, main, &self.extra_chunks).map_err(output)?;
+                let glb =
+                    GlbWriter::new(&self.doc, &doc, main, &self.extra_chunks).map_err(output)?;
                 staged
                     .push(prepare(path, |w| glb.write(w)).map_err(|e| fail(ErrorKind::Write(e)))?);
             }
@@ -145,7 +147,7 @@ impl Asset {
                 }
                 // The JSON streams into its file: no second copy of the text is held.
                 staged.push(
-                    prepare(path, |w| doc.write(w, Layout::Pretty))
+                    prepare(path, |w| self.doc.write_over(&doc, w, Layout::Pretty))
                         .map_err(|e| fail(ErrorKind::Write(e)))?,
                 );
             }
@@ -160,9 +162,9 @@ impl Asset {
     ///
     /// An [`Error`] naming the asset's file when the GLB would reach 4 GiB.
     pub fn to_glb_bytes(&self) -> Result<Vec<u8>> {
-        let mut doc = self.doc.clone();
+        let mut doc = self.doc.part(EDITED);
         self.encode_changed_data_uris(&mut doc);
-        let merged = merge_data_buffers(&mut doc, &self.buffers);
+        let merged = merge_data_buffers(&mut doc, &self.doc, &self.buffers);
         let main = merged
             .as_ref()
             .or(self.buffers.first().and_then(Option::as_ref));
@@ -171,7 +173,7 @@ impl Asset {
             json::set(b0, "byteLength", Value::from(main.len() as u64));
             json::remove(b0, "uri");
         }
-        let glb = GlbWriter::new(&doc, main, &self.extra_chunks)
+        let glb = GlbWriter::new(&self.doc, &doc, main, &self.extra_chunks)
             .map_err(|m| Error::new(&self.path, ErrorKind::Output(m)))?;
         let mut out = Vec::with_capacity(glb.total as usize);
         glb.write(&mut out)
@@ -198,6 +200,7 @@ impl Asset {
 /// buffer and extra chunks.
 struct GlbWriter<'a> {
     doc: &'a Document,
+    over: &'a Document,
     json_len: usize,
     main: Option<&'a Buffer>,
     extra: &'a [(u32, super::buffer::Bytes)],
@@ -207,11 +210,12 @@ struct GlbWriter<'a> {
 impl<'a> GlbWriter<'a> {
     fn new(
         doc: &'a Document,
+        over: &'a Document,
         main: Option<&'a Buffer>,
         extra: &'a [(u32, super::buffer::Bytes)],
     ) -> Result<Self, String> {
         let mut counter = Counter(0);
-        doc.write(&mut counter, Layout::Compact)
+        doc.write_over(over, &mut counter, Layout::Compact)
             .expect("counting does not fail");
         let json_len = counter.0;
         let mut lens = vec![json_len];
@@ -225,6 +229,7 @@ impl<'a> GlbWriter<'a> {
         })?;
         Ok(GlbWriter {
             doc,
+            over,
             json_len,
             main,
             extra,
@@ -236,7 +241,7 @@ impl<'a> GlbWriter<'a> {
         let pad = |n: usize| n.next_multiple_of(4) - n;
         w.write_all(&glb::header(self.total))?;
         w.write_all(&glb::chunk_header(self.json_len, glb::JSON))?;
-        self.doc.write(w, Layout::Compact)?;
+        self.doc.write_over(self.over, w, Layout::Compact)?;
         w.write_all(&b"   "[..pad(self.json_len)])?;
         if let Some(main) = self.main {
             w.write_all(&glb::chunk_header(main.len(), glb::BIN))?;
@@ -251,6 +256,10 @@ impl<'a> GlbWriter<'a> {
         Ok(())
     }
 }
+
+/// The top-level members a save may edit (buffers and image URIs; buffer views too when
+/// `data:` buffers are merged into a GLB's BIN chunk).
+const EDITED: &[&str] = &["buffers", "images"];
 
 /// A writer that only counts the bytes written to it.
 struct Counter(usize);
@@ -271,9 +280,13 @@ impl Write for Counter {
 /// Only plain buffers (nothing but `uri`, `byteLength`, `name`) are moved, and only when every
 /// extension in the file is known, since buffer indices are renumbered. Returns the new buffer
 /// 0, or `None` when nothing moved.
-fn merge_data_buffers(doc: &mut Document, buffers: &[Option<Buffer>]) -> Option<Buffer> {
+fn merge_data_buffers(
+    doc: &mut Document,
+    full: &Document,
+    buffers: &[Option<Buffer>],
+) -> Option<Buffer> {
     let main = buffers.first()?.as_ref()?;
-    if !refs::unknown_extensions(doc).is_empty() {
+    if !refs::unknown_extensions(full).is_empty() {
         return None;
     }
     let movable: Vec<usize> = doc
@@ -321,6 +334,7 @@ fn merge_data_buffers(doc: &mut Document, buffers: &[Option<Buffer>]) -> Option<
         }
     };
     // Every view on a buffer after the first moved one is renumbered or relocated.
+    full.lend(doc, "bufferViews");
     let first = movable[0];
     let affected = |v: &Value| {
         let on = |t: &Value| json::index_field(t, "buffer").is_some_and(|b| b >= first);
