@@ -22,30 +22,19 @@
 // These lints aren't in Cargo.toml because they shouldn't apply to the binary, examples and tests.
 #![warn(clippy::print_stdout, clippy::print_stderr)]
 
-mod anim;
-mod arclen;
-mod bake;
-mod batch;
-mod check;
-mod config;
-mod curve;
 mod error;
-mod estimate;
-mod follow;
-mod inspect;
-mod io;
-mod measure;
-mod plot;
-mod quadrature;
-mod reparam;
-mod report;
-mod scene;
-mod settings;
+mod gltf;
+mod math;
+mod ops;
+mod pipeline;
 mod size;
-mod speed;
-mod spline;
 mod text;
-mod track;
+
+use crate::gltf as io;
+use gltf::{animation as anim, scene};
+use math::{arclen, curve, measure, quadrature, reparam, speed, spline, track};
+use ops::{bake, check, estimate, follow, inspect, plot, report};
+use pipeline::{batch, config, settings};
 
 pub use anim::{ChannelInfo, Target};
 pub use arclen::{ArclenTable, ChordTable, DEFAULT_ACCURACY, GaussTable, Method};

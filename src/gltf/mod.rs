@@ -7,6 +7,7 @@
 
 pub(crate) mod access;
 pub(crate) mod accessor;
+pub(crate) mod animation;
 pub(crate) mod atomic;
 pub(crate) mod buffer;
 pub(crate) mod cache;
@@ -19,6 +20,7 @@ mod load;
 pub(crate) mod overwrite;
 pub(crate) mod refs;
 pub(crate) mod save;
+pub(crate) mod scene;
 pub(crate) mod uri;
 mod validate;
 

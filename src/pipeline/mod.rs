@@ -1,0 +1,5 @@
+//! The pipeline layer.
+
+pub(crate) mod batch;
+pub(crate) mod config;
+pub(crate) mod settings;
