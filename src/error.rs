@@ -3,8 +3,8 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-use crate::speed::TableError;
-use crate::track::TrackError;
+use crate::math::speed::TableError;
+use crate::math::track::TrackError;
 
 /// An error about a file: reading it, understanding it, or writing the result.
 #[derive(Debug)]

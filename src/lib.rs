@@ -30,51 +30,45 @@ mod pipeline;
 mod size;
 mod text;
 
-use crate::gltf as io;
-use gltf::{animation as anim, scene};
-use math::{arclen, curve, measure, quadrature, reparam, speed, spline, track};
-use ops::{bake, check, estimate, follow, inspect, plot, report};
-use pipeline::{batch, config, settings};
-
-pub use anim::{ChannelInfo, Target};
-pub use arclen::{ArclenTable, ChordTable, DEFAULT_ACCURACY, GaussTable, Method};
-pub use bake::{BakeOptions, bake};
-pub use batch::{
-    BatchOptions, BatchReport, BatchTotals, FileOutcome, FileStatus, Found, Job, Output, Progress,
-    Shard, bake_files, bake_files_cancellable, discover, discover_with, plan_files,
-};
-pub use check::{
-    ChannelCheck, CheckOptions, CheckReport, CheckTotals, DEFAULT_MAX_CV, FileCheck, Verdict,
-    check, check_files,
-};
-pub use config::{CONFIG_FILE, Config};
-pub use curve::cubic::{Cubic, Hodograph, Side};
-pub use curve::path::Path;
 pub use error::{Error, ErrorKind, FileError, Result};
-pub use estimate::DEFAULT_MAX_OUTPUT;
-pub use follow::{
-    BindingInfo, DEFAULT_FOLLOW_ANIMATION, DEFAULT_FOLLOW_DURATION, FollowOverrides, FollowReport,
-    FollowSpec, SplineInfo,
-};
-pub use inspect::{Inspection, PathInfo, inspect};
-pub use io::{
+pub use gltf::animation::{ChannelInfo, Target};
+pub use gltf::{
     Access, Asset, ChannelData, SaveOptions, load, load_bytes, load_bytes_with, load_with,
     write_bytes as write_file,
 };
-pub use measure::{Deviation, deviation, deviation_along};
-pub use plot::{AFTER_COLOR, BEFORE_COLOR, PLOT_SIZE, plot};
-pub use reparam::{
+pub use math::arclen::{ArclenTable, ChordTable, DEFAULT_ACCURACY, GaussTable, Method};
+pub use math::curve::cubic::{Cubic, Hodograph, Side};
+pub use math::curve::path::Path;
+pub use math::measure::{Deviation, deviation, deviation_along};
+pub use math::reparam::{
     CUBIC_TOLERANCE, DEFAULT_FPS, LINEAR_TOLERANCE, MAX_KEYS, OutputInterpolation, PRECISION_ULPS,
     REFINE_EXTRA, ReparamOptions, Reparameterized, Skip, Timing, key_bound, reparameterize,
     reparameterize_path,
 };
-pub use report::{ChannelReport, Reason, Report, Status, Totals, VERSION};
-pub use settings::{Settings, parse_method, parse_speed};
+pub use math::speed::{CubicBezier, SpeedCurve, SpeedError, SpeedTable, TableError};
+pub use math::spline::{SplineError, SplineKind, bspline, catmull_rom, spline_path};
+pub use math::track::{Interpolation, SpeedStats, Track, TrackError};
+pub use ops::bake::{BakeOptions, bake};
+pub use ops::check::{
+    ChannelCheck, CheckOptions, CheckReport, CheckTotals, DEFAULT_MAX_CV, FileCheck, Verdict,
+    check, check_files,
+};
+pub use ops::estimate::DEFAULT_MAX_OUTPUT;
+pub use ops::follow::{
+    BindingInfo, DEFAULT_FOLLOW_ANIMATION, DEFAULT_FOLLOW_DURATION, FollowOverrides, FollowReport,
+    FollowSpec, SplineInfo,
+};
+pub use ops::inspect::{Inspection, PathInfo, inspect};
+pub use ops::plot::{AFTER_COLOR, BEFORE_COLOR, PLOT_SIZE, plot};
+pub use ops::report::{ChannelReport, Reason, Report, Status, Totals, VERSION};
+pub use pipeline::batch::{
+    BatchOptions, BatchReport, BatchTotals, FileOutcome, FileStatus, Found, Job, Output, Progress,
+    Shard, bake_files, bake_files_cancellable, discover, discover_with, plan_files,
+};
+pub use pipeline::config::{CONFIG_FILE, Config};
+pub use pipeline::settings::{Settings, parse_method, parse_speed};
 pub use size::ByteSize;
-pub use speed::{CubicBezier, SpeedCurve, SpeedError, SpeedTable, TableError};
-pub use spline::{SplineError, SplineKind, bspline, catmull_rom, spline_path};
 pub use text::{escape_name, escape_path, short_number};
-pub use track::{Interpolation, SpeedStats, Track, TrackError};
 
 /// The README's examples, compiled and run as doctests.
 #[cfg(doctest)]

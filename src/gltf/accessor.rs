@@ -360,7 +360,7 @@ pub(crate) fn encode(values: &[f32]) -> Vec<u8> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::buffer::Bytes;
+    use crate::gltf::buffer::Bytes;
     use serde_json::json;
 
     fn reader_test(doc: Value, data: Vec<u8>, f: impl FnOnce(&Reader)) {

@@ -3,9 +3,9 @@
 use serde_json::Value;
 
 use crate::error::ErrorKind;
-use crate::io::document::Document;
-use crate::io::json;
-use crate::track::Interpolation;
+use crate::gltf::document::Document;
+use crate::gltf::json;
+use crate::math::track::Interpolation;
 
 /// What a channel animates.
 #[derive(Clone, Debug, PartialEq, Eq)]

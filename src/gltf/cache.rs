@@ -143,7 +143,7 @@ impl<'a> AccessorCache<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::buffer::{Buffer, Bytes};
+    use crate::gltf::buffer::{Buffer, Bytes};
     use serde_json::json;
 
     #[test]

@@ -114,7 +114,7 @@ impl Asset {
     ///
     /// An [`Error`](crate::Error) naming the file when an animation is malformed.
     pub fn channels(&self) -> crate::Result<Vec<crate::ChannelInfo>> {
-        crate::anim::channels(&self.doc).map_err(|k| crate::Error::new(&self.path, k))
+        crate::gltf::animation::channels(&self.doc).map_err(|k| crate::Error::new(&self.path, k))
     }
 
     /// The keys of a translation channel (from [`Asset::channels`]) as a [`Track`](crate::Track).
@@ -124,7 +124,7 @@ impl Asset {
     /// An [`Error`](crate::Error) naming the file when the channel's data cannot be read or is
     /// not a valid track (or is not `VEC3`).
     pub fn track(&self, channel: &crate::ChannelInfo) -> crate::Result<crate::Track> {
-        crate::bake::read_track(self, channel).map_err(|k| crate::Error::new(&self.path, k))
+        crate::ops::bake::read_track(self, channel).map_err(|k| crate::Error::new(&self.path, k))
     }
 
     /// The raw keys of any channel's sampler: interpolation, input times and output
@@ -134,7 +134,7 @@ impl Asset {
     ///
     /// An [`Error`](crate::Error) naming the file when an accessor cannot be read.
     pub fn channel_data(&self, channel: &crate::ChannelInfo) -> crate::Result<ChannelData> {
-        let fail = |e| crate::Error::new(&self.path, crate::bake::read_error(e));
+        let fail = |e| crate::Error::new(&self.path, crate::ops::bake::read_error(e));
         let r = self.reader();
         let input = r.read(channel.input, &["SCALAR"]).map_err(fail)?;
         let output = r

@@ -4,8 +4,8 @@ use glam::{DMat4, DQuat, DVec3};
 use serde_json::Value;
 
 use crate::error::ErrorKind;
-use crate::io::document::Document;
-use crate::io::json;
+use crate::gltf::document::Document;
+use crate::gltf::json;
 
 /// Parents and local and world matrices of every node.
 #[derive(Debug, Clone)]

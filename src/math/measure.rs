@@ -4,10 +4,10 @@
 //! source path the object is. Its distance along the path, as a fraction of the length, should
 //! be `S(τ)`, and its distance from the path should be nil.
 
-use crate::arclen::{ArclenTable, Method};
-use crate::curve::path::Path;
-use crate::speed::SpeedCurve;
-use crate::track::Track;
+use crate::math::arclen::{ArclenTable, Method};
+use crate::math::curve::path::Path;
+use crate::math::speed::SpeedCurve;
+use crate::math::track::Track;
 
 /// Worst deviations of a baked track from its target motion.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]

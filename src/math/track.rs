@@ -2,10 +2,10 @@
 
 use glam::Vec3;
 
-use crate::curve::cubic::Cubic;
-use crate::curve::path::Path;
-use crate::curve::path::turned;
-use crate::quadrature::GL5;
+use crate::math::curve::cubic::Cubic;
+use crate::math::curve::path::Path;
+use crate::math::curve::path::turned;
+use crate::math::quadrature::GL5;
 
 /// How a sampler interpolates between keys, as in glTF 2.0 `animation.sampler.interpolation`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
@@ -521,7 +521,7 @@ impl Track {
     /// its key rate. CUBICSPLINE intervals are compared point by point (5-point Gauss–Legendre
     /// per interval). Zero-duration jumps take no time. `0` for a track that never moves, takes
     /// no time, or is STEP.
-    pub fn speed_deviation(&self, speed: &crate::speed::SpeedCurve, length: f64) -> f64 {
+    pub fn speed_deviation(&self, speed: &crate::math::speed::SpeedCurve, length: f64) -> f64 {
         let n = self.times.len();
         if n < 2 || self.interpolation == Interpolation::Step || !(length > 0.0) {
             return 0.0;
@@ -644,7 +644,7 @@ mod tests {
 
     #[test]
     fn speed_deviation_matches_the_cv_for_constant_speed_and_scores_eased_bakes() {
-        use crate::speed::SpeedCurve;
+        use crate::math::speed::SpeedCurve;
         let uneven = Track::linear(
             vec![0.0, 1.0, 1.5, 3.0],
             vec![

@@ -8,13 +8,13 @@ use std::time::Instant;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::anim::Target;
-use crate::arclen::{ArclenTable, DEFAULT_ACCURACY, Method};
 use crate::error::Result;
-use crate::io::Asset;
-use crate::settings::Settings;
-use crate::speed::SpeedCurve;
-use crate::track::Interpolation;
+use crate::gltf::Asset;
+use crate::gltf::animation::Target;
+use crate::math::arclen::{ArclenTable, DEFAULT_ACCURACY, Method};
+use crate::math::speed::SpeedCurve;
+use crate::math::track::Interpolation;
+use crate::pipeline::settings::Settings;
 
 /// The default `--max-cv`.
 pub const DEFAULT_MAX_CV: f64 = 0.01;
@@ -74,9 +74,10 @@ pub struct ChannelCheck {
 /// malformed.
 pub fn check(asset: &Asset, speed: Option<&SpeedCurve>, max_cv: f64) -> Result<Vec<ChannelCheck>> {
     let channels = asset.channels()?;
-    let bindings = crate::follow::bindings(asset, &[], &crate::follow::FollowOverrides::default())
-        .map_err(|kind| crate::error::Error::new(asset.path(), kind))?;
-    let curve_of = |ch: &crate::anim::ChannelInfo| -> SpeedCurve {
+    let bindings =
+        crate::ops::follow::bindings(asset, &[], &crate::ops::follow::FollowOverrides::default())
+            .map_err(|kind| crate::error::Error::new(asset.path(), kind))?;
+    let curve_of = |ch: &crate::gltf::animation::ChannelInfo| -> SpeedCurve {
         if let Some(s) = speed {
             return s.clone();
         }
@@ -88,9 +89,9 @@ pub fn check(asset: &Asset, speed: Option<&SpeedCurve>, max_cv: f64) -> Result<V
             })
             .map_or(SpeedCurve::Constant, |b| b.speed.clone())
     };
-    let names = crate::bake::animation_names(&asset.doc);
+    let names = crate::ops::bake::animation_names(&asset.doc);
     let kept = |a: usize| {
-        let copy = crate::bake::baked_name(names[a].as_deref(), a);
+        let copy = crate::ops::bake::baked_name(names[a].as_deref(), a);
         names.iter().any(|n| n.as_deref() == Some(copy.as_str()))
     };
     let translation: Vec<_> = channels
@@ -99,7 +100,7 @@ pub fn check(asset: &Asset, speed: Option<&SpeedCurve>, max_cv: f64) -> Result<V
         .collect();
     let mut out: Vec<Option<ChannelCheck>> = vec![None; translation.len()];
     // Samplers that read the same data are measured once (per speed curve).
-    crate::bake::tracks_by_source(asset, &translation, |track, users| {
+    crate::ops::bake::tracks_by_source(asset, &translation, |track, users| {
         let length = if track.is_still() {
             0.0
         } else {
@@ -112,7 +113,7 @@ pub fn check(asset: &Asset, speed: Option<&SpeedCurve>, max_cv: f64) -> Result<V
                 Some("STEP interpolation")
             } else if track.len() < 2 {
                 Some("one key")
-            } else if !(length > 0.0) || crate::reparam::below_precision(track.values()) {
+            } else if !(length > 0.0) || crate::math::reparam::below_precision(track.values()) {
                 Some("the path does not move")
             } else if !(track.end() > track.start()) {
                 Some("the motion takes no time")
@@ -226,13 +227,13 @@ impl CheckReport {
 /// a file that cannot be read is an error in its [`FileCheck`].
 pub fn check_files(options: &CheckOptions) -> std::result::Result<CheckReport, String> {
     let started = Instant::now();
-    let found = crate::batch::discover_with(
+    let found = crate::pipeline::batch::discover_with(
         &options.inputs,
         options.config.as_deref(),
         &[],
         &options.settings.allowed_folders(),
     )?;
-    let pool = crate::batch::pool(options.jobs, found.len())?;
+    let pool = crate::pipeline::batch::pool(options.jobs, found.len())?;
     let files: Vec<FileCheck> = pool.install(|| {
         found
             .par_iter()
@@ -246,7 +247,7 @@ pub fn check_files(options: &CheckOptions) -> std::result::Result<CheckReport, S
                 let result = settings
                     .speed
                     .as_deref()
-                    .map(crate::settings::parse_speed)
+                    .map(crate::pipeline::settings::parse_speed)
                     .transpose()
                     .map_err(|e| crate::FileError::new(&f.input, e))
                     .and_then(|speed| {

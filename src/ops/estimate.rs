@@ -7,16 +7,16 @@
 
 use std::collections::{BTreeMap, BTreeSet, HashSet};
 
-use crate::anim::{ChannelInfo, Target};
-use crate::arclen::Method;
-use crate::bake::{BakeOptions, read_error, read_track_from};
 use crate::error::ErrorKind;
-use crate::follow::Planned;
-use crate::io::Asset;
-use crate::io::cache::AccessorCache;
-use crate::reparam::{OutputInterpolation, Timing, key_bound};
-use crate::speed::SpeedCurve;
-use crate::track::Interpolation;
+use crate::gltf::Asset;
+use crate::gltf::animation::{ChannelInfo, Target};
+use crate::gltf::cache::AccessorCache;
+use crate::math::arclen::Method;
+use crate::math::reparam::{OutputInterpolation, Timing, key_bound};
+use crate::math::speed::SpeedCurve;
+use crate::math::track::Interpolation;
+use crate::ops::bake::{BakeOptions, read_error, read_track_from};
+use crate::ops::follow::Planned;
 
 /// The default limit of [`BakeOptions::max_output`]: 4 GiB (also the largest GLB).
 pub const DEFAULT_MAX_OUTPUT: u64 = 4 << 30;

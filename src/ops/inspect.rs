@@ -2,13 +2,13 @@
 
 use serde::Serialize;
 
-use crate::anim::{self, Target};
-use crate::arclen::{ArclenTable, DEFAULT_ACCURACY, Method};
-use crate::bake::tracks_by_source;
 use crate::error::{Error, Result};
-use crate::follow::{self, BindingInfo, SplineInfo};
-use crate::io::Asset;
-use crate::track::SpeedStats;
+use crate::gltf::Asset;
+use crate::gltf::animation::{self, Target};
+use crate::math::arclen::{ArclenTable, DEFAULT_ACCURACY, Method};
+use crate::math::track::SpeedStats;
+use crate::ops::bake::tracks_by_source;
+use crate::ops::follow::{self, BindingInfo, SplineInfo};
 
 /// One motion path (a translation channel) as `arcbake inspect` shows it.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -92,7 +92,7 @@ pub fn inspect(asset: &Asset) -> Result<Inspection> {
 
 fn motion_paths(asset: &Asset) -> Result<Vec<PathInfo>> {
     let fail = |kind| Error::new(asset.path(), kind);
-    let channels = anim::channels(&asset.doc).map_err(fail)?;
+    let channels = animation::channels(&asset.doc).map_err(fail)?;
     let translation: Vec<_> = channels
         .iter()
         .filter(|c| c.target == Target::Translation)

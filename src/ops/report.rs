@@ -45,9 +45,9 @@ pub enum Reason {
     Collapsed,
 }
 
-impl From<crate::reparam::Skip> for Reason {
-    fn from(skip: crate::reparam::Skip) -> Self {
-        use crate::reparam::Skip;
+impl From<crate::math::reparam::Skip> for Reason {
+    fn from(skip: crate::math::reparam::Skip) -> Self {
+        use crate::math::reparam::Skip;
         match skip {
             Skip::Step => Reason::Step,
             Skip::SingleKey => Reason::SingleKey,
@@ -151,5 +151,5 @@ pub struct Report {
     /// Things worth knowing that are not errors (e.g. kept data).
     pub notes: Vec<String>,
     /// Movers baked along spline nodes.
-    pub follow: Vec<crate::follow::FollowReport>,
+    pub follow: Vec<crate::ops::follow::FollowReport>,
 }

@@ -12,13 +12,13 @@ use std::time::Instant;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::config::{CONFIG_FILE, Config};
 use crate::error::FileError;
-use crate::io::access::{self, Access};
-use crate::io::atomic::Staged;
-use crate::io::{Asset, overwrite, uri};
-use crate::report::{Report, Status, VERSION};
-use crate::settings::Settings;
+use crate::gltf::access::{self, Access};
+use crate::gltf::atomic::Staged;
+use crate::gltf::{Asset, overwrite, uri};
+use crate::ops::report::{Report, Status, VERSION};
+use crate::pipeline::config::{CONFIG_FILE, Config};
+use crate::pipeline::settings::Settings;
 
 /// Where outputs go.
 #[derive(Clone, Debug, PartialEq)]
@@ -603,7 +603,7 @@ pub fn bake_files_cancellable(
     if let Some(p) = &manifest_path {
         manifest.version = 1;
         let text = serde_json::to_string_pretty(&manifest).expect("manifest serializes");
-        crate::io::atomic::write_bytes(p, text.as_bytes())
+        crate::gltf::atomic::write_bytes(p, text.as_bytes())
             .map_err(|e| format!("cannot write the cache manifest '{}': {e}", p.display()))?;
     }
     totals.seconds = started.elapsed().as_secs_f64();
@@ -682,7 +682,8 @@ fn bake_one(
                 std::fs::create_dir_all(p)
                     .map_err(|e| FileError::new(p, format!("cannot create folder: {e}")))?;
             }
-            let (pages, pictures) = crate::plot::stage(before, &asset, &bake.reparam.speed, file)?;
+            let (pages, pictures) =
+                crate::ops::plot::stage(before, &asset, &bake.reparam.speed, file)?;
             staged.append(pictures);
             outcome.plots = pages.iter().map(|p| p.display().to_string()).collect();
         }

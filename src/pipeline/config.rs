@@ -27,8 +27,8 @@ use std::path::{Path, PathBuf};
 use globset::{Glob, GlobMatcher};
 use serde::Deserialize;
 
-use crate::io::access::{self, Access};
-use crate::settings::Settings;
+use crate::gltf::access::{self, Access};
+use crate::pipeline::settings::Settings;
 
 /// The file name looked for at the root of the inputs.
 pub const CONFIG_FILE: &str = "arcbake.toml";
@@ -153,7 +153,7 @@ impl Config {
     /// The settings for the file at `relative` (its path below the input folder it was found
     /// in): the defaults, then every rule whose glob matches that path, in order.
     pub fn settings_for(&self, relative: &Path) -> Settings {
-        let text = crate::batch::slash_path(relative);
+        let text = crate::pipeline::batch::slash_path(relative);
         self.rules
             .iter()
             .filter(|(_, m, _)| m.is_match(&text))

@@ -5,14 +5,14 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::arclen::Method;
-use crate::bake::BakeOptions;
-use crate::follow::{FollowOverrides, FollowSpec};
-use crate::io::SaveOptions;
-use crate::io::access::{self, Access};
-use crate::reparam::{OutputInterpolation, Timing};
+use crate::gltf::SaveOptions;
+use crate::gltf::access::{self, Access};
+use crate::math::arclen::Method;
+use crate::math::reparam::{OutputInterpolation, Timing};
+use crate::math::speed::SpeedCurve;
+use crate::ops::bake::BakeOptions;
+use crate::ops::follow::{FollowOverrides, FollowSpec};
 use crate::size::ByteSize;
-use crate::speed::SpeedCurve;
 use crate::text::short_number as short;
 
 /// One layer of settings; `None` leaves the field to the layers below.
@@ -97,12 +97,12 @@ impl Settings {
     pub fn with_defaults(&self) -> Settings {
         let defaults = Settings {
             speed: Some("constant".into()),
-            fps: Some(crate::reparam::DEFAULT_FPS),
+            fps: Some(crate::math::reparam::DEFAULT_FPS),
             interpolation: Some("linear".into()),
             duration: None,
             velocity: None,
             start: None,
-            accuracy: Some(crate::arclen::DEFAULT_ACCURACY),
+            accuracy: Some(crate::math::arclen::DEFAULT_ACCURACY),
             method: Some("gauss".into()),
             keep_original: Some(false),
             embed: Some(false),
@@ -110,7 +110,7 @@ impl Settings {
             node: Some(Vec::new()),
             follow: Some(Vec::new()),
             allow_outside: Some(Vec::new()),
-            max_output: Some(ByteSize(crate::estimate::DEFAULT_MAX_OUTPUT)),
+            max_output: Some(ByteSize(crate::ops::estimate::DEFAULT_MAX_OUTPUT)),
         };
         defaults.then(self)
     }

@@ -6,7 +6,7 @@
 //! a polyline: the length is underestimated by `O(h²)` and the inverse is only first-order
 //! accurate in speed, since `s` is treated as linear in `u` between entries.
 
-use crate::curve::path::Path;
+use crate::math::curve::path::Path;
 
 /// A table of `(u, s)` pairs with `s` the cumulative chord length, inverted by linear
 /// interpolation.

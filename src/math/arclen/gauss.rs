@@ -12,9 +12,9 @@
 //! Newton's method on the exact `s(u)` (quadrature from the panel start), safeguarded by
 //! bisection inside the panel's bracket so that it converges where the speed vanishes.
 
-use crate::curve::cubic::Hodograph;
-use crate::curve::path::Path;
-use crate::quadrature::GL5;
+use crate::math::curve::cubic::Hodograph;
+use crate::math::curve::path::Path;
+use crate::math::quadrature::GL5;
 
 /// Deepest panel halving; `2⁻⁴⁰` of a segment is far below `f64` resolution of `u`.
 const MAX_DEPTH: u32 = 40;

@@ -23,7 +23,7 @@ mod gauss;
 pub use chord::ChordTable;
 pub use gauss::GaussTable;
 
-use crate::curve::path::Path;
+use crate::math::curve::path::Path;
 
 /// Default arc-length accuracy, relative to the path length.
 pub const DEFAULT_ACCURACY: f64 = 1e-6;

@@ -3,8 +3,8 @@
 use glam::DVec3;
 
 use super::*;
-use crate::curve::cubic::Cubic;
-use crate::quadrature::{GL8, integrate};
+use crate::math::curve::cubic::Cubic;
+use crate::math::quadrature::{GL8, integrate};
 
 /// Reference `s(u)`: composite 8-point Gauss–Legendre with a fixed 4096 panels per segment,
 /// independent of the adaptive scheme under test.

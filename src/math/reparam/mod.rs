@@ -11,11 +11,11 @@
 
 use glam::{DVec3, Vec3};
 
-use crate::arclen::{ArclenTable, DEFAULT_ACCURACY, Method};
-use crate::curve::cubic::{Cubic, Side};
-use crate::curve::path::Path;
-use crate::speed::SpeedCurve;
-use crate::track::{Interpolation, SpeedStats, Track};
+use crate::math::arclen::{ArclenTable, DEFAULT_ACCURACY, Method};
+use crate::math::curve::cubic::{Cubic, Side};
+use crate::math::curve::path::Path;
+use crate::math::speed::SpeedCurve;
+use crate::math::track::{Interpolation, SpeedStats, Track};
 
 /// Default output key rate, keys per second.
 pub const DEFAULT_FPS: f64 = 30.0;

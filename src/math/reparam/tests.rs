@@ -3,7 +3,7 @@
 use glam::Vec3;
 
 use super::*;
-use crate::measure::deviation;
+use crate::math::measure::deviation;
 
 fn uneven_polyline() -> Track {
     // 1 unit along x in 2 s, then 2 units along y in 1 s: speeds 0.5 and 2.

@@ -2,8 +2,8 @@
 
 use glam::DVec3;
 
-use crate::curve::cubic::Cubic;
-use crate::curve::path::Path;
+use crate::math::curve::cubic::Cubic;
+use crate::math::curve::path::Path;
 
 /// The uniform B-spline with control `points` (at least two).
 ///

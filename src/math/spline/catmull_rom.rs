@@ -12,8 +12,8 @@
 
 use glam::DVec3;
 
-use crate::curve::cubic::Cubic;
-use crate::curve::path::Path;
+use crate::math::curve::cubic::Cubic;
+use crate::math::curve::path::Path;
 
 /// The Catmull–Rom spline through `points` (at least two).
 ///

@@ -6,8 +6,8 @@ mod catmull_rom;
 
 use glam::DVec3;
 
-use crate::curve::cubic::Cubic;
-use crate::curve::path::Path;
+use crate::math::curve::cubic::Cubic;
+use crate::math::curve::path::Path;
 
 pub use bspline::bspline;
 pub use catmull_rom::catmull_rom;

@@ -7,18 +7,18 @@ use glam::Vec3;
 use rayon::prelude::*;
 use serde_json::Value;
 
-use crate::anim::{self, ChannelInfo, Target};
 use crate::error::{Error, ErrorKind, Result};
-use crate::estimate;
-use crate::follow::{self, FollowOverrides, FollowSpec};
-use crate::io::accessor::{FLOAT, ReadError};
-use crate::io::cache::AccessorCache;
-use crate::io::document::Document;
-use crate::io::edit::{self, NewAccessor};
-use crate::io::{Asset, json};
-use crate::reparam::{ReparamOptions, Skip, Timing, reparameterize};
-use crate::report::{ChannelReport, Reason, Report, Status, Totals, VERSION};
-use crate::track::{Interpolation, Track};
+use crate::gltf::accessor::{FLOAT, ReadError};
+use crate::gltf::animation::{self, ChannelInfo, Target};
+use crate::gltf::cache::AccessorCache;
+use crate::gltf::document::Document;
+use crate::gltf::edit::{self, NewAccessor};
+use crate::gltf::{Asset, json};
+use crate::math::reparam::{ReparamOptions, Skip, Timing, reparameterize};
+use crate::math::track::{Interpolation, Track};
+use crate::ops::estimate;
+use crate::ops::follow::{self, FollowOverrides, FollowSpec};
+use crate::ops::report::{ChannelReport, Reason, Report, Status, Totals, VERSION};
 
 /// Options of [`bake`]. Field names follow the command-line flags.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -65,7 +65,7 @@ pub struct BakeOptions {
 pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
     let file = asset.path.clone();
     let fail = |kind: ErrorKind| Error::new(&file, kind);
-    let before = anim::channels(&asset.doc).map_err(fail)?;
+    let before = animation::channels(&asset.doc).map_err(fail)?;
     // Spline bindings first: the channels they write are new motion, not re-timed. Nothing is
     // resampled before the output is bounded.
     let planned = follow::plan(asset, options).map_err(fail)?;
@@ -73,7 +73,7 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
     let selected = select(&asset.doc, &before, options, false).map_err(fail)?;
     estimate::check(asset, &before, &selected, &planned, options).map_err(fail)?;
     let followed = follow::apply(asset, planned).map_err(fail)?;
-    let channels = anim::channels(&asset.doc).map_err(fail)?;
+    let channels = animation::channels(&asset.doc).map_err(fail)?;
     let mut selected = select(&asset.doc, &channels, options, true).map_err(fail)?;
     for (ch, sel) in channels.iter().zip(selected.iter_mut()) {
         if followed.generated.contains(&(ch.animation, ch.channel)) {
@@ -285,13 +285,13 @@ fn check_animation_data(
         }
         let place = format!(
             "{} sampler {}",
-            anim::animation_place(ch.animation, ch.animation_name.as_deref()),
+            animation::animation_place(ch.animation, ch.animation_name.as_deref()),
             ch.sampler
         );
         for (what, index) in [("input", ch.input), ("output", ch.output)] {
             let acc = doc
                 .item("accessors", index)
-                .expect("checked by anim::channels");
+                .expect("checked by animation::channels");
             let view =
                 json::index_field(&acc, "bufferView").and_then(|v| doc.item("bufferViews", v));
             for (holder, obj) in [("accessor", Some(&*acc)), ("bufferView", view.as_deref())] {
@@ -304,7 +304,7 @@ fn check_animation_data(
                 for name in exts.keys() {
                     let problem = if name.ends_with("_meshopt_compression") {
                         format!("is compressed with {name}, which arcbake cannot decode")
-                    } else if !crate::io::refs::KNOWN.contains(&name.as_str()) {
+                    } else if !crate::gltf::refs::KNOWN.contains(&name.as_str()) {
                         format!(
                             "carries the extension {name}, which may change how its data is read"
                         )
@@ -451,7 +451,7 @@ pub(crate) fn read_track_from(
     let input = cache
         .doc()
         .item("accessors", ch.input)
-        .expect("checked by anim::channels");
+        .expect("checked by animation::channels");
     if json::u64_field(&input, "componentType") != Some(FLOAT) {
         return Err(ErrorKind::Accessor {
             index: ch.input,
@@ -468,7 +468,7 @@ pub(crate) fn read_track_from(
     Track::new(ch.interpolation, times.data.clone(), values).map_err(|source| ErrorKind::Track {
         place: format!(
             "{} sampler {} (input accessor {}, output accessor {})",
-            anim::animation_place(ch.animation, ch.animation_name.as_deref()),
+            animation::animation_place(ch.animation, ch.animation_name.as_deref()),
             ch.sampler,
             ch.input,
             ch.output

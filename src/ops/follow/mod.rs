@@ -15,24 +15,24 @@ use rayon::prelude::*;
 use serde::Serialize;
 use serde_json::Value;
 
-use crate::anim::{self, ChannelInfo, Target};
-use crate::bake::BakeOptions;
-use crate::curve::cubic::Cubic;
-use crate::curve::path::Path;
 use crate::error::ErrorKind;
-use crate::io::cache::AccessorCache;
-use crate::io::document::Document;
-use crate::io::edit::{self, NewAccessor};
-use crate::io::{Asset, json};
-use crate::reparam::{
+use crate::gltf::animation::{self, ChannelInfo, Target};
+use crate::gltf::cache::AccessorCache;
+use crate::gltf::document::Document;
+use crate::gltf::edit::{self, NewAccessor};
+use crate::gltf::scene::Hierarchy;
+use crate::gltf::{Asset, json};
+use crate::math::curve::cubic::Cubic;
+use crate::math::curve::path::Path;
+use crate::math::reparam::{
     OutputInterpolation, ReparamOptions, Skip, Timing, key_bound, reparameterize_path,
 };
-use crate::report::{Reason, Status};
-use crate::scene::Hierarchy;
-use crate::speed::SpeedCurve;
-use crate::spline::{SplineKind, spline_path};
+use crate::math::speed::SpeedCurve;
+use crate::math::spline::{SplineKind, spline_path};
+use crate::math::track::{Interpolation, Track};
+use crate::ops::bake::BakeOptions;
+use crate::ops::report::{Reason, Status};
 use crate::text;
-use crate::track::{Interpolation, Track};
 
 /// Name of the animation bindings write to when they name none.
 pub const DEFAULT_FOLLOW_ANIMATION: &str = "follow_path";
@@ -345,9 +345,9 @@ pub(crate) fn spline_of(
 fn points_of(cache: &AccessorCache<'_>, v: &Value) -> Result<Vec<DVec3>, String> {
     if let Some(i) = v.as_u64() {
         let data = cache.read(i as usize, &["VEC3"]).map_err(|e| match e {
-            crate::io::accessor::ReadError::Accessor(i, m)
-            | crate::io::accessor::ReadError::BufferView(i, m)
-            | crate::io::accessor::ReadError::Buffer(i, m) => {
+            crate::gltf::accessor::ReadError::Accessor(i, m)
+            | crate::gltf::accessor::ReadError::BufferView(i, m)
+            | crate::gltf::accessor::ReadError::Buffer(i, m) => {
                 format!("points accessor ({i}): {m}")
             }
         })?;
@@ -455,9 +455,9 @@ fn line_mesh(
     let mode = json::u64_field(prim, "mode").expect("found by mode");
     let read = |i: usize, types: &[&str]| {
         cache.read(i, types).map_err(|e| match e {
-            crate::io::accessor::ReadError::Accessor(i, m)
-            | crate::io::accessor::ReadError::BufferView(i, m)
-            | crate::io::accessor::ReadError::Buffer(i, m) => {
+            crate::gltf::accessor::ReadError::Accessor(i, m)
+            | crate::gltf::accessor::ReadError::BufferView(i, m)
+            | crate::gltf::accessor::ReadError::Buffer(i, m) => {
                 fail(format!("line mesh data ({i}): {m}"))
             }
         })
@@ -637,8 +637,12 @@ pub(crate) fn bindings(
             Some(Value::String(s)) => s.clone(),
             Some(v) => return Err(fail(format!("speed {v} is not a speed curve"))),
         };
-        let speed = crate::settings::parse_speed_in(&speed_text, &asset.base, Some(&asset.access))
-            .map_err(&fail)?;
+        let speed = crate::pipeline::settings::parse_speed_in(
+            &speed_text,
+            &asset.base,
+            Some(&asset.access),
+        )
+        .map_err(&fail)?;
         let animation = match spec.get("animation") {
             None => DEFAULT_FOLLOW_ANIMATION.to_string(),
             Some(Value::String(s)) => s.clone(),
@@ -863,7 +867,7 @@ impl Planned {
     }
 
     /// The most keys the bake of this binding writes, and the bytes each takes (see
-    /// [`crate::reparam::key_bound`]; with a velocity, the duration from an upper bound of the
+    /// [`crate::math::reparam::key_bound`]; with a velocity, the duration from an upper bound of the
     /// length).
     pub(crate) fn key_bound(&self) -> (usize, usize) {
         let o = &self.reparam;
@@ -894,7 +898,7 @@ pub(crate) fn plan(asset: &Asset, options: &BakeOptions) -> Result<Vec<Planned>,
     }
     let hierarchy = Hierarchy::new(&asset.doc)?;
     let mut animated = vec![false; asset.doc.len("nodes")];
-    for c in anim::channels(&asset.doc)? {
+    for c in animation::channels(&asset.doc)? {
         if matches!(
             c.target,
             Target::Translation | Target::Rotation | Target::Scale
@@ -1078,7 +1082,7 @@ fn write(asset: &mut Asset, baked: Vec<Baked>, outcome: &mut Outcome) -> Result<
     let mut candidates = BTreeSet::new();
     let mut rewritten = BTreeSet::new();
     let mut plan = Vec::new();
-    let channels = anim::channels(&asset.doc)?;
+    let channels = animation::channels(&asset.doc)?;
     // Read once: the first translation channel of each (animation, node), the users of each
     // sampler, and the first animation of each name.
     let mut translation_of: BTreeMap<(usize, usize), &ChannelInfo> = BTreeMap::new();

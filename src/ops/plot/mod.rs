@@ -7,12 +7,12 @@ mod series;
 
 use std::path::{Path, PathBuf};
 
-use crate::anim::Target;
 use crate::error::{Error, ErrorKind, Result};
-use crate::io::Asset;
-use crate::io::atomic::Staged;
-use crate::speed::SpeedCurve;
-use crate::track::Track;
+use crate::gltf::Asset;
+use crate::gltf::animation::Target;
+use crate::gltf::atomic::Staged;
+use crate::math::speed::SpeedCurve;
+use crate::math::track::Track;
 
 /// Page size in pixels: width and height.
 pub const PLOT_SIZE: (u32, u32) = (render::WIDTH, render::HEIGHT);
@@ -27,7 +27,7 @@ pub const AFTER_COLOR: [u8; 3] = [render::AFTER.0, render::AFTER.1, render::AFTE
 fn changed_channels(before: &Asset, after: &Asset) -> Result<Vec<(String, Option<Track>, Track)>> {
     let b_channels = before.channels()?;
     let a_channels = after.channels()?;
-    let b_names = crate::bake::animation_names(&before.doc);
+    let b_names = crate::ops::bake::animation_names(&before.doc);
     let mut out = Vec::new();
     for ch in a_channels
         .iter()
@@ -37,7 +37,7 @@ fn changed_channels(before: &Asset, after: &Asset) -> Result<Vec<(String, Option
             Some(n) => b_names
                 .iter()
                 .enumerate()
-                .position(|(a, b)| crate::bake::baked_name(b.as_deref(), a) == n)
+                .position(|(a, b)| crate::ops::bake::baked_name(b.as_deref(), a) == n)
                 .or_else(|| b_names.iter().position(|b| b.as_deref() == Some(n))),
             None => (ch.animation < b_names.len() && b_names[ch.animation].is_none())
                 .then_some(ch.animation),

@@ -281,7 +281,7 @@ pub(crate) fn render(
     heading: &str,
     pictures: &[ChannelPicture],
     file: &Path,
-    staged: &mut crate::io::atomic::Staged,
+    staged: &mut crate::gltf::atomic::Staged,
 ) -> Result<Vec<PathBuf>, String> {
     register_font()?;
     let svg = file
@@ -323,7 +323,7 @@ pub(crate) fn render(
                 .map_err(|e| format!("PNG encoding failed: {e}"))?;
             png
         };
-        let page = crate::io::atomic::prepare(path, |w| std::io::Write::write_all(w, &bytes))
+        let page = crate::gltf::atomic::prepare(path, |w| std::io::Write::write_all(w, &bytes))
             .map_err(|e| format!("'{}': cannot write: {e}", path.display()))?;
         staged.push(page);
     }

@@ -3,9 +3,9 @@
 
 use glam::{DVec2, DVec3};
 
-use crate::arclen::{ArclenTable, Method};
-use crate::speed::SpeedCurve;
-use crate::track::Track;
+use crate::math::arclen::{ArclenTable, Method};
+use crate::math::speed::SpeedCurve;
+use crate::math::track::Track;
 
 /// Samples per curve.
 const SAMPLES: usize = 600;
