@@ -49,10 +49,7 @@ pub use math::speed::{CubicBezier, SpeedCurve, SpeedError, SpeedTable, TableErro
 pub use math::spline::{SplineError, SplineKind, bspline, catmull_rom, spline_path};
 pub use math::track::{Interpolation, SpeedStats, Track, TrackError};
 pub use ops::bake::{BakeOptions, bake};
-pub use ops::check::{
-    ChannelCheck, CheckOptions, CheckReport, CheckTotals, DEFAULT_MAX_CV, FileCheck, Verdict,
-    check, check_files,
-};
+pub use ops::check::{ChannelCheck, DEFAULT_MAX_CV, Verdict, check};
 pub use ops::estimate::DEFAULT_MAX_OUTPUT;
 pub use ops::follow::{
     BindingInfo, DEFAULT_FOLLOW_ANIMATION, DEFAULT_FOLLOW_DURATION, FollowOverrides, FollowReport,
@@ -65,6 +62,7 @@ pub use pipeline::batch::{
     BatchOptions, BatchReport, BatchTotals, FileOutcome, FileStatus, Found, Job, Output, Progress,
     Shard, bake_files, bake_files_cancellable, discover, discover_with, plan_files,
 };
+pub use pipeline::check::{CheckOptions, CheckReport, CheckTotals, FileCheck, check_files};
 pub use pipeline::config::{CONFIG_FILE, Config};
 pub use pipeline::settings::{Settings, parse_method, parse_speed};
 pub use size::ByteSize;

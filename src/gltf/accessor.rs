@@ -12,6 +12,7 @@ use serde_json::Value;
 use super::buffer::Buffer;
 use super::document::Document;
 use super::json;
+use crate::error::ErrorKind;
 
 /// A decoded accessor: `count` elements of `components` floats each, flat.
 #[derive(Debug, Clone, PartialEq)]
@@ -91,6 +92,17 @@ pub(crate) enum ReadError {
     Accessor(usize, String),
     BufferView(usize, String),
     Buffer(usize, String),
+}
+
+impl From<ReadError> for ErrorKind {
+    /// The error named after the accessor, buffer view or buffer at fault.
+    fn from(e: ReadError) -> Self {
+        match e {
+            ReadError::Accessor(index, problem) => ErrorKind::Accessor { index, problem },
+            ReadError::BufferView(index, problem) => ErrorKind::BufferView { index, problem },
+            ReadError::Buffer(index, problem) => ErrorKind::Buffer { index, problem },
+        }
+    }
 }
 
 /// Reads accessors of one document.

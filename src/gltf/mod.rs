@@ -21,6 +21,8 @@ pub(crate) mod overwrite;
 pub(crate) mod refs;
 pub(crate) mod save;
 pub(crate) mod scene;
+pub(crate) mod speed_table;
+pub(crate) mod tracks;
 pub(crate) mod uri;
 mod validate;
 
@@ -124,7 +126,7 @@ impl Asset {
     /// An [`Error`](crate::Error) naming the file when the channel's data cannot be read or is
     /// not a valid track (or is not `VEC3`).
     pub fn track(&self, channel: &crate::ChannelInfo) -> crate::Result<crate::Track> {
-        crate::ops::bake::read_track(self, channel).map_err(|k| crate::Error::new(&self.path, k))
+        tracks::read_track(self, channel).map_err(|k| crate::Error::new(&self.path, k))
     }
 
     /// The raw keys of any channel's sampler: interpolation, input times and output
@@ -134,7 +136,7 @@ impl Asset {
     ///
     /// An [`Error`](crate::Error) naming the file when an accessor cannot be read.
     pub fn channel_data(&self, channel: &crate::ChannelInfo) -> crate::Result<ChannelData> {
-        let fail = |e| crate::Error::new(&self.path, crate::ops::bake::read_error(e));
+        let fail = |e: accessor::ReadError| crate::Error::new(&self.path, e.into());
         let r = self.reader();
         let input = r.read(channel.input, &["SCALAR"]).map_err(fail)?;
         let output = r

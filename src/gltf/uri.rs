@@ -137,6 +137,14 @@ pub(crate) fn normalize(path: &Path) -> PathBuf {
     out
 }
 
+/// `p` with `/` between its components, whatever the platform (for globs, shards and keys).
+pub(crate) fn slash_path(p: &Path) -> String {
+    p.components()
+        .map(|c| c.as_os_str().to_string_lossy())
+        .collect::<Vec<_>>()
+        .join("/")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

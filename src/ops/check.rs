@@ -1,11 +1,8 @@
 //! `check`: a gate for CI. Every translation channel's speed is compared with the speed curve it
 //! should have, and channels further from it than `max_cv` fail, so assets that were never baked
-//! (or were baked with the wrong curve) stop the build.
+//! (or were baked with the wrong curve) stop the build. (Over many files:
+//! [`check_files`](crate::check_files).)
 
-use std::path::PathBuf;
-use std::time::Instant;
-
-use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::error::Result;
@@ -14,7 +11,6 @@ use crate::gltf::animation::Target;
 use crate::math::arclen::{ArclenTable, DEFAULT_ACCURACY, Method};
 use crate::math::speed::SpeedCurve;
 use crate::math::track::Interpolation;
-use crate::pipeline::settings::Settings;
 
 /// The default `--max-cv`.
 pub const DEFAULT_MAX_CV: f64 = 0.01;
@@ -100,7 +96,7 @@ pub fn check(asset: &Asset, speed: Option<&SpeedCurve>, max_cv: f64) -> Result<V
         .collect();
     let mut out: Vec<Option<ChannelCheck>> = vec![None; translation.len()];
     // Samplers that read the same data are measured once (per speed curve).
-    crate::ops::bake::tracks_by_source(asset, &translation, |track, users| {
+    crate::gltf::tracks::tracks_by_source(asset, &translation, |track, users| {
         let length = if track.is_still() {
             0.0
         } else {
@@ -154,135 +150,4 @@ pub fn check(asset: &Asset, speed: Option<&SpeedCurve>, max_cv: f64) -> Result<V
     })
     .map_err(|kind| crate::error::Error::new(asset.path(), kind))?;
     Ok(out.into_iter().flatten().collect())
-}
-
-/// Options of [`check_files`].
-#[derive(Clone, Debug)]
-pub struct CheckOptions {
-    /// Files and folders (folders searched recursively for `*.gltf` and `*.glb`).
-    pub inputs: Vec<PathBuf>,
-    /// Settings from the command line (only `speed` and `allow-outside` matter), over
-    /// `arcbake.toml`'s.
-    pub settings: Settings,
-    /// A config file for every input, instead of the `arcbake.toml` at each input's root.
-    pub config: Option<PathBuf>,
-    /// The threshold.
-    pub max_cv: f64,
-    /// Files read at once.
-    pub jobs: usize,
-}
-
-/// One file's result.
-#[derive(Clone, Debug, Serialize)]
-pub struct FileCheck {
-    /// The file.
-    pub input: String,
-    /// Its translation channels, or nothing when it could not be read.
-    pub channels: Vec<ChannelCheck>,
-    /// Why it could not be read.
-    pub error: Option<crate::FileError>,
-}
-
-/// Totals of a check.
-#[derive(Clone, Debug, Default, Serialize)]
-pub struct CheckTotals {
-    /// Files checked.
-    pub files: usize,
-    /// Files that could not be read.
-    pub errors: usize,
-    /// Channels measured.
-    pub checked: usize,
-    /// Channels above the threshold.
-    pub failed: usize,
-    /// Channels ignored.
-    pub ignored: usize,
-    /// Wall time, seconds.
-    pub seconds: f64,
-}
-
-/// The result of [`check_files`].
-#[derive(Clone, Debug, Serialize)]
-pub struct CheckReport {
-    /// The threshold used.
-    pub max_cv: f64,
-    /// Every file, in input order.
-    pub files: Vec<FileCheck>,
-    /// Totals.
-    pub totals: CheckTotals,
-}
-
-impl CheckReport {
-    /// Whether every file was read and no channel failed.
-    pub fn passed(&self) -> bool {
-        self.totals.errors == 0 && self.totals.failed == 0
-    }
-}
-
-/// Checks every file of the inputs, `jobs` at once; each file is compared with the speed curve
-/// its settings give (`arcbake.toml` then the command line; constant by default).
-///
-/// # Errors
-///
-/// A message for problems of the inputs themselves (missing input, malformed config, no files);
-/// a file that cannot be read is an error in its [`FileCheck`].
-pub fn check_files(options: &CheckOptions) -> std::result::Result<CheckReport, String> {
-    let started = Instant::now();
-    let found = crate::pipeline::batch::discover_with(
-        &options.inputs,
-        options.config.as_deref(),
-        &[],
-        &options.settings.allowed_folders(),
-    )?;
-    let pool = crate::pipeline::batch::pool(options.jobs, found.len())?;
-    let files: Vec<FileCheck> = pool.install(|| {
-        found
-            .par_iter()
-            .map(|f| {
-                let settings = f.settings(&options.settings);
-                let mut out = FileCheck {
-                    input: f.input.display().to_string(),
-                    channels: Vec::new(),
-                    error: None,
-                };
-                let result = settings
-                    .speed
-                    .as_deref()
-                    .map(crate::pipeline::settings::parse_speed)
-                    .transpose()
-                    .map_err(|e| crate::FileError::new(&f.input, e))
-                    .and_then(|speed| {
-                        let asset = crate::load_with(&f.input, &f.access(&settings))?;
-                        Ok(check(&asset, speed.as_ref(), options.max_cv)?)
-                    });
-                match result {
-                    Ok(c) => out.channels = c,
-                    Err(e) => out.error = Some(e),
-                }
-                out
-            })
-            .collect()
-    });
-    let mut totals = CheckTotals {
-        files: files.len(),
-        ..CheckTotals::default()
-    };
-    for f in &files {
-        totals.errors += usize::from(f.error.is_some());
-        for c in &f.channels {
-            match c.verdict {
-                Verdict::Pass => totals.checked += 1,
-                Verdict::Fail => {
-                    totals.checked += 1;
-                    totals.failed += 1;
-                }
-                Verdict::Ignored => totals.ignored += 1,
-            }
-        }
-    }
-    totals.seconds = started.elapsed().as_secs_f64();
-    Ok(CheckReport {
-        max_cv: options.max_cv,
-        files,
-        totals,
-    })
 }

@@ -11,11 +11,12 @@ use crate::error::ErrorKind;
 use crate::gltf::Asset;
 use crate::gltf::animation::{ChannelInfo, Target};
 use crate::gltf::cache::AccessorCache;
+use crate::gltf::tracks::read_track_from;
 use crate::math::arclen::Method;
 use crate::math::reparam::{OutputInterpolation, Timing, key_bound};
 use crate::math::speed::SpeedCurve;
 use crate::math::track::Interpolation;
-use crate::ops::bake::{BakeOptions, read_error, read_track_from};
+use crate::ops::bake::BakeOptions;
 use crate::ops::follow::Planned;
 
 /// The default limit of [`BakeOptions::max_output`]: 4 GiB (also the largest GLB).
@@ -119,7 +120,7 @@ pub(crate) fn check(
             };
             (track.len(), track.length_bound() / v)
         } else {
-            let times = cache.read(ch.input, &["SCALAR"]).map_err(read_error)?;
+            let times = cache.read(ch.input, &["SCALAR"]).map_err(ErrorKind::from)?;
             let (first, last) = (times.data[0], times.data[times.data.len() - 1]);
             let duration = match o.timing {
                 Timing::Duration(d) => d,

@@ -5,9 +5,9 @@ use serde::Serialize;
 use crate::error::{Error, Result};
 use crate::gltf::Asset;
 use crate::gltf::animation::{self, Target};
+use crate::gltf::tracks::tracks_by_source;
 use crate::math::arclen::{ArclenTable, DEFAULT_ACCURACY, Method};
 use crate::math::track::SpeedStats;
-use crate::ops::bake::tracks_by_source;
 use crate::ops::follow::{self, BindingInfo, SplineInfo};
 
 /// One motion path (a translation channel) as `arcbake inspect` shows it.

@@ -61,7 +61,7 @@ impl Shard {
     /// Whether the file at `relative` (to its input root) is in this share: decided by a hash of
     /// the path, so adding or removing other files never moves a file between shares.
     pub fn takes(&self, relative: &Path) -> bool {
-        let key = slash_path(relative);
+        let key = uri::slash_path(relative);
         let h = blake3::hash(key.as_bytes());
         let n = u64::from_le_bytes(h.as_bytes()[..8].try_into().expect("8 bytes"));
         (n % self.count as u64) as usize == self.index - 1
@@ -206,14 +206,6 @@ pub enum Progress<'a> {
     Begin(&'a Path),
     /// A file is done.
     Done(&'a Path, FileStatus),
-}
-
-/// `p` with `/` between its components, whatever the platform (for globs, shards and keys).
-pub(crate) fn slash_path(p: &Path) -> String {
-    p.components()
-        .map(|c| c.as_os_str().to_string_lossy())
-        .collect::<Vec<_>>()
-        .join("/")
 }
 
 fn is_gltf(p: &Path) -> bool {

@@ -153,7 +153,7 @@ impl Config {
     /// The settings for the file at `relative` (its path below the input folder it was found
     /// in): the defaults, then every rule whose glob matches that path, in order.
     pub fn settings_for(&self, relative: &Path) -> Settings {
-        let text = crate::pipeline::batch::slash_path(relative);
+        let text = crate::gltf::uri::slash_path(relative);
         self.rules
             .iter()
             .filter(|(_, m, _)| m.is_match(&text))

@@ -1,5 +1,6 @@
 //! The pipeline layer.
 
 pub(crate) mod batch;
+pub(crate) mod check;
 pub(crate) mod config;
 pub(crate) mod settings;

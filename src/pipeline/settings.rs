@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::gltf::SaveOptions;
-use crate::gltf::access::{self, Access};
+use crate::gltf::access::Access;
+use crate::gltf::speed_table::read_speed;
 use crate::math::arclen::Method;
 use crate::math::reparam::{OutputInterpolation, Timing};
 use crate::math::speed::SpeedCurve;
@@ -254,29 +255,7 @@ impl Settings {
 ///
 /// The parse error, or the table file's problem, as a message naming it (never quoting it).
 pub fn parse_speed(spec: &str) -> Result<SpeedCurve, String> {
-    parse_speed_in(spec, Path::new(""), None)
-}
-
-/// [`parse_speed`] with `table:FILE` relative to `base`, and, with `access`, refused unless it
-/// leads inside its folders (a table named in a glTF).
-pub(crate) fn parse_speed_in(
-    spec: &str,
-    base: &Path,
-    access: Option<&Access>,
-) -> Result<SpeedCurve, String> {
-    if let Some(file) = spec.strip_prefix("table:") {
-        let mut path = base.join(file);
-        if let Some(a) = access {
-            path = a
-                .resolve(&path)
-                .map_err(|e| format!("speed table '{file}' {e}"))?;
-        }
-        let text = access::read_regular_text(&path)
-            .map_err(|e| format!("cannot read speed table '{}': {e}", path.display()))?;
-        return SpeedCurve::table(&text)
-            .map_err(|e| format!("speed table '{}': {e}", path.display()));
-    }
-    spec.parse::<SpeedCurve>().map_err(|e| e.to_string())
+    read_speed(spec, Path::new(""), None)
 }
 
 /// A `--method` spec: `gauss`, `adaptive` or `uniform:M`.

@@ -3,16 +3,15 @@
 
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 
-use glam::Vec3;
 use rayon::prelude::*;
 use serde_json::Value;
 
 use crate::error::{Error, ErrorKind, Result};
-use crate::gltf::accessor::{FLOAT, ReadError};
 use crate::gltf::animation::{self, ChannelInfo, Target};
 use crate::gltf::cache::AccessorCache;
 use crate::gltf::document::Document;
 use crate::gltf::edit::{self, NewAccessor};
+use crate::gltf::tracks::read_track_from;
 use crate::gltf::{Asset, json};
 use crate::math::reparam::{ReparamOptions, Skip, Timing, reparameterize};
 use crate::math::track::{Interpolation, Track};
@@ -321,7 +320,7 @@ fn check_animation_data(
             continue;
         }
         if checked.insert(("input", ch.input)) {
-            let times = cache.read(ch.input, &["SCALAR"]).map_err(read_error)?;
+            let times = cache.read(ch.input, &["SCALAR"]).map_err(ErrorKind::from)?;
             let times = &times.data;
             let at = format!("{place} (input accessor {})", ch.input);
             if let Some(i) = times.iter().position(|t| !t.is_finite()) {
@@ -347,7 +346,7 @@ fn check_animation_data(
         if checked.insert(("output", ch.output)) {
             let values = cache
                 .read(ch.output, &["SCALAR", "VEC2", "VEC3", "VEC4"])
-                .map_err(read_error)?;
+                .map_err(ErrorKind::from)?;
             if let Some(i) = values.data.iter().position(|v| !v.is_finite()) {
                 return Err(ErrorKind::Track {
                     place: format!("{place} (output accessor {})", ch.output),
@@ -428,87 +427,6 @@ fn resolve(
         }
     }
     Ok(Some(out))
-}
-
-pub(crate) fn read_error(e: ReadError) -> ErrorKind {
-    match e {
-        ReadError::Accessor(index, problem) => ErrorKind::Accessor { index, problem },
-        ReadError::BufferView(index, problem) => ErrorKind::BufferView { index, problem },
-        ReadError::Buffer(index, problem) => ErrorKind::Buffer { index, problem },
-    }
-}
-
-/// Reads a translation sampler's keys as a [`Track`].
-pub(crate) fn read_track(asset: &Asset, ch: &ChannelInfo) -> Result<Track, ErrorKind> {
-    read_track_from(&AccessorCache::new(asset.reader(), []), ch)
-}
-
-/// [`read_track`] through `cache`, so that accessors shared by several samplers are decoded once.
-pub(crate) fn read_track_from(
-    cache: &AccessorCache<'_>,
-    ch: &ChannelInfo,
-) -> Result<Track, ErrorKind> {
-    let input = cache
-        .doc()
-        .item("accessors", ch.input)
-        .expect("checked by animation::channels");
-    if json::u64_field(&input, "componentType") != Some(FLOAT) {
-        return Err(ErrorKind::Accessor {
-            index: ch.input,
-            problem: "animation input (time) accessors must have FLOAT components".into(),
-        });
-    }
-    let times = cache.read(ch.input, &["SCALAR"]).map_err(read_error)?;
-    let values = cache.read(ch.output, &["VEC3"]).map_err(read_error)?;
-    let values: Vec<Vec3> = values
-        .data
-        .chunks_exact(3)
-        .map(|c| Vec3::new(c[0], c[1], c[2]))
-        .collect();
-    Track::new(ch.interpolation, times.data.clone(), values).map_err(|source| ErrorKind::Track {
-        place: format!(
-            "{} sampler {} (input accessor {}, output accessor {})",
-            animation::animation_place(ch.animation, ch.animation_name.as_deref()),
-            ch.sampler,
-            ch.input,
-            ch.output
-        ),
-        source,
-    })
-}
-
-/// Reads the track of every distinct source among `channels` once (the samplers that read the
-/// same accessors with the same interpolation share one), in file order, and calls `f` with it
-/// and the indices (into `channels`) of the channels that read it. One track is held at a time.
-///
-/// # Errors
-///
-/// The first source's read error, named after its first channel; or `f`'s.
-pub(crate) fn tracks_by_source(
-    asset: &Asset,
-    channels: &[&ChannelInfo],
-    mut f: impl FnMut(&Track, &[usize]) -> Result<(), ErrorKind>,
-) -> Result<(), ErrorKind> {
-    let mut groups: Vec<Vec<usize>> = Vec::new();
-    let mut by_source: HashMap<(usize, usize, Interpolation), usize> = HashMap::new();
-    for (i, ch) in channels.iter().enumerate() {
-        let g = *by_source
-            .entry((ch.input, ch.output, ch.interpolation))
-            .or_insert_with(|| {
-                groups.push(Vec::new());
-                groups.len() - 1
-            });
-        groups[g].push(i);
-    }
-    let plan = groups
-        .iter()
-        .flat_map(|g| [channels[g[0]].input, channels[g[0]].output]);
-    let cache = AccessorCache::new(asset.reader(), plan);
-    for g in &groups {
-        let track = read_track_from(&cache, channels[g[0]])?;
-        f(&track, g)?;
-    }
-    Ok(())
 }
 
 /// The two accessors of a baked sampler, encoded.

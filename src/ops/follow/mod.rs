@@ -637,12 +637,9 @@ pub(crate) fn bindings(
             Some(Value::String(s)) => s.clone(),
             Some(v) => return Err(fail(format!("speed {v} is not a speed curve"))),
         };
-        let speed = crate::pipeline::settings::parse_speed_in(
-            &speed_text,
-            &asset.base,
-            Some(&asset.access),
-        )
-        .map_err(&fail)?;
+        let speed =
+            crate::gltf::speed_table::read_speed(&speed_text, &asset.base, Some(&asset.access))
+                .map_err(&fail)?;
         let animation = match spec.get("animation") {
             None => DEFAULT_FOLLOW_ANIMATION.to_string(),
             Some(Value::String(s)) => s.clone(),

@@ -1,0 +1,143 @@
+//! `check` over files: every input's translation channels against the speed curve its settings
+//! give, `jobs` files at once; a file that cannot be read is an error in its entry, and the others
+//! go on.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::ops::check::{ChannelCheck, Verdict, check};
+use crate::pipeline::settings::Settings;
+
+/// Options of [`check_files`].
+#[derive(Clone, Debug)]
+pub struct CheckOptions {
+    /// Files and folders (folders searched recursively for `*.gltf` and `*.glb`).
+    pub inputs: Vec<PathBuf>,
+    /// Settings from the command line (only `speed` and `allow-outside` matter), over
+    /// `arcbake.toml`'s.
+    pub settings: Settings,
+    /// A config file for every input, instead of the `arcbake.toml` at each input's root.
+    pub config: Option<PathBuf>,
+    /// The threshold.
+    pub max_cv: f64,
+    /// Files read at once.
+    pub jobs: usize,
+}
+
+/// One file's result.
+#[derive(Clone, Debug, Serialize)]
+pub struct FileCheck {
+    /// The file.
+    pub input: String,
+    /// Its translation channels, or nothing when it could not be read.
+    pub channels: Vec<ChannelCheck>,
+    /// Why it could not be read.
+    pub error: Option<crate::error::FileError>,
+}
+
+/// Totals of a check.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct CheckTotals {
+    /// Files checked.
+    pub files: usize,
+    /// Files that could not be read.
+    pub errors: usize,
+    /// Channels measured.
+    pub checked: usize,
+    /// Channels above the threshold.
+    pub failed: usize,
+    /// Channels ignored.
+    pub ignored: usize,
+    /// Wall time, seconds.
+    pub seconds: f64,
+}
+
+/// The result of [`check_files`].
+#[derive(Clone, Debug, Serialize)]
+pub struct CheckReport {
+    /// The threshold used.
+    pub max_cv: f64,
+    /// Every file, in input order.
+    pub files: Vec<FileCheck>,
+    /// Totals.
+    pub totals: CheckTotals,
+}
+
+impl CheckReport {
+    /// Whether every file was read and no channel failed.
+    pub fn passed(&self) -> bool {
+        self.totals.errors == 0 && self.totals.failed == 0
+    }
+}
+
+/// Checks every file of the inputs, `jobs` at once; each file is compared with the speed curve
+/// its settings give (`arcbake.toml` then the command line; constant by default).
+///
+/// # Errors
+///
+/// A message for problems of the inputs themselves (missing input, malformed config, no files);
+/// a file that cannot be read is an error in its [`FileCheck`].
+pub fn check_files(options: &CheckOptions) -> std::result::Result<CheckReport, String> {
+    let started = Instant::now();
+    let found = crate::pipeline::batch::discover_with(
+        &options.inputs,
+        options.config.as_deref(),
+        &[],
+        &options.settings.allowed_folders(),
+    )?;
+    let pool = crate::pipeline::batch::pool(options.jobs, found.len())?;
+    let files: Vec<FileCheck> = pool.install(|| {
+        found
+            .par_iter()
+            .map(|f| {
+                let settings = f.settings(&options.settings);
+                let mut out = FileCheck {
+                    input: f.input.display().to_string(),
+                    channels: Vec::new(),
+                    error: None,
+                };
+                let result = settings
+                    .speed
+                    .as_deref()
+                    .map(crate::pipeline::settings::parse_speed)
+                    .transpose()
+                    .map_err(|e| crate::error::FileError::new(&f.input, e))
+                    .and_then(|speed| {
+                        let asset = crate::gltf::load_with(&f.input, &f.access(&settings))?;
+                        Ok(check(&asset, speed.as_ref(), options.max_cv)?)
+                    });
+                match result {
+                    Ok(c) => out.channels = c,
+                    Err(e) => out.error = Some(e),
+                }
+                out
+            })
+            .collect()
+    });
+    let mut totals = CheckTotals {
+        files: files.len(),
+        ..CheckTotals::default()
+    };
+    for f in &files {
+        totals.errors += usize::from(f.error.is_some());
+        for c in &f.channels {
+            match c.verdict {
+                Verdict::Pass => totals.checked += 1,
+                Verdict::Fail => {
+                    totals.checked += 1;
+                    totals.failed += 1;
+                }
+                Verdict::Ignored => totals.ignored += 1,
+            }
+        }
+    }
+    totals.seconds = started.elapsed().as_secs_f64();
+    Ok(CheckReport {
+        max_cv: options.max_cv,
+        files,
+        totals,
+    })
+}
