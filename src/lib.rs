@@ -48,7 +48,7 @@ pub use math::reparam::{
 pub use math::speed::{CubicBezier, SpeedCurve, SpeedError, SpeedTable, TableError};
 pub use math::spline::{SplineError, SplineKind, bspline, catmull_rom, spline_path};
 pub use math::track::{Interpolation, SpeedStats, Track, TrackError};
-pub use ops::bake::{BakeOptions, bake};
+pub use ops::bake::{BakeOptions, ChannelReport, Report, Totals, bake};
 pub use ops::check::{ChannelCheck, DEFAULT_MAX_CV, Verdict, check};
 pub use ops::estimate::DEFAULT_MAX_OUTPUT;
 pub use ops::follow::{
@@ -57,7 +57,7 @@ pub use ops::follow::{
 };
 pub use ops::inspect::{Inspection, PathInfo, inspect};
 pub use ops::plot::{AFTER_COLOR, BEFORE_COLOR, PLOT_SIZE, plot};
-pub use ops::report::{ChannelReport, Reason, Report, Status, Totals, VERSION};
+pub use ops::report::{Reason, Status, VERSION};
 pub use pipeline::batch::{
     BatchOptions, BatchReport, BatchTotals, FileOutcome, FileStatus, Found, Job, Output, Progress,
     Shard, bake_files, bake_files_cancellable, discover, discover_with, plan_files,

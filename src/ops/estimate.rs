@@ -13,17 +13,16 @@ use crate::gltf::animation::{ChannelInfo, Target};
 use crate::gltf::cache::AccessorCache;
 use crate::gltf::tracks::read_track_from;
 use crate::math::arclen::Method;
-use crate::math::reparam::{OutputInterpolation, Timing, key_bound};
+use crate::math::reparam::{OutputInterpolation, ReparamOptions, Timing, key_bound};
 use crate::math::speed::SpeedCurve;
 use crate::math::track::Interpolation;
-use crate::ops::bake::BakeOptions;
 use crate::ops::follow::Planned;
 
-/// The default limit of [`BakeOptions::max_output`]: 4 GiB (also the largest GLB).
+/// The default limit of [`BakeOptions::max_output`](crate::BakeOptions::max_output): 4 GiB (also the largest GLB).
 pub const DEFAULT_MAX_OUTPUT: u64 = 4 << 30;
 
-/// Refuses a bake whose new animation data could exceed `options.max_output`
-/// ([`DEFAULT_MAX_OUTPUT`] when unset).
+/// Refuses a bake whose new animation data could exceed `limit` bytes (the bake's
+/// `max_output`, [`DEFAULT_MAX_OUTPUT`] when unset) when resampled with `options`.
 ///
 /// The bound adds, for every distinct source sampler among the `selected` translation
 /// `channels` (those a binding will replace left out) and every `planned` binding,
@@ -42,10 +41,10 @@ pub(crate) fn check(
     channels: &[ChannelInfo],
     selected: &[bool],
     planned: &[Planned],
-    options: &BakeOptions,
+    options: &ReparamOptions,
+    limit: u64,
 ) -> Result<(), ErrorKind> {
-    let limit = options.max_output.unwrap_or(DEFAULT_MAX_OUTPUT);
-    let o = &options.reparam;
+    let o = options;
     let cubic = o.interpolation == OutputInterpolation::Cubic;
     let per_key: u64 = if cubic { 40 } else { 16 };
     let mut total: u64 = 0;

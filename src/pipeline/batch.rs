@@ -16,7 +16,8 @@ use crate::error::FileError;
 use crate::gltf::access::{self, Access};
 use crate::gltf::atomic::Staged;
 use crate::gltf::{Asset, overwrite, uri};
-use crate::ops::report::{Report, Status, VERSION};
+use crate::ops::bake::Report;
+use crate::ops::report::{Status, VERSION};
 use crate::pipeline::config::{CONFIG_FILE, Config};
 use crate::pipeline::settings::Settings;
 

@@ -16,6 +16,7 @@ use crate::math::curve::cubic::{Cubic, Side};
 use crate::math::curve::path::Path;
 use crate::math::speed::SpeedCurve;
 use crate::math::track::{Interpolation, SpeedStats, Track};
+use crate::text::short_number;
 
 /// Default output key rate, keys per second.
 pub const DEFAULT_FPS: f64 = 30.0;
@@ -87,6 +88,25 @@ pub struct ReparamOptions {
     pub accuracy: f64,
     /// How the arc-length table is built.
     pub method: Method,
+}
+
+impl ReparamOptions {
+    /// Why a motion collapsed into one key when it is these options' duration or velocity (the
+    /// caller's, not the file's) that made it last less than 1e-3 of a frame.
+    pub(crate) fn collapse_message(&self) -> String {
+        let asked = match self.timing {
+            Timing::Duration(d) => format!("the duration asked for ({} s)", short_number(d)),
+            Timing::Velocity(v) => {
+                format!("the velocity asked for ({} units/s)", short_number(v))
+            }
+            Timing::Keep => "the timing asked for".to_string(),
+        };
+        format!(
+            "{asked} makes the motion last less than 1e-3 of a frame at {} fps, so its keys \
+             would collapse into one",
+            short_number(self.fps)
+        )
+    }
 }
 
 impl Default for ReparamOptions {

@@ -15,9 +15,13 @@ use crate::gltf::tracks::read_track_from;
 use crate::gltf::{Asset, json};
 use crate::math::reparam::{ReparamOptions, Skip, Timing, reparameterize};
 use crate::math::track::{Interpolation, Track};
-use crate::ops::estimate;
+
+mod report;
+
+use crate::ops::estimate::{self, DEFAULT_MAX_OUTPUT};
 use crate::ops::follow::{self, FollowOverrides, FollowSpec};
-use crate::ops::report::{ChannelReport, Reason, Report, Status, Totals, VERSION};
+use crate::ops::report::{Reason, Status, VERSION};
+pub use report::{ChannelReport, Report, Totals};
 
 /// Options of [`bake`]. Field names follow the command-line flags.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -67,10 +71,17 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
     let before = animation::channels(&asset.doc).map_err(fail)?;
     // Spline bindings first: the channels they write are new motion, not re-timed. Nothing is
     // resampled before the output is bounded.
-    let planned = follow::plan(asset, options).map_err(fail)?;
+    let planned = follow::plan(
+        asset,
+        &options.follow,
+        &options.follow_overrides,
+        &options.reparam,
+    )
+    .map_err(fail)?;
     // A filter may name the animation a binding creates: before the bindings, it matches nothing.
     let selected = select(&asset.doc, &before, options, false).map_err(fail)?;
-    estimate::check(asset, &before, &selected, &planned, options).map_err(fail)?;
+    let limit = options.max_output.unwrap_or(DEFAULT_MAX_OUTPUT);
+    estimate::check(asset, &before, &selected, &planned, &options.reparam, limit).map_err(fail)?;
     let followed = follow::apply(asset, planned).map_err(fail)?;
     let channels = animation::channels(&asset.doc).map_err(fail)?;
     let mut selected = select(&asset.doc, &channels, options, true).map_err(fail)?;
@@ -101,7 +112,7 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
                 return Err(ErrorKind::Output(format!(
                     "{}: {}",
                     work.info.place(),
-                    follow::collapsed_by_options(&options.reparam)
+                    options.reparam.collapse_message()
                 )));
             }
             work.source = Some(SourceSummary {

@@ -30,7 +30,6 @@ use crate::math::reparam::{
 use crate::math::speed::SpeedCurve;
 use crate::math::spline::{SplineKind, spline_path};
 use crate::math::track::{Interpolation, Track};
-use crate::ops::bake::BakeOptions;
 use crate::ops::report::{Reason, Status};
 use crate::text;
 
@@ -888,8 +887,13 @@ impl Planned {
 ///
 /// [`ErrorKind::Spline`] when a binding or its spline is malformed, the mover is the path node
 /// or one of its ancestors, or the mover's parent transform cannot be inverted.
-pub(crate) fn plan(asset: &Asset, options: &BakeOptions) -> Result<Vec<Planned>, ErrorKind> {
-    let bindings = bindings(asset, &options.follow, &options.follow_overrides)?;
+pub(crate) fn plan(
+    asset: &Asset,
+    cli: &[FollowSpec],
+    overrides: &FollowOverrides,
+    reparam: &ReparamOptions,
+) -> Result<Vec<Planned>, ErrorKind> {
+    let bindings = bindings(asset, cli, overrides)?;
     if bindings.is_empty() {
         return Ok(Vec::new());
     }
@@ -950,7 +954,7 @@ pub(crate) fn plan(asset: &Asset, options: &BakeOptions) -> Result<Vec<Planned>,
                 (None, Some(v)) => Timing::Velocity(v),
                 (None, None) => Timing::Duration(DEFAULT_FOLLOW_DURATION),
             },
-            ..options.reparam.clone()
+            ..reparam.clone()
         };
         out.push(Planned {
             info,
@@ -1013,7 +1017,7 @@ pub(crate) fn apply(asset: &mut Asset, planned: Vec<Planned>) -> Result<Outcome,
                 Err(Skip::Collapsed) if p.timing_asked => Err(ErrorKind::Output(format!(
                     "{}: {}",
                     node_place(&asset.doc, p.info.mover),
-                    collapsed_by_options(&p.reparam)
+                    p.reparam.collapse_message()
                 ))),
                 Err(skip) => {
                     report.reason = Some(Reason::from(skip));
@@ -1054,22 +1058,6 @@ pub(crate) fn apply(asset: &mut Asset, planned: Vec<Planned>) -> Result<Outcome,
     }
     write(asset, baked, &mut outcome)?;
     Ok(outcome)
-}
-
-/// Why a motion collapsed when the caller's duration or velocity made it so.
-pub(crate) fn collapsed_by_options(o: &ReparamOptions) -> String {
-    let asked = match o.timing {
-        Timing::Duration(d) => format!("the duration asked for ({} s)", text::short_number(d)),
-        Timing::Velocity(v) => {
-            format!("the velocity asked for ({} units/s)", text::short_number(v))
-        }
-        Timing::Keep => "the timing asked for".to_string(),
-    };
-    format!(
-        "{asked} makes the motion last less than 1e-3 of a frame at {} fps, so its keys would \
-         collapse into one",
-        text::short_number(o.fps)
-    )
 }
 
 /// Writes the baked bindings' channels: into the named animation (created if missing), replacing
