@@ -53,9 +53,9 @@ pub use ops::check::{ChannelCheck, DEFAULT_MAX_CV, Verdict, check};
 pub use ops::estimate::DEFAULT_MAX_OUTPUT;
 pub use ops::follow::{
     BindingInfo, DEFAULT_FOLLOW_ANIMATION, DEFAULT_FOLLOW_DURATION, FollowOverrides, FollowReport,
-    FollowSpec, SplineInfo,
+    FollowSpec,
 };
-pub use ops::inspect::{Inspection, PathInfo, inspect};
+pub use ops::inspect::{Inspection, PathInfo, SplineInfo, inspect};
 pub use ops::plot::{AFTER_COLOR, BEFORE_COLOR, PLOT_SIZE, plot};
 pub use ops::report::{Reason, Status, VERSION};
 pub use pipeline::batch::{

@@ -1,5 +1,6 @@
 //! Small helpers over the glTF document kept as a `serde_json::Value`.
 
+use glam::DVec3;
 use serde_json::{Map, Number, Value};
 
 /// Mutable `doc[key][index]`.
@@ -65,6 +66,35 @@ pub(crate) fn set(obj: &mut Value, key: &str, value: Value) {
 pub(crate) fn remove(obj: &mut Value, key: &str) {
     if let Some(map) = obj.as_object_mut() {
         map.shift_remove(key);
+    }
+}
+
+/// An `[x, y, z]` of finite numbers.
+pub(crate) fn vec3(v: &Value) -> Option<DVec3> {
+    let a = v.as_array().filter(|a| a.len() == 3)?;
+    let f = |i: usize| a[i].as_f64().filter(|x| x.is_finite());
+    Some(DVec3::new(f(0)?, f(1)?, f(2)?))
+}
+
+/// Refuses an object `what` (e.g. `extras.path`) with a key that is not `allowed`, so that a
+/// typo does not pass silently.
+///
+/// # Errors
+///
+/// `unknown key "x" in what (expected one of …)`, or `what is not an object`.
+pub(crate) fn check_keys(obj: &Value, allowed: &[&str], what: &str) -> Result<(), String> {
+    if let Some(map) = obj.as_object() {
+        for k in map.keys() {
+            if !allowed.contains(&k.as_str()) {
+                return Err(format!(
+                    "unknown key {k:?} in {what} (expected one of {})",
+                    allowed.join(", ")
+                ));
+            }
+        }
+        Ok(())
+    } else {
+        Err(format!("{what} is not an object"))
     }
 }
 

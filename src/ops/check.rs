@@ -85,7 +85,7 @@ pub fn check(asset: &Asset, speed: Option<&SpeedCurve>, max_cv: f64) -> Result<V
             })
             .map_or(SpeedCurve::Constant, |b| b.speed.clone())
     };
-    let names = crate::ops::bake::animation_names(&asset.doc);
+    let names = crate::gltf::names::animation_names(&asset.doc);
     let kept = |a: usize| {
         let copy = crate::ops::bake::baked_name(names[a].as_deref(), a);
         names.iter().any(|n| n.as_deref() == Some(copy.as_str()))

@@ -5,12 +5,13 @@
 //! million keys): the bake refuses such a file with the estimate in the message, instead of
 //! running for minutes and ending in a failed allocation.
 
-use std::collections::{BTreeMap, BTreeSet, HashSet};
+use std::collections::{BTreeSet, HashSet};
 
 use crate::error::ErrorKind;
 use crate::gltf::Asset;
 use crate::gltf::animation::{ChannelInfo, Target};
 use crate::gltf::cache::AccessorCache;
+use crate::gltf::names::Names;
 use crate::gltf::tracks::read_track_from;
 use crate::math::arclen::Method;
 use crate::math::reparam::{OutputInterpolation, ReparamOptions, Timing, key_bound};
@@ -82,13 +83,10 @@ pub(crate) fn check(
         );
     }
     // The translation channels bindings replace are not baked on their own.
-    let animation_named: BTreeMap<String, usize> = (0..asset.doc.len("animations"))
-        .rev()
-        .filter_map(|a| Some((asset.doc.name("animations", a)?, a)))
-        .collect();
+    let animations = Names::animations(&asset.doc);
     let replaced: BTreeSet<(usize, usize)> = planned
         .iter()
-        .filter_map(|p| Some((*animation_named.get(p.animation())?, p.mover())))
+        .filter_map(|p| Some((animations.first_named(p.animation())?, p.mover())))
         .collect();
     let mut sources = HashSet::new();
     let mut works = Vec::new();

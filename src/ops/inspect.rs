@@ -5,10 +5,11 @@ use serde::Serialize;
 use crate::error::{Error, Result};
 use crate::gltf::Asset;
 use crate::gltf::animation::{self, Target};
+use crate::gltf::spline;
 use crate::gltf::tracks::tracks_by_source;
 use crate::math::arclen::{ArclenTable, DEFAULT_ACCURACY, Method};
 use crate::math::track::SpeedStats;
-use crate::ops::follow::{self, BindingInfo, SplineInfo};
+use crate::ops::follow::{self, BindingInfo};
 
 /// One motion path (a translation channel) as `arcbake inspect` shows it.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -37,6 +38,25 @@ pub struct PathInfo {
     pub speed: SpeedStats,
 }
 
+/// A spline node, as `arcbake inspect` lists it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SplineInfo {
+    /// Node index.
+    pub node: usize,
+    /// Node name, if any.
+    pub node_name: Option<String>,
+    /// Where the points come from: `extras`, `children` or `line-mesh`.
+    pub source: &'static str,
+    /// `linear`, `catmull-rom`, `bezier` or `bspline`.
+    pub kind: &'static str,
+    /// Number of points (anchors, control points).
+    pub points: usize,
+    /// Whether the path closes on itself.
+    pub closed: bool,
+    /// Arc length in the node's own space (scene units).
+    pub length: f64,
+}
+
 /// What `arcbake inspect` shows: the motion paths, the spline nodes and the bindings.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Inspection {
@@ -58,7 +78,7 @@ pub struct Inspection {
 pub fn inspect(asset: &Asset) -> Result<Inspection> {
     let fail = |kind| Error::new(asset.path(), kind);
     let mut splines = Vec::new();
-    for (node, def) in follow::splines(asset).map_err(fail)? {
+    for (node, def) in spline::splines(asset).map_err(fail)? {
         let length = def
             .path()
             .map(|p| ArclenTable::new(&p, Method::Gauss, DEFAULT_ACCURACY).length())

@@ -11,10 +11,11 @@ use crate::gltf::animation::{self, ChannelInfo, Target};
 use crate::gltf::cache::AccessorCache;
 use crate::gltf::document::Document;
 use crate::gltf::edit::{self, NewAccessor};
+use crate::gltf::names::Names;
 use crate::gltf::tracks::read_track_from;
-use crate::gltf::{Asset, json};
+use crate::gltf::{Asset, json, sampler};
 use crate::math::reparam::{ReparamOptions, Skip, Timing, reparameterize};
-use crate::math::track::{Interpolation, Track};
+use crate::math::track::Interpolation;
 
 mod report;
 
@@ -125,7 +126,7 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
                 },
             });
             work.result = result.map(|r| {
-                work.encoded = Some(new_accessors(&r.track));
+                work.encoded = Some(sampler::accessors(&r.track));
                 Summary {
                     interpolation: r.track.interpolation(),
                     keys: r.track.len(),
@@ -379,8 +380,8 @@ fn select(
     options: &BakeOptions,
     strict: bool,
 ) -> Result<Vec<bool>, ErrorKind> {
-    let animations = resolve(doc, "animations", "animation", &options.animations, strict)?;
-    let nodes = resolve(doc, "nodes", "node", &options.nodes, strict)?;
+    let animations = resolve(&Names::animations(doc), &options.animations, strict)?;
+    let nodes = resolve(&Names::nodes(doc), &options.nodes, strict)?;
     Ok(channels
         .iter()
         .map(|ch| {
@@ -395,74 +396,26 @@ fn select(
         .collect())
 }
 
-/// The indices named by `filters` (by name, or by index when no item has that name); `None`
-/// when there are no filters. Unless `strict`, a filter that matches nothing is left out.
+/// The indices named by `filters` (every element of that name, or the one of that index when
+/// none has it, see [`Names::all`]); `None` when there are no filters. Unless `strict`, a filter
+/// that matches nothing is left out.
 fn resolve(
-    doc: &Document,
-    key: &str,
-    what: &str,
+    names: &Names,
     filters: &[String],
     strict: bool,
 ) -> Result<Option<BTreeSet<usize>>, ErrorKind> {
     if filters.is_empty() {
         return Ok(None);
     }
-    let count = doc.len(key);
-    let names: Vec<Option<String>> = (0..count).map(|i| doc.name(key, i)).collect();
     let mut out = BTreeSet::new();
     for f in filters {
-        let by_name: Vec<usize> = (0..count)
-            .filter(|&i| names[i].as_deref() == Some(f.as_str()))
-            .collect();
-        if !by_name.is_empty() {
-            out.extend(by_name);
-            continue;
+        let found = names.all(f);
+        if found.is_empty() && strict {
+            return Err(ErrorKind::Filter(names.unknown(f)));
         }
-        match f.parse::<usize>() {
-            Ok(i) if i < count => {
-                out.insert(i);
-            }
-            _ if !strict => {}
-            _ => {
-                let known: Vec<&str> = names.iter().flatten().map(String::as_str).collect();
-                return Err(ErrorKind::Filter(format!(
-                    "no {what} named {f:?} (the file has {}{})",
-                    count,
-                    if known.is_empty() {
-                        format!(" unnamed {key}")
-                    } else {
-                        format!(" {key}: {}", known.join(", "))
-                    }
-                )));
-            }
-        }
+        out.extend(found);
     }
     Ok(Some(out))
-}
-
-/// The two accessors of a baked sampler, encoded.
-fn new_accessors(t: &Track) -> [NewAccessor; 2] {
-    let outputs = if t.interpolation() == Interpolation::CubicSpline {
-        let n = t.len();
-        let (a, v, b) = (t.in_tangents(), t.values(), t.out_tangents());
-        NewAccessor::vec3s((0..3 * n).map(|i| [a, v, b][i % 3][i / 3]))
-    } else {
-        NewAccessor::vec3s(t.values().iter().copied())
-    };
-    [NewAccessor::times(t.times()), outputs]
-}
-
-fn sampler_json(sampler: &mut Value, input: usize, output: usize, interpolation: Interpolation) {
-    json::set(sampler, "input", Value::from(input as u64));
-    json::set(sampler, "output", Value::from(output as u64));
-    let explicit = sampler.get("interpolation").is_some();
-    if explicit || interpolation != Interpolation::Linear {
-        json::set(
-            sampler,
-            "interpolation",
-            Value::from(interpolation.as_gltf()),
-        );
-    }
 }
 
 type Written = (edit::Placed, BTreeMap<usize, String>);
@@ -525,12 +478,10 @@ fn write_in_place(
         let anim = asset.doc.item_mut("animations", key.0).expect("exists");
         if in_place.contains(key) {
             let sampler = json::item_mut(anim, "samplers", key.1).expect("exists");
-            sampler_json(sampler, input, output, interp);
+            sampler::point(sampler, input, output, interp);
         } else {
             let samplers = json::array_mut(anim, "samplers");
-            let mut s = json::object([]);
-            sampler_json(&mut s, input, output, interp);
-            samplers.push(s);
+            samplers.push(sampler::new(input, output, interp));
             let new_index = samplers.len() - 1;
             let users = &new_for[key];
             let chans = json::array_mut(anim, "channels");
@@ -567,13 +518,6 @@ pub(crate) fn baked_name(name: Option<&str>, index: usize) -> String {
         Some(n) => format!("{n}.baked"),
         None => format!("animation_{index}.baked"),
     }
-}
-
-/// The `name` of every animation of `doc`, in order.
-pub(crate) fn animation_names(doc: &Document) -> Vec<Option<String>> {
-    (0..doc.len("animations"))
-        .map(|a| doc.name("animations", a))
-        .collect()
 }
 
 /// Adds, for every animation with a baked channel, a copy named `<name>.baked` in which the
@@ -627,7 +571,7 @@ fn write_copies(
                         .expect("baked")
                         .interpolation;
                     let mut sampler = old_samplers[s].clone();
-                    sampler_json(&mut sampler, input, output, interp);
+                    sampler::point(&mut sampler, input, output, interp);
                     samplers.push(sampler);
                     samplers.len() - 1
                 })

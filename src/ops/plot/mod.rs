@@ -27,7 +27,7 @@ pub const AFTER_COLOR: [u8; 3] = [render::AFTER.0, render::AFTER.1, render::AFTE
 fn changed_channels(before: &Asset, after: &Asset) -> Result<Vec<(String, Option<Track>, Track)>> {
     let b_channels = before.channels()?;
     let a_channels = after.channels()?;
-    let b_names = crate::ops::bake::animation_names(&before.doc);
+    let b_names = crate::gltf::names::animation_names(&before.doc);
     let mut out = Vec::new();
     for ch in a_channels
         .iter()

@@ -1,0 +1,127 @@
+//! Writing resampled motion into animations: the two accessors of a track, and the sampler and
+//! channel JSON that point at them. Every operation that writes keys (the bake of channels, the
+//! bake of movers along splines) writes them here, so they write alike.
+
+use serde_json::Value;
+
+use super::edit::NewAccessor;
+use super::json;
+use crate::math::track::{Interpolation, Track};
+
+/// The input (times) and output (values; for CUBICSPLINE in-tangent, value and out-tangent per
+/// key) accessors of `track`, encoded.
+pub(crate) fn accessors(track: &Track) -> [NewAccessor; 2] {
+    let outputs = if track.interpolation() == Interpolation::CubicSpline {
+        let (a, v, b) = (track.in_tangents(), track.values(), track.out_tangents());
+        NewAccessor::vec3s((0..3 * track.len()).map(|i| [a, v, b][i % 3][i / 3]))
+    } else {
+        NewAccessor::vec3s(track.values().iter().copied())
+    };
+    [NewAccessor::times(track.times()), outputs]
+}
+
+/// Points `sampler` at the accessors `input` and `output`, read with `interpolation`, keeping
+/// the rest of its JSON and the place of every key.
+///
+/// `interpolation` is written only when it is not LINEAR (glTF's default) or the sampler already
+/// names one: a LINEAR sampler that did not say so stays without it, so a file baked again is
+/// the same file.
+pub(crate) fn point(
+    sampler: &mut Value,
+    input: usize,
+    output: usize,
+    interpolation: Interpolation,
+) {
+    json::set(sampler, "input", Value::from(input as u64));
+    json::set(sampler, "output", Value::from(output as u64));
+    if sampler.get("interpolation").is_some() || interpolation != Interpolation::Linear {
+        json::set(
+            sampler,
+            "interpolation",
+            Value::from(interpolation.as_gltf()),
+        );
+    }
+}
+
+/// A new sampler of the accessors `input` and `output`, as [`point`] writes it.
+pub(crate) fn new(input: usize, output: usize, interpolation: Interpolation) -> Value {
+    let mut sampler = json::object([]);
+    point(&mut sampler, input, output, interpolation);
+    sampler
+}
+
+/// A new channel that moves `node`'s translation with the animation's sampler `sampler`.
+pub(crate) fn translation_channel(sampler: usize, node: usize) -> Value {
+    json::object([
+        ("sampler", Value::from(sampler as u64)),
+        (
+            "target",
+            json::object([
+                ("node", Value::from(node as u64)),
+                ("path", Value::from("translation")),
+            ]),
+        ),
+    ])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+    use serde_json::json;
+
+    #[test]
+    fn interpolation_is_written_when_it_is_not_the_default_or_was_there() {
+        assert_eq!(
+            new(4, 5, Interpolation::Linear),
+            json!({ "input": 4, "output": 5 })
+        );
+        assert_eq!(
+            new(4, 5, Interpolation::CubicSpline).to_string(),
+            r#"{"input":4,"output":5,"interpolation":"CUBICSPLINE"}"#
+        );
+        // A sampler that names its interpolation keeps naming it, in its place.
+        let mut s = json!({ "interpolation": "CUBICSPLINE", "input": 0, "output": 1, "extras": 7 });
+        point(&mut s, 2, 3, Interpolation::Linear);
+        assert_eq!(
+            s.to_string(),
+            r#"{"interpolation":"LINEAR","input":2,"output":3,"extras":7}"#
+        );
+        let mut s = json!({ "input": 0, "output": 1 });
+        point(&mut s, 2, 3, Interpolation::Linear);
+        assert_eq!(s, json!({ "input": 2, "output": 3 }), "still the default");
+    }
+
+    #[test]
+    fn cubic_outputs_are_in_tangent_value_out_tangent_per_key() {
+        let track = Track::cubic(
+            vec![0.0, 1.0],
+            vec![Vec3::ZERO, Vec3::X],
+            vec![Vec3::Y, Vec3::Z],
+            vec![Vec3::NEG_Y, Vec3::NEG_Z],
+        )
+        .unwrap();
+        let [times, values] = accessors(&track);
+        assert_eq!((times.count, values.count), (2, 6));
+        assert_eq!(times.bounds, Some((0.0, 1.0)));
+        let floats: Vec<f32> = values
+            .bytes
+            .chunks_exact(4)
+            .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+            .collect();
+        #[rustfmt::skip]
+        let expected = [
+            0.0, 1.0, 0.0,   0.0, 0.0, 0.0,   0.0, -1.0, 0.0,
+            0.0, 0.0, 1.0,   1.0, 0.0, 0.0,   0.0, 0.0, -1.0,
+        ];
+        assert_eq!(floats, expected);
+        assert_eq!(
+            channel_json(),
+            json!({ "sampler": 1, "target": { "node": 2, "path": "translation" } })
+        );
+    }
+
+    fn channel_json() -> Value {
+        translation_channel(1, 2)
+    }
+}

@@ -1,0 +1,163 @@
+//! Writing the baked bindings: each mover's channel goes into the animation its binding names
+//! (created if missing), replacing a translation channel that already moves the mover there, so
+//! that a baked file bakes again to the same result.
+
+use std::collections::{BTreeMap, BTreeSet};
+
+use serde_json::Value;
+
+use super::apply::{Baked, Outcome};
+use crate::error::ErrorKind;
+use crate::gltf::animation::{self, ChannelInfo, Target};
+use crate::gltf::names::Names;
+use crate::gltf::{Asset, edit, json, sampler};
+use crate::math::track::Interpolation;
+
+/// Where one baked binding goes.
+struct Slot {
+    animation: usize,
+    /// `(channel, sampler)` of the translation channel of the mover already in that animation.
+    existing: Option<(usize, usize)>,
+    /// Whether that channel's sampler is rewritten in place (nothing else uses it).
+    in_place: bool,
+    mover: usize,
+    interpolation: Interpolation,
+}
+
+/// Writes the baked bindings' channels: into the named animation (created if missing), replacing
+/// a channel that already moves the mover there; the channels written go to
+/// `outcome.generated`, the notes of placing the data to `outcome.notes`.
+///
+/// # Errors
+///
+/// As [`edit::place`].
+pub(super) fn write(
+    asset: &mut Asset,
+    baked: Vec<Baked>,
+    outcome: &mut Outcome,
+) -> Result<(), ErrorKind> {
+    let channels = animation::channels(&asset.doc)?;
+    let Prepared {
+        slots,
+        requests,
+        candidates,
+        rewritten,
+    } = prepare(asset, &channels, baked);
+    let placed = edit::place(asset, requests, &candidates, |a, s| {
+        rewritten.contains(&(a, s))
+    })?;
+    outcome.notes.extend(placed.notes);
+    for (n, slot) in slots.into_iter().enumerate() {
+        let (input, output) = (placed.indices[2 * n], placed.indices[2 * n + 1]);
+        let channel = point_channel(asset, &slot, input, output);
+        outcome.generated.insert((slot.animation, channel));
+    }
+    Ok(())
+}
+
+/// The baked bindings, ready to be placed.
+struct Prepared {
+    /// Where each goes.
+    slots: Vec<Slot>,
+    /// Their accessors, two each, in order.
+    requests: Vec<edit::NewAccessor>,
+    /// The accessors of the samplers rewritten in place, which may be freed.
+    candidates: BTreeSet<usize>,
+    /// `(animation, sampler)` of the samplers rewritten in place.
+    rewritten: BTreeSet<(usize, usize)>,
+}
+
+/// The slot of every baked binding (the animations they name created if missing).
+fn prepare(asset: &mut Asset, channels: &[ChannelInfo], baked: Vec<Baked>) -> Prepared {
+    // Read once: the first translation channel of each (animation, node), the users of each
+    // sampler, and the first animation of each name.
+    let mut translation_of: BTreeMap<(usize, usize), &ChannelInfo> = BTreeMap::new();
+    let mut users: BTreeMap<(usize, usize), usize> = BTreeMap::new();
+    for c in channels {
+        *users.entry((c.animation, c.sampler)).or_default() += 1;
+        if let (Some(n), Target::Translation) = (c.node, &c.target) {
+            translation_of.entry((c.animation, n)).or_insert(c);
+        }
+    }
+    let names = Names::animations(&asset.doc);
+    let mut created: BTreeMap<String, usize> = BTreeMap::new();
+    let mut slots = Vec::with_capacity(baked.len());
+    let mut requests = Vec::with_capacity(2 * baked.len());
+    let mut candidates = BTreeSet::new();
+    let mut rewritten = BTreeSet::new();
+    for b in baked {
+        let info = &b.info;
+        let anim = match names
+            .first_named(&info.animation)
+            .or_else(|| created.get(&info.animation).copied())
+        {
+            Some(a) => a,
+            None => {
+                let a = asset.doc.push(
+                    "animations",
+                    json::object([
+                        ("name", Value::from(info.animation.clone())),
+                        ("channels", Value::Array(Vec::new())),
+                        ("samplers", Value::Array(Vec::new())),
+                    ]),
+                );
+                created.insert(info.animation.clone(), a);
+                a
+            }
+        };
+        let existing = translation_of.get(&(anim, info.mover)).copied();
+        // The old sampler is rewritten in place when nothing else uses it.
+        let in_place = existing.filter(|c| users[&(anim, c.sampler)] == 1);
+        if let Some(c) = in_place {
+            candidates.insert(c.input);
+            candidates.insert(c.output);
+            rewritten.insert((anim, c.sampler));
+        }
+        slots.push(Slot {
+            animation: anim,
+            existing: existing.map(|c| (c.channel, c.sampler)),
+            in_place: in_place.is_some(),
+            mover: info.mover,
+            interpolation: b.interpolation,
+        });
+        requests.extend(b.encoded);
+    }
+    Prepared {
+        slots,
+        requests,
+        candidates,
+        rewritten,
+    }
+}
+
+/// Points the mover's channel of `slot` at the accessors `input` and `output`: its sampler
+/// rewritten in place, a new sampler for its channel, or a new channel; returns the channel.
+fn point_channel(asset: &mut Asset, slot: &Slot, input: usize, output: usize) -> usize {
+    let animation = asset
+        .doc
+        .item_mut("animations", slot.animation)
+        .expect("exists");
+    match slot.existing {
+        Some((c, s)) if slot.in_place => {
+            let old = json::item_mut(animation, "samplers", s).expect("exists");
+            sampler::point(old, input, output, slot.interpolation);
+            c
+        }
+        Some((c, _)) => {
+            let samplers = json::array_mut(animation, "samplers");
+            samplers.push(sampler::new(input, output, slot.interpolation));
+            let s = samplers.len() - 1;
+            let channels = json::array_mut(animation, "channels");
+            json::set(&mut channels[c], "sampler", Value::from(s as u64));
+            c
+        }
+        None => {
+            let samplers = json::array_mut(animation, "samplers");
+            samplers.push(sampler::new(input, output, slot.interpolation));
+            let s = samplers.len() - 1;
+            let channels = json::array_mut(animation, "channels");
+            channels.push(sampler::translation_channel(s, slot.mover));
+            channels.len() - 1
+        }
+    }
+}
