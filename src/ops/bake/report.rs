@@ -2,8 +2,14 @@
 
 use serde::Serialize;
 
-use crate::ops::follow::FollowReport;
-use crate::ops::report::{Reason, Status};
+use std::collections::BTreeMap;
+
+use super::BakeOptions;
+use super::resample::{Groups, Work};
+use super::write::Written;
+use crate::gltf::animation::{ChannelInfo, Target};
+use crate::ops::follow::{FollowReport, Outcome};
+use crate::ops::report::{Reason, Status, VERSION};
 
 /// One channel's line of the report.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -94,4 +100,136 @@ pub struct Report {
     pub notes: Vec<String>,
     /// Movers baked along spline nodes.
     pub follow: Vec<FollowReport>,
+}
+
+/// The report of a bake of `channels` (the `selected` ones resampled in `groups`), written as
+/// `written` says, after the movers along splines (`followed`).
+pub(super) fn build(
+    options: &BakeOptions,
+    channels: &[ChannelInfo],
+    selected: &[bool],
+    groups: &Groups,
+    written: Written,
+    followed: Outcome,
+) -> Report {
+    let mut notes = followed.notes;
+    for r in &followed.reports {
+        notes.extend(r.notes.iter().cloned());
+    }
+    notes.extend(written.placed.notes.iter().cloned());
+    let mut report = Report {
+        tool: "arcbake",
+        version: VERSION,
+        speed: options.reparam.speed.to_string(),
+        channels: Vec::with_capacity(channels.len()),
+        totals: Totals {
+            channels: channels.len(),
+            accessors_reused: written.placed.freed_accessors,
+            bytes_removed: written.placed.freed_bytes,
+            ..Totals::default()
+        },
+        notes,
+        follow: followed.reports,
+    };
+    for (ch, &sel) in channels.iter().zip(selected) {
+        if followed.generated.contains(&(ch.animation, ch.channel)) {
+            continue;
+        }
+        let work = if sel { groups.of(ch) } else { None };
+        let line = channel_report(ch, work, &written.names);
+        report.totals.add(&line);
+        report.channels.push(line);
+    }
+    report
+}
+
+impl Totals {
+    /// Counts one channel's line.
+    fn add(&mut self, line: &ChannelReport) {
+        if line.status == Status::Baked {
+            self.baked += 1;
+            self.keys_in += line.keys_in.unwrap_or(0);
+            self.keys_out += line.keys_out.unwrap_or(0);
+            self.max_arclen_error = self.max_arclen_error.max(line.arclen_error.unwrap_or(0.0));
+        } else {
+            self.skipped += 1;
+        }
+    }
+}
+
+/// The line of channel `ch`, resampled by `group` (`None`: not selected); `written` names the
+/// animation each animation's baked channels went to when it is not their own.
+fn channel_report(
+    ch: &ChannelInfo,
+    group: Option<&Work>,
+    written: &BTreeMap<usize, String>,
+) -> ChannelReport {
+    let mut line = ChannelReport {
+        animation: ch.animation,
+        animation_name: ch.animation_name.clone(),
+        channel: ch.channel,
+        node: ch.node,
+        node_name: ch.node_name.clone(),
+        target: ch.target.name().to_string(),
+        status: Status::Skipped,
+        reason: None,
+        message: None,
+        interpolation_in: ch.interpolation.as_gltf().to_string(),
+        interpolation_out: None,
+        keys_in: None,
+        keys_out: None,
+        t0_in: None,
+        t1_in: None,
+        t0_out: None,
+        t1_out: None,
+        path_length: None,
+        speed_cv_before: None,
+        speed_cv_after: None,
+        arclen_error: None,
+        corner_keys: None,
+        written_to: None,
+    };
+    let Some(group) = group else {
+        let (reason, message) = if ch.target == Target::Translation {
+            (
+                Reason::Filtered,
+                "excluded by --animation/--node".to_string(),
+            )
+        } else {
+            (
+                Reason::NotTranslation,
+                format!("{} channels are not motion paths", ch.target.name()),
+            )
+        };
+        line.reason = Some(reason);
+        line.message = Some(message);
+        return line;
+    };
+    let source = group.source.as_ref().expect("read before reporting");
+    line.keys_in = Some(source.keys);
+    line.t0_in = Some(source.t0);
+    line.t1_in = Some(source.t1);
+    line.speed_cv_before = Some(source.cv);
+    match &group.result {
+        Err(skip) => {
+            line.reason = Some(Reason::from(*skip));
+            line.message = Some(skip.to_string());
+        }
+        Ok(baked) => {
+            line.status = Status::Baked;
+            line.interpolation_out = Some(baked.interpolation.as_gltf().to_string());
+            line.keys_out = Some(baked.keys);
+            line.t0_out = Some(baked.t0);
+            line.t1_out = Some(baked.t1);
+            line.path_length = Some(baked.length);
+            line.speed_cv_after = Some(baked.cv);
+            line.arclen_error = Some(baked.arclen_error);
+            line.corner_keys = Some(baked.corners);
+            line.written_to = written
+                .get(&ch.animation)
+                .cloned()
+                .or_else(|| ch.animation_name.clone());
+        }
+    }
+    line
 }

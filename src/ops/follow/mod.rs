@@ -20,7 +20,7 @@ use serde::Serialize;
 use crate::math::speed::SpeedCurve;
 use crate::ops::report::{Reason, Status};
 
-pub(crate) use apply::apply;
+pub(crate) use apply::{Outcome, apply};
 pub(crate) use bindings::{Binding, bindings};
 pub(crate) use plan::{Planned, plan};
 

@@ -1,0 +1,172 @@
+//! Resampling groups: the samplers (in any animation) that read the same input and output
+//! accessors with the same interpolation are one source, read and resampled once, and each of
+//! them is written with that one result.
+
+use std::collections::{BTreeMap, HashMap};
+
+use rayon::prelude::*;
+
+use super::data;
+use crate::error::ErrorKind;
+use crate::gltf::Asset;
+use crate::gltf::animation::ChannelInfo;
+use crate::gltf::cache::AccessorCache;
+use crate::gltf::edit::NewAccessor;
+use crate::gltf::sampler;
+use crate::gltf::tracks::read_track_from;
+use crate::math::reparam::{ReparamOptions, Reparameterized, Skip, Timing, reparameterize};
+use crate::math::track::{Interpolation, Track};
+
+/// One resampling of one source.
+pub(super) struct Work {
+    /// The first channel (in file order) that reads it.
+    pub info: ChannelInfo,
+    pub source: Option<SourceSummary>,
+    pub result: Result<Summary, Skip>,
+    /// The new input and output accessors, encoded while resampling.
+    pub encoded: Option<[NewAccessor; 2]>,
+}
+
+/// The source sampler, as the report describes it.
+pub(super) struct SourceSummary {
+    pub keys: usize,
+    pub t0: f32,
+    pub t1: f32,
+    pub cv: f64,
+}
+
+/// The resampled sampler, as the report describes it.
+pub(super) struct Summary {
+    pub interpolation: Interpolation,
+    pub keys: usize,
+    pub t0: f32,
+    pub t1: f32,
+    pub length: f64,
+    pub cv: f64,
+    pub arclen_error: f64,
+    pub corners: usize,
+}
+
+/// The distinct sources of the selected channels, in file order, and the work of each sampler.
+pub(super) struct Groups {
+    pub works: Vec<Work>,
+    /// `(animation, sampler)` of each selected channel's sampler, mapped to its work.
+    pub work_of: BTreeMap<(usize, usize), usize>,
+}
+
+impl Groups {
+    /// The sources of the `selected` channels, none resampled yet.
+    fn new(channels: &[ChannelInfo], selected: &[bool]) -> Self {
+        let mut works = Vec::new();
+        let mut work_of = BTreeMap::new();
+        let mut by_source: HashMap<(usize, usize, Interpolation), usize> = HashMap::new();
+        for (ch, &sel) in channels.iter().zip(selected) {
+            if !sel || work_of.contains_key(&(ch.animation, ch.sampler)) {
+                continue;
+            }
+            let w = *by_source
+                .entry((ch.input, ch.output, ch.interpolation))
+                .or_insert_with(|| {
+                    works.push(Work {
+                        info: ch.clone(),
+                        source: None,
+                        result: Err(Skip::Step),
+                        encoded: None,
+                    });
+                    works.len() - 1
+                });
+            work_of.insert((ch.animation, ch.sampler), w);
+        }
+        Groups { works, work_of }
+    }
+
+    /// The work of `ch`'s sampler, if it is selected.
+    pub(super) fn of(&self, ch: &ChannelInfo) -> Option<&Work> {
+        let w = self.work_of.get(&(ch.animation, ch.sampler))?;
+        Some(&self.works[*w])
+    }
+}
+
+/// Checks the data of `channels` (see [`data::check`]), then reads and resamples the source of
+/// every `selected` channel once, on all cores, decoding each accessor once however many
+/// samplers read it. The first error in file order is reported, whatever the threads' timing.
+///
+/// # Errors
+///
+/// As [`data::check`]; a source that cannot be read or is not a valid track; and
+/// [`ErrorKind::Output`] when the duration or velocity asked for collapses a motion to one key.
+pub(super) fn resample(
+    asset: &Asset,
+    channels: &[ChannelInfo],
+    selected: &[bool],
+    options: &ReparamOptions,
+) -> Result<Groups, ErrorKind> {
+    let mut groups = Groups::new(channels, selected);
+    let plan = groups
+        .works
+        .iter()
+        .flat_map(|w| [w.info.input, w.info.output])
+        .chain(data::unselected_reads(channels, selected));
+    let cache = AccessorCache::new(asset.reader(), plan);
+    data::check(&cache, channels, selected)?;
+    let outcomes: Vec<Result<(), ErrorKind>> = groups
+        .works
+        .par_iter_mut()
+        .map(|work| resample_one(&cache, work, options))
+        .collect();
+    drop(cache);
+    outcomes.into_iter().collect::<Result<(), ErrorKind>>()?;
+    Ok(groups)
+}
+
+/// Reads and resamples one source, keeping only what the report needs and the encoded result:
+/// with many channels, holding every source and result track beside the encoded data would
+/// multiply the memory of the bake.
+fn resample_one(
+    cache: &AccessorCache<'_>,
+    work: &mut Work,
+    options: &ReparamOptions,
+) -> Result<(), ErrorKind> {
+    let track = read_track_from(cache, &work.info)?;
+    let result = reparameterize(&track, options);
+    if result == Err(Skip::Collapsed) && options.timing != Timing::Keep {
+        return Err(ErrorKind::Output(format!(
+            "{}: {}",
+            work.info.place(),
+            options.collapse_message()
+        )));
+    }
+    work.source = Some(source_summary(&track, &result));
+    work.result = result.map(|r| {
+        work.encoded = Some(sampler::accessors(&r.track));
+        summary(&r)
+    });
+    Ok(())
+}
+
+/// What the report says of the source `track`.
+fn source_summary(track: &Track, result: &Result<Reparameterized, Skip>) -> SourceSummary {
+    SourceSummary {
+        keys: track.len(),
+        t0: track.start(),
+        t1: track.end(),
+        cv: match result {
+            Ok(r) => r.speed_before.cv,
+            Err(_) => track.speed_stats().cv,
+        },
+    }
+}
+
+/// What the report says of the resampled `r`.
+fn summary(r: &Reparameterized) -> Summary {
+    Summary {
+        interpolation: r.track.interpolation(),
+        keys: r.track.len(),
+        t0: r.track.start(),
+        t1: r.track.end(),
+        length: r.length,
+        cv: r.speed_after.cv,
+        arclen_error: r.arclen_error,
+        corners: r.corners,
+    }
+}

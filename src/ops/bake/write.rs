@@ -1,0 +1,134 @@
+//! Writing the baked samplers in place: each rewritten to its new accessors, or, where a
+//! sampler is shared with a channel that is not baked, a new sampler for the baked channels
+//! (the shared one is never modified for the others). Samplers of one source all point at its
+//! one pair of new accessors.
+
+use std::collections::{BTreeMap, BTreeSet};
+
+use serde_json::Value;
+
+use super::resample::{Groups, Work};
+use crate::error::ErrorKind;
+use crate::gltf::animation::ChannelInfo;
+use crate::gltf::edit::{self, NewAccessor};
+use crate::gltf::{Asset, json, sampler};
+use crate::math::track::Interpolation;
+
+/// What writing did: where the data went, and the name of the animation each animation's baked
+/// channels were written to when it is not their own (the `.baked` copies).
+pub(super) struct Written {
+    pub placed: edit::Placed,
+    pub names: BTreeMap<usize, String>,
+}
+
+/// Rewrites the baked samplers (or gives baked channels new samplers where a sampler is shared
+/// with a channel that is not baked).
+///
+/// # Errors
+///
+/// As [`edit::place`].
+pub(super) fn in_place(
+    asset: &mut Asset,
+    channels: &[ChannelInfo],
+    selected: &[bool],
+    groups: &mut Groups,
+) -> Result<Written, ErrorKind> {
+    let (in_place, new_for) = sharing(channels, selected, groups);
+    let (requests, slot) = requests(&mut groups.works);
+    let candidates: BTreeSet<usize> = in_place
+        .iter()
+        .flat_map(|k| {
+            let info = &groups.works[groups.work_of[k]].info;
+            [info.input, info.output]
+        })
+        .collect();
+    let placed = edit::place(asset, requests, &candidates, |a, s| {
+        in_place.contains(&(a, s))
+    })?;
+    for (key, &w) in &groups.work_of {
+        let Some(n) = slot[w] else { continue };
+        let (input, output) = (placed.indices[2 * n], placed.indices[2 * n + 1]);
+        let interpolation = baked_interpolation(&groups.works[w]);
+        let anim = asset.doc.item_mut("animations", key.0).expect("exists");
+        if in_place.contains(key) {
+            let s = json::item_mut(anim, "samplers", key.1).expect("exists");
+            sampler::point(s, input, output, interpolation);
+        } else {
+            let samplers = json::array_mut(anim, "samplers");
+            samplers.push(sampler::new(input, output, interpolation));
+            let new_index = samplers.len() - 1;
+            let chans = json::array_mut(anim, "channels");
+            for &u in &new_for[key] {
+                json::set(
+                    &mut chans[channels[u].channel],
+                    "sampler",
+                    Value::from(new_index as u64),
+                );
+            }
+        }
+    }
+    Ok(Written {
+        placed,
+        names: BTreeMap::new(),
+    })
+}
+
+/// The `(animation, sampler)` of the baked samplers that every channel using them bakes (they
+/// are rewritten in place), and for the others the baked channels that use them (they get a new
+/// sampler).
+#[allow(
+    clippy::type_complexity,
+    reason = "the two halves of one partition, unpacked at once"
+)]
+fn sharing(
+    channels: &[ChannelInfo],
+    selected: &[bool],
+    groups: &Groups,
+) -> (
+    BTreeSet<(usize, usize)>,
+    BTreeMap<(usize, usize), Vec<usize>>,
+) {
+    let mut users_of: BTreeMap<(usize, usize), Vec<usize>> = BTreeMap::new();
+    for (i, ch) in channels.iter().enumerate() {
+        users_of
+            .entry((ch.animation, ch.sampler))
+            .or_default()
+            .push(i);
+    }
+    let mut in_place = BTreeSet::new();
+    let mut new_for = BTreeMap::new();
+    for (&key, &w) in &groups.work_of {
+        if groups.works[w].result.is_err() {
+            continue;
+        }
+        let users = users_of.remove(&key).unwrap_or_default();
+        if users.iter().all(|&i| selected[i]) {
+            in_place.insert(key);
+        } else {
+            new_for.insert(key, users.into_iter().filter(|&i| selected[i]).collect());
+        }
+    }
+    (in_place, new_for)
+}
+
+/// The encoded accessors of every baked work, in order (two each), and for each work the
+/// position of its pair.
+pub(super) fn requests(works: &mut [Work]) -> (Vec<NewAccessor>, Vec<Option<usize>>) {
+    let mut requests = Vec::new();
+    let mut slot = vec![None; works.len()];
+    for (w, work) in works.iter_mut().enumerate() {
+        if let Some(encoded) = work.encoded.take() {
+            slot[w] = Some(requests.len() / 2);
+            requests.extend(encoded);
+        }
+    }
+    (requests, slot)
+}
+
+/// The interpolation a baked work was written with.
+pub(super) fn baked_interpolation(work: &Work) -> Interpolation {
+    work.result
+        .as_ref()
+        .expect("only baked works have new accessors")
+        .interpolation
+}
