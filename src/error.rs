@@ -6,10 +6,14 @@ use std::path::{Path, PathBuf};
 use crate::math::speed::TableError;
 use crate::math::track::TrackError;
 
-/// An error about a file: reading it, understanding it, or writing the result.
+/// An error: the file it is about (when it is about one), then what is wrong and where.
+///
+/// Most errors name a file: the input, or a file it leads to (its output, a sidecar, a config,
+/// a speed table). A few are about the run itself and name none (no input file was found, the
+/// arguments ask for something impossible): [`Error::of_run`].
 #[derive(Debug)]
 pub struct Error {
-    path: PathBuf,
+    path: Option<PathBuf>,
     kind: ErrorKind,
 }
 
@@ -20,14 +24,24 @@ impl Error {
     /// An error about `path`.
     pub fn new(path: impl Into<PathBuf>, kind: ErrorKind) -> Self {
         Error {
-            path: path.into(),
+            path: Some(path.into()),
             kind,
         }
     }
 
-    /// The file the error is about.
+    /// An error of the run itself, about no one file.
+    pub fn of_run(kind: ErrorKind) -> Self {
+        Error { path: None, kind }
+    }
+
+    /// The file the error is about; empty for an error of the run ([`Error::is_of_run`]).
     pub fn path(&self) -> &Path {
-        &self.path
+        self.path.as_deref().unwrap_or(Path::new(""))
+    }
+
+    /// Whether the error is about the run itself, not about one file.
+    pub fn is_of_run(&self) -> bool {
+        self.path.is_none()
     }
 
     /// What is wrong.
@@ -39,95 +53,63 @@ impl Error {
     pub fn into_kind(self) -> ErrorKind {
         self.kind
     }
+
+    /// The message after the name of `input`, for a line that starts with it: what is wrong
+    /// alone when the error is about `input` (or no file), else `OTHER_FILE: what is wrong`.
+    pub fn after(&self, input: &Path) -> String {
+        match &self.path {
+            Some(p) if p != input => format!("{}: {}", crate::text::escape_path(p), self.kind),
+            _ => self.kind.to_string(),
+        }
+    }
 }
 
 impl fmt::Display for Error {
     /// `FILE: problem`, the file name with its control characters escaped
-    /// ([`escape_path`](crate::escape_path)).
+    /// ([`escape_path`](crate::escape_path)); `problem` alone for an error of the run.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", crate::text::escape_path(&self.path), self.kind)
-    }
-}
-
-/// Why one file of a batch failed: the file the message is about (the input itself, or its
-/// output, a sidecar, a config) and the message, kept apart so that a line about the input can
-/// always start with the input's name.
-///
-/// It is written (and serialized in reports) as `FILE: message`.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct FileError {
-    /// The file the message is about.
-    pub file: PathBuf,
-    /// What is wrong (without the file's name).
-    pub message: String,
-}
-
-impl FileError {
-    /// A message about `file`.
-    pub fn new(file: impl Into<PathBuf>, message: impl Into<String>) -> Self {
-        FileError {
-            file: file.into(),
-            message: message.into(),
-        }
-    }
-
-    /// The message after the name of `input`, for a line that starts with it: the message
-    /// alone when it is about `input`, else `OTHER_FILE: message`.
-    pub fn after(&self, input: &Path) -> String {
-        if self.file == input {
-            self.message.clone()
-        } else {
-            format!("{}: {}", crate::text::escape_path(&self.file), self.message)
+        match &self.path {
+            Some(p) => write!(f, "{}: {}", crate::text::escape_path(p), self.kind),
+            None => write!(f, "{}", self.kind),
         }
     }
 }
 
-impl From<Error> for FileError {
-    fn from(e: Error) -> Self {
-        FileError {
-            message: e.kind.to_string(),
-            file: e.path,
-        }
-    }
-}
-
-impl fmt::Display for FileError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{}: {}",
-            crate::text::escape_path(&self.file),
-            self.message
-        )
-    }
-}
-
-impl serde::Serialize for FileError {
-    /// `FILE: message`, the name as it is (JSON escapes what needs it).
+impl serde::Serialize for Error {
+    /// `FILE: problem` in reports, the name as it is (JSON escapes what needs it).
     fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
-        s.collect_str(&format_args!("{}: {}", self.file.display(), self.message))
+        match &self.path {
+            Some(p) => s.collect_str(&format_args!("{}: {}", p.display(), self.kind)),
+            None => s.collect_str(&self.kind),
+        }
     }
 }
 
 impl std::error::Error for Error {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match &self.kind {
-            ErrorKind::Read(e) | ErrorKind::Write(e) => Some(e),
+            ErrorKind::Read(e) | ErrorKind::Write(e) | ErrorKind::CreateFolder(e) => Some(e),
             _ => None,
         }
     }
 }
 
-/// What is wrong with a file.
+/// What is wrong.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum ErrorKind {
     /// The file cannot be read.
     #[error("cannot read: {0}")]
     Read(#[source] std::io::Error),
+    /// An input given by name does not exist.
+    #[error("cannot read: no such file or folder")]
+    NotFound,
     /// The output cannot be written.
     #[error("cannot write: {0}")]
     Write(#[source] std::io::Error),
+    /// A folder for the outputs cannot be created.
+    #[error("cannot create folder: {0}")]
+    CreateFolder(#[source] std::io::Error),
     /// The file is empty.
     #[error("the file is empty")]
     Empty,
@@ -205,9 +187,40 @@ pub enum ErrorKind {
     /// The output cannot be produced as asked.
     #[error("{0}")]
     Output(String),
-    /// A `--animation` or `--node` filter matches nothing.
+    /// A `--animation` or `--node` filter matches nothing, or a `--follow` names no single node.
     #[error("{0}")]
     Filter(String),
+    /// A setting is out of range or does not parse, or its speed table cannot be read (the
+    /// error names the file whose settings they are).
+    #[error("{problem}")]
+    Setting {
+        /// The setting, as the command line and `arcbake.toml` name it (`fps`, `max-output`).
+        name: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// A config file (`arcbake.toml`) is invalid: its syntax, a key, a rule's glob, a folder
+    /// or speed table it names.
+    #[error("{0}")]
+    Config(String),
+    /// The run's arguments ask for what cannot be done (an output named for several inputs,
+    /// two inputs written to one file, an output folder inside an input folder).
+    #[error("{0}")]
+    Usage(String),
+    /// A file the run would write is one it reads: an input, or a buffer or image of one.
+    #[error("{0}")]
+    Overwrite(String),
+    /// The inputs hold no glTF file.
+    #[error("no .gltf or .glb files in the inputs")]
+    NoInputs,
+    /// The threads of the run cannot be started.
+    #[error("cannot start {jobs} threads: {problem}")]
+    Threads {
+        /// How many were asked for.
+        jobs: usize,
+        /// What the system said.
+        problem: String,
+    },
     /// The bake could write more new animation data than the limit (`--max-output`) allows.
     #[error(
         "the bake could need up to {} for its new animation data, more than the limit of {} \

@@ -30,12 +30,15 @@ mod pipeline;
 mod size;
 mod text;
 
-pub use error::{Error, ErrorKind, FileError, Result};
-pub use gltf::animation::{ChannelInfo, Target};
-pub use gltf::{
-    Access, Asset, ChannelData, SaveOptions, load, load_bytes, load_bytes_with, load_with,
-    write_bytes as write_file,
-};
+// Shared by every layer: the crate's errors, and how names, numbers and sizes are written.
+pub use error::{Error, ErrorKind, Result};
+pub use size::ByteSize;
+pub use text::{escape_name, escape_path, short_number};
+
+// The math (`math/`): curves, arc length, speed curves, tracks, reparameterization. Pure: no
+// I/O, no glTF.
+/// The vector and matrix types of the public API (`Vec3`, `DVec3`, …), as this crate uses them.
+pub use glam;
 pub use math::arclen::{ArclenTable, ChordTable, DEFAULT_ACCURACY, GaussTable, Method};
 pub use math::curve::cubic::{Cubic, Hodograph, Side};
 pub use math::curve::path::Path;
@@ -48,6 +51,15 @@ pub use math::reparam::{
 pub use math::speed::{CubicBezier, SpeedCurve, SpeedError, SpeedTable, TableError};
 pub use math::spline::{SplineError, SplineKind, bspline, catmull_rom, spline_path};
 pub use math::track::{Interpolation, SpeedStats, Track, TrackError};
+
+// The glTF document (`gltf/`): loading and saving losslessly, the file-system policy, channels.
+pub use gltf::animation::{ChannelInfo, Target};
+pub use gltf::{
+    Access, Asset, ChannelData, SaveOptions, load, load_bytes, load_bytes_with, load_with,
+    write_bytes as write_file,
+};
+
+// Operations on one asset (`ops/`), each with its options and report.
 pub use ops::bake::{BakeOptions, ChannelReport, Report, Totals, bake};
 pub use ops::check::{ChannelCheck, DEFAULT_MAX_CV, Verdict, check};
 pub use ops::estimate::DEFAULT_MAX_OUTPUT;
@@ -58,15 +70,16 @@ pub use ops::follow::{
 pub use ops::inspect::{Inspection, PathInfo, SplineInfo, inspect};
 pub use ops::plot::{AFTER_COLOR, BEFORE_COLOR, PLOT_SIZE, plot};
 pub use ops::report::{Reason, Status, VERSION};
-pub use pipeline::batch::{
-    BatchOptions, BatchReport, BatchTotals, FileOutcome, FileStatus, Found, Job, Output, Progress,
-    Shard, bake_files, bake_files_cancellable, discover, discover_with, plan_files,
-};
+
+// Many files (`pipeline/`): settings in layers, `arcbake.toml`, discovery, batches, checks.
+pub use pipeline::batch::{BatchReport, BatchTotals, Progress, bake_files, bake_files_cancellable};
 pub use pipeline::check::{CheckOptions, CheckReport, CheckTotals, FileCheck, check_files};
 pub use pipeline::config::{CONFIG_FILE, Config};
+pub use pipeline::discover::{Found, discover, discover_with};
+pub use pipeline::one_file::{FileOutcome, FileStatus};
+pub use pipeline::plan::{BatchOptions, Job, Output, plan_files};
 pub use pipeline::settings::{Settings, parse_method, parse_speed};
-pub use size::ByteSize;
-pub use text::{escape_name, escape_path, short_number};
+pub use pipeline::shard::Shard;
 
 /// The README's examples, compiled and run as doctests.
 #[cfg(doctest)]

@@ -305,8 +305,8 @@ enum Overwritten<'a> {
 ///
 /// # Errors
 ///
-/// A message naming the file that would be overwritten, what writes it and who reads it.
-pub(crate) fn check_run(jobs: &[JobFiles], extra: &[Write]) -> Result<(), String> {
+/// The file that would be written over, and a message naming what writes it and who reads it.
+pub(crate) fn check_run(jobs: &[JobFiles], extra: &[Write]) -> Result<(), (PathBuf, String)> {
     // (identity, path, label, job)
     let mut writes: Vec<(PathBuf, PathBuf, &'static str, Option<usize>)> = Vec::new();
     for (j, job) in jobs.iter().enumerate() {
@@ -379,9 +379,9 @@ pub(crate) fn check_run(jobs: &[JobFiles], extra: &[Write]) -> Result<(), String
                     format!("the file of {} of '{}'", r.what, jobs[*k].input.display())
                 }
             };
-            return Err(format!(
-                "{}: {writer} would overwrite {victim}, which this run reads",
-                path.display()
+            return Err((
+                path.clone(),
+                format!("{writer} would overwrite {victim}, which this run reads"),
             ));
         }
     }

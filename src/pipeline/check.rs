@@ -8,7 +8,11 @@ use std::time::Instant;
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::error::{Error, ErrorKind};
+use crate::gltf::load_with;
 use crate::ops::check::{ChannelCheck, Verdict, check};
+use crate::pipeline::discover::discover_with;
+use crate::pipeline::pool::pool;
 use crate::pipeline::settings::Settings;
 
 /// Options of [`check_files`].
@@ -28,14 +32,14 @@ pub struct CheckOptions {
 }
 
 /// One file's result.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Debug, Serialize)]
 pub struct FileCheck {
     /// The file.
     pub input: String,
     /// Its translation channels, or nothing when it could not be read.
     pub channels: Vec<ChannelCheck>,
     /// Why it could not be read.
-    pub error: Option<crate::error::FileError>,
+    pub error: Option<Error>,
 }
 
 /// Totals of a check.
@@ -56,7 +60,7 @@ pub struct CheckTotals {
 }
 
 /// The result of [`check_files`].
-#[derive(Clone, Debug, Serialize)]
+#[derive(Debug, Serialize)]
 pub struct CheckReport {
     /// The threshold used.
     pub max_cv: f64,
@@ -80,15 +84,15 @@ impl CheckReport {
 ///
 /// A message for problems of the inputs themselves (missing input, malformed config, no files);
 /// a file that cannot be read is an error in its [`FileCheck`].
-pub fn check_files(options: &CheckOptions) -> std::result::Result<CheckReport, String> {
+pub fn check_files(options: &CheckOptions) -> Result<CheckReport, Error> {
     let started = Instant::now();
-    let found = crate::pipeline::batch::discover_with(
+    let found = discover_with(
         &options.inputs,
         options.config.as_deref(),
         &[],
         &options.settings.allowed_folders(),
     )?;
-    let pool = crate::pipeline::batch::pool(options.jobs, found.len())?;
+    let pool = pool(options.jobs, found.len())?;
     let files: Vec<FileCheck> = pool.install(|| {
         found
             .par_iter()
@@ -104,10 +108,13 @@ pub fn check_files(options: &CheckOptions) -> std::result::Result<CheckReport, S
                     .as_deref()
                     .map(crate::pipeline::settings::parse_speed)
                     .transpose()
-                    .map_err(|e| crate::error::FileError::new(&f.input, e))
+                    .map_err(|problem| {
+                        let name = "speed".to_string();
+                        Error::new(&f.input, ErrorKind::Setting { name, problem })
+                    })
                     .and_then(|speed| {
-                        let asset = crate::gltf::load_with(&f.input, &f.access(&settings))?;
-                        Ok(check(&asset, speed.as_ref(), options.max_cv)?)
+                        let asset = load_with(&f.input, &f.access(&settings))?;
+                        check(&asset, speed.as_ref(), options.max_cv)
                     });
                 match result {
                     Ok(c) => out.channels = c,

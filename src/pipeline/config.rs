@@ -27,6 +27,7 @@ use std::path::{Path, PathBuf};
 use globset::{Glob, GlobMatcher};
 use serde::Deserialize;
 
+use crate::error::{Error, ErrorKind};
 use crate::gltf::access::{self, Access};
 use crate::pipeline::settings::Settings;
 
@@ -104,7 +105,7 @@ impl Config {
     /// # Errors
     ///
     /// As [`Config::load_in`].
-    pub fn load(path: &Path) -> Result<Config, String> {
+    pub fn load(path: &Path) -> Result<Config, Error> {
         Config::load_in(path, &Access::for_file(path))
     }
 
@@ -113,21 +114,23 @@ impl Config {
     ///
     /// # Errors
     ///
-    /// A message naming the file, with the line and column of a syntax error or unknown key,
-    /// the glob that does not parse, an `allow-outside` entry that is not a folder, or a speed
+    /// An [`Error`] naming the file: [`ErrorKind::Read`] when it cannot be read, else
+    /// [`ErrorKind::Config`] with the line and column of a syntax error or unknown key, the
+    /// glob that does not parse, an `allow-outside` entry that is not a folder, or a speed
     /// table outside the folders allowed.
-    pub fn load_in(path: &Path, access: &Access) -> Result<Config, String> {
-        let text = access::read_regular_text(path)
-            .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
-        let file: FileSettings = toml::from_str(&text)
-            .map_err(|e| format!("{}: {}", path.display(), e.to_string().trim_end()))?;
+    pub fn load_in(path: &Path, access: &Access) -> Result<Config, Error> {
+        let fail = |message: String| Error::new(path, ErrorKind::Config(message));
+        let text =
+            access::read_regular_text(path).map_err(|e| Error::new(path, ErrorKind::Read(e)))?;
+        let file: FileSettings =
+            toml::from_str(&text).map_err(|e| fail(e.to_string().trim_end().to_string()))?;
         let root = path
             .parent()
             .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
         let mut rules = Vec::new();
         for r in &file.rule {
             let matcher = Glob::new(&r.glob)
-                .map_err(|e| format!("{}: rule glob {:?}: {e}", path.display(), r.glob))?
+                .map_err(|e| fail(format!("rule glob {:?}: {e}", r.glob)))?
                 .compile_matcher();
             rules.push((r.glob.clone(), matcher, r.settings().resolve_paths(&root)));
         }
@@ -139,8 +142,7 @@ impl Config {
                 .filter(|f| f.is_dir()),
         );
         for s in std::iter::once(&defaults).chain(rules.iter().map(|r| &r.2)) {
-            s.check_paths(&allowed)
-                .map_err(|e| format!("{}: {e}", path.display()))?;
+            s.check_paths(&allowed).map_err(fail)?;
         }
         Ok(Config {
             path: path.to_path_buf(),
@@ -191,7 +193,7 @@ mod tests {
             "fps = 30\n\n[[rule]]\nglob = \"a/**\"\ndurration = 3\n",
         )
         .unwrap();
-        let err = Config::load(&path).unwrap_err();
+        let err = Config::load(&path).unwrap_err().to_string();
         assert!(err.contains("line 5"), "{err}");
         assert!(err.contains("durration"), "{err}");
     }

@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use crate::error::ErrorKind;
 use crate::gltf::SaveOptions;
 use crate::gltf::access::Access;
 use crate::gltf::speed_table::read_speed;
@@ -165,7 +166,15 @@ impl Settings {
     ///
     /// A message naming the setting that is out of range or does not parse, or the speed table
     /// that cannot be read.
-    pub fn options(&self) -> Result<(BakeOptions, SaveOptions), String> {
+    pub fn options(&self) -> Result<(BakeOptions, SaveOptions), ErrorKind> {
+        self.options_checked()
+            .map_err(|problem| ErrorKind::Setting {
+                name: String::new(),
+                problem,
+            })
+    }
+
+    fn options_checked(&self) -> Result<(BakeOptions, SaveOptions), String> {
         let mut bake = BakeOptions::default();
         let r = &mut bake.reparam;
         let speed = match &self.speed {

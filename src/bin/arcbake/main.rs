@@ -34,7 +34,13 @@ fn main() -> ExitCode {
             {
                 return ExitCode::SUCCESS;
             }
-            eprintln!("{}", lines("error: ", &format!("{err:#}")));
+            // The library's errors say everything in their own text (the file, then what is
+            // wrong): their sources are not repeated.
+            let text = match err.downcast_ref::<arcbake::Error>() {
+                Some(e) => e.to_string(),
+                None => format!("{err:#}"),
+            };
+            eprintln!("{}", lines("error: ", &text));
             ExitCode::from(1)
         }
     }
@@ -144,7 +150,7 @@ fn bake(args: &BakeArgs) -> anyhow::Result<ExitCode> {
     if let Some(bar) = &bar {
         bar.finish_and_clear();
     }
-    let report = result.map_err(anyhow::Error::msg)?;
+    let report = result?;
     if let Some(path) = &args.report {
         write_json(path, &report)
             .with_context(|| format!("cannot write report '{}'", path.display()))?;
@@ -368,7 +374,7 @@ fn check(args: &CheckArgs) -> anyhow::Result<ExitCode> {
         max_cv: args.max_cv,
         jobs: jobs(args.jobs),
     };
-    let report = arcbake::check_files(&options).map_err(anyhow::Error::msg)?;
+    let report = arcbake::check_files(&options)?;
     let mut out = std::io::stdout().lock();
     if args.json {
         serde_json::to_writer_pretty(&mut out, &report)?;
@@ -458,8 +464,7 @@ fn plot(args: &PlotArgs) -> anyhow::Result<ExitCode> {
         args.config.as_deref(),
         &[],
         allowed,
-    )
-    .map_err(anyhow::Error::msg)?;
+    )?;
     let cli = Settings {
         allow_outside: args.access.setting(),
         ..args.motion.settings()
@@ -469,7 +474,7 @@ fn plot(args: &PlotArgs) -> anyhow::Result<ExitCode> {
         .map_or_else(|| cli.clone(), |f| f.settings(&cli));
     let (options, _) = settings
         .options()
-        .map_err(|e| anyhow::anyhow!("{}: {e}", name(&args.input)))?;
+        .map_err(|kind| arcbake::Error::new(&args.input, kind))?;
     let access = found
         .first()
         .map_or_else(|| Access::for_file(&args.input), |f| f.access(&settings));

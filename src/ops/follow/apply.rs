@@ -6,16 +6,14 @@ use std::collections::BTreeSet;
 use rayon::prelude::*;
 
 use super::transform::transform_track;
-use super::write::write;
-use super::{BindingInfo, FollowReport, Planned};
+use super::write::{Baked, write};
+use super::{FollowReport, Planned};
 use crate::error::ErrorKind;
 use crate::gltf::Asset;
 use crate::gltf::document::Document;
-use crate::gltf::edit::NewAccessor;
 use crate::gltf::names::node_place;
 use crate::gltf::sampler;
 use crate::math::reparam::{Reparameterized, Skip, reparameterize_path};
-use crate::math::track::Interpolation;
 use crate::ops::report::{Reason, Status};
 
 /// What [`apply`] did.
@@ -25,13 +23,6 @@ pub(crate) struct Outcome {
     /// `(animation, channel)` of every channel written, which the regular bake leaves alone.
     pub generated: BTreeSet<(usize, usize)>,
     pub notes: Vec<String>,
-}
-
-/// A binding's new keys, encoded.
-pub(super) struct Baked {
-    pub info: BindingInfo,
-    pub interpolation: Interpolation,
-    pub encoded: [NewAccessor; 2],
 }
 
 /// Bakes every planned binding into its animation (on all cores; each result is encoded at once
@@ -55,7 +46,9 @@ pub(crate) fn apply(asset: &mut Asset, planned: Vec<Planned>) -> Result<Outcome,
         outcome.reports.push(report);
         baked.extend(b);
     }
-    write(asset, baked, &mut outcome)?;
+    let written = write(asset, baked)?;
+    outcome.generated = written.generated;
+    outcome.notes = written.notes;
     Ok(outcome)
 }
 

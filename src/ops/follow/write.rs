@@ -6,12 +6,27 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use serde_json::Value;
 
-use super::apply::{Baked, Outcome};
+use super::BindingInfo;
 use crate::error::ErrorKind;
 use crate::gltf::animation::{self, ChannelInfo, Target};
 use crate::gltf::names::Names;
 use crate::gltf::{Asset, edit, json, sampler};
 use crate::math::track::Interpolation;
+
+/// A binding's new keys, encoded.
+pub(super) struct Baked {
+    pub info: BindingInfo,
+    pub interpolation: Interpolation,
+    pub encoded: [edit::NewAccessor; 2],
+}
+
+/// What writing did.
+pub(super) struct Written {
+    /// `(animation, channel)` of every channel written.
+    pub generated: BTreeSet<(usize, usize)>,
+    /// What placing the data noticed.
+    pub notes: Vec<String>,
+}
 
 /// Where one baked binding goes.
 struct Slot {
@@ -25,17 +40,12 @@ struct Slot {
 }
 
 /// Writes the baked bindings' channels: into the named animation (created if missing), replacing
-/// a channel that already moves the mover there; the channels written go to
-/// `outcome.generated`, the notes of placing the data to `outcome.notes`.
+/// a channel that already moves the mover there.
 ///
 /// # Errors
 ///
 /// As [`edit::place`].
-pub(super) fn write(
-    asset: &mut Asset,
-    baked: Vec<Baked>,
-    outcome: &mut Outcome,
-) -> Result<(), ErrorKind> {
+pub(super) fn write(asset: &mut Asset, baked: Vec<Baked>) -> Result<Written, ErrorKind> {
     let channels = animation::channels(&asset.doc)?;
     let Prepared {
         slots,
@@ -46,13 +56,16 @@ pub(super) fn write(
     let placed = edit::place(asset, requests, &candidates, |a, s| {
         rewritten.contains(&(a, s))
     })?;
-    outcome.notes.extend(placed.notes);
+    let mut generated = BTreeSet::new();
     for (n, slot) in slots.into_iter().enumerate() {
         let (input, output) = (placed.indices[2 * n], placed.indices[2 * n + 1]);
         let channel = point_channel(asset, &slot, input, output);
-        outcome.generated.insert((slot.animation, channel));
+        generated.insert((slot.animation, channel));
     }
-    Ok(())
+    Ok(Written {
+        generated,
+        notes: placed.notes,
+    })
 }
 
 /// The baked bindings, ready to be placed.

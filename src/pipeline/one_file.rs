@@ -1,0 +1,218 @@
+//! Baking one file of a batch: settings, load, cache, bake, picture, and every file written in
+//! full before any is put in place, so that a failure leaves nothing and the outcome says what is
+//! on disk.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use serde::Serialize;
+
+use crate::error::{Error, ErrorKind};
+use crate::gltf::atomic::Staged;
+use crate::gltf::load_with;
+use crate::gltf::{Asset, SaveOptions};
+use crate::ops::bake::{Report, bake};
+use crate::ops::plot;
+use crate::pipeline::cache::{CacheEntry, Manifest, cache_key};
+use crate::pipeline::plan::{BatchOptions, Job, Output, plot_file};
+use crate::pipeline::settings::Settings;
+
+/// What happened to a file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FileStatus {
+    /// Baked and written.
+    Baked,
+    /// Unchanged since the last successful bake (`--cache`): its output was left as it was.
+    Skipped,
+    /// Not written; see the error.
+    Failed,
+    /// Not baked: the run was cancelled (SIGINT, SIGTERM) before it was done.
+    Cancelled,
+}
+
+/// One file's line of the batch report.
+#[derive(Debug, Serialize)]
+pub struct FileOutcome {
+    /// Input file.
+    pub input: String,
+    /// Output file.
+    pub output: String,
+    /// Baked, skipped or failed.
+    pub status: FileStatus,
+    /// The error, for a failed file.
+    pub error: Option<Error>,
+    /// Seconds spent on it.
+    pub seconds: f64,
+    /// Pictures written for it.
+    pub plots: Vec<String>,
+    /// Its effective settings (config and command line over the defaults), once they are known.
+    pub options: Option<Settings>,
+    /// The bake's report (channels, bindings, notes, channel totals), for a baked file.
+    #[serde(flatten)]
+    pub report: Option<Report>,
+}
+
+/// Bakes one planned file (see [`plan_files`](crate::plan_files)) unless `cancel` is set or
+/// `manifest` says it is unchanged, and returns what happened to it, with its new cache entry
+/// when it was baked (or skipped) with a cache.
+pub(crate) fn bake_one(
+    job: &Job,
+    options: &BatchOptions,
+    manifest: &Manifest,
+    cancel: &AtomicBool,
+) -> (FileOutcome, Option<CacheEntry>) {
+    let started = Instant::now();
+    let mut outcome = FileOutcome {
+        input: job.found.input.display().to_string(),
+        output: job.output.display().to_string(),
+        status: FileStatus::Failed,
+        error: None,
+        seconds: 0.0,
+        plots: Vec::new(),
+        options: None,
+        report: None,
+    };
+    if cancel.load(Ordering::SeqCst) {
+        outcome.status = FileStatus::Cancelled;
+        return (outcome, None);
+    }
+    let result = File::new(job, options, cancel).bake(manifest, &mut outcome);
+    outcome.seconds = started.elapsed().as_secs_f64();
+    match result {
+        Ok(entry) => (outcome, entry),
+        Err(Failure::Cancelled) => {
+            outcome.status = FileStatus::Cancelled;
+            outcome.plots.clear();
+            (outcome, None)
+        }
+        Err(Failure::Error(e)) => {
+            outcome.status = FileStatus::Failed;
+            outcome.error = Some(e);
+            outcome.report = None;
+            outcome.plots.clear();
+            (outcome, None)
+        }
+    }
+}
+
+/// One file of a batch, being baked.
+struct File<'a> {
+    job: &'a Job,
+    options: &'a BatchOptions,
+    cancel: &'a AtomicBool,
+    /// Its effective settings.
+    settings: Settings,
+    /// Its picture, with `--plot`.
+    plot: Option<PathBuf>,
+}
+
+impl<'a> File<'a> {
+    fn new(job: &'a Job, options: &'a BatchOptions, cancel: &'a AtomicBool) -> Self {
+        File {
+            settings: job.found.settings(&options.settings),
+            plot: options.plot.as_ref().map(|d| plot_file(d, job)),
+            job,
+            options,
+            cancel,
+        }
+    }
+
+    /// The steps: settings, load, the cache's verdict, bake, every file staged, then put in
+    /// place unless the run was cancelled.
+    fn bake(
+        &self,
+        manifest: &Manifest,
+        outcome: &mut FileOutcome,
+    ) -> Result<Option<CacheEntry>, Failure> {
+        let input = &self.job.found.input;
+        outcome.options = Some(self.settings.with_defaults());
+        let (bake_options, mut save) = self
+            .settings
+            .options()
+            .map_err(|kind| Error::new(input, kind))?;
+        let access = self.job.found.access(&self.settings);
+        let mut asset = load_with(input, &access)?;
+        // A .gltf written from an embedded .gltf stays embedded.
+        save.embed = self.settings.embed.unwrap_or_else(|| asset.is_embedded());
+        let key = self.options.cache.as_ref().map(|_| self.key(&asset));
+        if let Some(k) = &key {
+            let entry = manifest.entry(input);
+            if entry.is_some_and(|e| &e.key == k) && self.job.output.exists() {
+                outcome.status = FileStatus::Skipped;
+                return Ok(entry.cloned());
+            }
+        }
+        let before = self.plot.as_ref().map(|_| asset.clone());
+        let mut report = bake(&mut asset, &bake_options)?;
+        // What loading noticed comes first among the notes.
+        report.notes.splice(0..0, asset.notes().iter().cloned());
+        let mut staged = self.stage(&asset, &save)?;
+        if let (Some(file), Some(before)) = (&self.plot, &before) {
+            create_folder_of(file)?;
+            let (pages, pictures) = plot::stage(before, &asset, &bake_options.reparam.speed, file)?;
+            staged.append(pictures);
+            outcome.plots = pages.iter().map(|p| p.display().to_string()).collect();
+        }
+        if self.cancel.load(Ordering::SeqCst) {
+            return Err(Failure::Cancelled);
+        }
+        staged
+            .commit()
+            .map_err(|(at, e)| Error::new(at, ErrorKind::Write(e)))?;
+        outcome.status = FileStatus::Baked;
+        outcome.report = Some(report);
+        // In place, the next run reads what was just written: remember that.
+        let key = match (&key, &self.options.output) {
+            (Some(_), Output::InPlace) => Some(self.key(&load_with(input, &access)?)),
+            _ => key,
+        };
+        Ok(key.map(|key| CacheEntry {
+            key,
+            output: self.job.output.display().to_string(),
+        }))
+    }
+
+    /// The cache key of `asset` with these settings, output and picture.
+    fn key(&self, asset: &Asset) -> String {
+        cache_key(
+            asset,
+            &self.settings,
+            &self.job.output,
+            self.plot.as_deref(),
+        )
+    }
+
+    /// The baked asset written in full, not yet in place (so that a failure leaves nothing and
+    /// the outcome says what is on disk), its folder created in a mirrored tree.
+    fn stage(&self, asset: &Asset, save: &SaveOptions) -> Result<Staged, Error> {
+        if matches!(self.options.output, Output::Dir(_)) {
+            create_folder_of(&self.job.output)?;
+        }
+        asset.stage(&self.job.output, save)
+    }
+}
+
+/// Creates the folder of `file` if it has one.
+fn create_folder_of(file: &Path) -> Result<(), Error> {
+    match file.parent().filter(|p| !p.as_os_str().is_empty()) {
+        Some(dir) => {
+            std::fs::create_dir_all(dir).map_err(|e| Error::new(dir, ErrorKind::CreateFolder(e)))
+        }
+        None => Ok(()),
+    }
+}
+
+/// Why a file was not baked: the run was cancelled before its output was put in place, or an
+/// error.
+enum Failure {
+    Cancelled,
+    Error(Error),
+}
+
+impl From<Error> for Failure {
+    fn from(e: Error) -> Self {
+        Failure::Error(e)
+    }
+}
