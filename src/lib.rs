@@ -64,8 +64,8 @@ pub use ops::bake::{BakeOptions, ChannelReport, Report, Totals, bake};
 pub use ops::check::{ChannelCheck, DEFAULT_MAX_CV, Verdict, check};
 pub use ops::estimate::DEFAULT_MAX_OUTPUT;
 pub use ops::follow::{
-    BindingInfo, DEFAULT_FOLLOW_ANIMATION, DEFAULT_FOLLOW_DURATION, FollowOverrides, FollowReport,
-    FollowSpec,
+    BindingInfo, DEFAULT_FOLLOW_ANIMATION, DEFAULT_FOLLOW_DURATION, DEFAULT_FOLLOW_START,
+    FollowOverrides, FollowReport, FollowSpec,
 };
 pub use ops::inspect::{Inspection, PathInfo, SplineInfo, inspect};
 pub use ops::plot::{AFTER_COLOR, BEFORE_COLOR, PLOT_SIZE, plot};
@@ -78,7 +78,7 @@ pub use pipeline::config::{CONFIG_FILE, Config};
 pub use pipeline::discover::{Found, discover, discover_with};
 pub use pipeline::one_file::{FileOutcome, FileStatus};
 pub use pipeline::plan::{BatchOptions, Job, Output, plan_files};
-pub use pipeline::settings::{Settings, parse_method, parse_speed};
+pub use pipeline::settings::{Flag, FlagKind, Settings, parse_method, parse_speed};
 pub use pipeline::shard::Shard;
 
 /// The README's examples, compiled and run as doctests.

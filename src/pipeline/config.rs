@@ -11,16 +11,11 @@
 //! fps = 60
 //! ```
 //!
-//! Keys are the `bake` flags (`speed`, `fps`, `interpolation`, `duration`, `velocity`, `start`,
-//! `accuracy`, `method`, `keep-original`, `embed`, `animation`, `node`, `follow`,
-//! `allow-outside`); globs match the file's path below the input folder it was found in, with `/`
-//! separators (`*` within a folder, `**` across folders). `table:FILE` speed curves and
-//! `allow-outside` folders are relative to the config's folder; a table must lie inside the
-//! config's input root or a folder allowed. Unknown keys are an error that gives the line.
-//! `accuracy`, `method`, `keep-original`, `embed`, `animation`, `node`, `follow`, `max-output`);
+//! Keys are the settings' flags ([`Settings::flags`]: `speed`, `fps`, `interpolation`, …);
 //! globs match the file's path below the input folder it was found in, with `/` separators (`*`
-//! within a folder, `**` across folders). `table:FILE` speed curves are relative to the config's folder. Unknown
-//! keys are an error that gives the line.
+//! within a folder, `**` across folders). `table:FILE` speed curves and `allow-outside` folders
+//! are relative to the config's folder; a table must lie inside the config's input root or a
+//! folder allowed. Unknown keys are an error that gives the line.
 
 use std::path::{Path, PathBuf};
 
@@ -29,63 +24,16 @@ use serde::Deserialize;
 
 use crate::error::{Error, ErrorKind};
 use crate::gltf::access::{self, Access};
-use crate::pipeline::settings::Settings;
+use crate::pipeline::settings::{Settings, config_struct};
 
 /// The file name looked for at the root of the inputs.
 pub const CONFIG_FILE: &str = "arcbake.toml";
 
-macro_rules! settings_struct {
-    ($name:ident { $($(#[$m:meta])* $extra:ident : $ty:ty),* $(,)? }) => {
-        #[derive(Debug, Deserialize)]
-        #[serde(deny_unknown_fields, rename_all = "kebab-case")]
-        struct $name {
-            $($(#[$m])* $extra: $ty,)*
-            speed: Option<String>,
-            fps: Option<f64>,
-            interpolation: Option<String>,
-            duration: Option<f64>,
-            velocity: Option<f64>,
-            start: Option<f64>,
-            accuracy: Option<f64>,
-            method: Option<String>,
-            keep_original: Option<bool>,
-            embed: Option<bool>,
-            animation: Option<Vec<String>>,
-            node: Option<Vec<String>>,
-            follow: Option<Vec<String>>,
-            allow_outside: Option<Vec<String>>,
-            max_output: Option<crate::size::ByteSize>,
-        }
-
-        impl $name {
-            fn settings(&self) -> Settings {
-                Settings {
-                    speed: self.speed.clone(),
-                    fps: self.fps,
-                    interpolation: self.interpolation.clone(),
-                    duration: self.duration,
-                    velocity: self.velocity,
-                    start: self.start,
-                    accuracy: self.accuracy,
-                    method: self.method.clone(),
-                    keep_original: self.keep_original,
-                    embed: self.embed,
-                    animation: self.animation.clone(),
-                    node: self.node.clone(),
-                    follow: self.follow.clone(),
-                    allow_outside: self.allow_outside.clone(),
-                    max_output: self.max_output,
-                }
-            }
-        }
-    };
-}
-
-settings_struct!(FileSettings {
+config_struct!(FileSettings {
     #[serde(default)]
     rule: Vec<RuleSettings>,
 });
-settings_struct!(RuleSettings { glob: String });
+config_struct!(RuleSettings { glob: String });
 
 /// A loaded `arcbake.toml`.
 #[derive(Debug, Clone)]

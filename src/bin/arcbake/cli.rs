@@ -1,9 +1,12 @@
-//! Command-line arguments. Doc comments are the `--help` text; defaults are the library's.
+//! Command-line arguments. Doc comments are the `--help` text; the settings' flags come from the
+//! library's declaration of each setting ([`flags`]), defaults included.
 
 use std::path::PathBuf;
 
-use arcbake::{ByteSize, DEFAULT_MAX_CV, FollowSpec, Settings, Shard, SpeedCurve, SpeedError};
-use clap::{ArgGroup, Args, Parser, Subcommand, ValueEnum};
+use arcbake::{DEFAULT_MAX_CV, Settings, Shard};
+use clap::{ArgGroup, Args, Parser, Subcommand};
+
+use crate::flags::{self, SettingFlags};
 
 /// Bake glTF translation animation to arc-length parameterized motion.
 ///
@@ -51,15 +54,8 @@ pub(crate) struct BakeArgs {
     #[arg(long, help_heading = "Output")]
     pub in_place: bool,
 
-    /// With .gltf: embed the buffer as a data URI, no sidecar.
-    #[arg(long, help_heading = "Output")]
-    pub embed: bool,
-
     #[command(flatten)]
-    pub motion: MotionArgs,
-
-    #[command(flatten)]
-    pub access: AccessArgs,
+    pub settings: SettingFlags<flags::Bake>,
 
     /// Files baked at once [default: the number of cores].
     #[arg(short, long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..),
@@ -96,142 +92,6 @@ pub(crate) struct BakeArgs {
     pub verbose: bool,
 }
 
-/// How the motion is resampled: the flags of `bake` and `plot`, and the keys of arcbake.toml.
-#[derive(Debug, Args)]
-pub(crate) struct MotionArgs {
-    /// Speed curve S(τ) [default: constant].
-    ///
-    /// One of: constant, ease-in, ease-out, ease-in-out, smoothstep, smootherstep,
-    /// trapezoid:A,B (constant acceleration until A, deceleration from B), sine-ramp:A,B
-    /// (sinusoidal ramps), cubic-bezier:X1,Y1,X2,Y2 (the CSS timing function), or table:FILE
-    /// (a JSON array of [t, s] pairs from [0,0] to [1,1], s never decreasing).
-    #[arg(long, value_name = "CURVE", value_parser = parse_speed, help_heading = "Motion")]
-    pub speed: Option<String>,
-
-    /// Output keys per second [default: 30].
-    ///
-    /// Keys go at t0, t0 + 1/N, …, and always one exactly at t1, plus one wherever the motion
-    /// reaches a corner of the path.
-    #[arg(long, value_name = "N", value_parser = positive, help_heading = "Motion")]
-    pub fps: Option<f64>,
-
-    /// Interpolation of the written samplers [default: linear].
-    ///
-    /// cubic writes CUBICSPLINE samplers whose tangents are the exact derivative of the new
-    /// motion, with separate in- and out-tangents at corners.
-    #[arg(long, value_name = "KIND", value_enum, help_heading = "Motion")]
-    pub interpolation: Option<InterpolationArg>,
-
-    /// New duration in seconds, start time kept [default: keep t0 and t1].
-    #[arg(long, value_name = "SECONDS", value_parser = positive, conflicts_with = "velocity",
-          help_heading = "Motion")]
-    pub duration: Option<f64>,
-
-    /// Mean speed (units/s); the duration becomes length / speed.
-    #[arg(long, value_name = "UNITS_PER_SECOND", value_parser = positive, help_heading = "Motion")]
-    pub velocity: Option<f64>,
-
-    /// Bake only this animation (name or index); repeatable.
-    ///
-    /// With --follow, the first one also names the animation the bindings write to (default
-    /// follow_path).
-    #[arg(long = "animation", value_name = "NAME", help_heading = "Selection")]
-    pub animations: Vec<String>,
-
-    /// Bake only channels of this node (name or index); repeatable.
-    #[arg(long = "node", value_name = "NAME", help_heading = "Selection")]
-    pub nodes: Vec<String>,
-
-    /// Keep the originals; add baked copies named '<name>.baked'.
-    #[arg(long, help_heading = "Selection")]
-    pub keep_original: bool,
-
-    /// Move MOVER_NODE along the spline of PATH_NODE; repeatable.
-    ///
-    /// Writes a translation channel for the mover in the animation named by --animation (default
-    /// follow_path). --duration, --velocity, --start and --speed, when given, win over the
-    /// mover's extras.follow_path; without either, a binding lasts 10 s.
-    #[arg(long, value_name = "PATH_NODE=MOVER_NODE", value_parser = parse_follow,
-          help_heading = "Spline paths")]
-    pub follow: Vec<String>,
-
-    /// Start time of the motion along a spline, seconds [default: 0].
-    #[arg(long, value_name = "SECONDS", value_parser = finite, help_heading = "Spline paths")]
-    pub start: Option<f64>,
-
-    /// Arc-length accuracy relative to the path length [default: 0.000001].
-    #[arg(long, value_name = "A", value_parser = accuracy, help_heading = "Accuracy")]
-    pub accuracy: Option<f64>,
-
-    /// Arc-length method: gauss, adaptive or uniform:M [default: gauss].
-    ///
-    /// gauss: adaptive Gauss–Legendre integration inverted by safeguarded Newton, the only one
-    /// that meets --accuracy on every path. adaptive: adaptive forward differencing. uniform:M:
-    /// M chords per segment (forward differencing).
-    #[arg(long, value_name = "METHOD", value_parser = parse_method, help_heading = "Accuracy")]
-    pub method: Option<String>,
-
-    /// Most new animation data a bake may write [default: 4GiB].
-    ///
-    /// A file that could need more (e.g. long motions at the key rate asked) is refused before
-    /// anything is resampled, with the estimate. Sizes: 4GiB, 512MiB, 100MB, or bytes.
-    #[arg(long, value_name = "SIZE", help_heading = "Limits")]
-    pub max_output: Option<ByteSize>,
-}
-
-impl MotionArgs {
-    /// The settings these flags set (only the flags given: the rest come from arcbake.toml or
-    /// the defaults).
-    pub(crate) fn settings(&self) -> Settings {
-        let list = |v: &Vec<String>| (!v.is_empty()).then(|| v.clone());
-        Settings {
-            speed: self.speed.clone(),
-            fps: self.fps,
-            interpolation: self.interpolation.map(|i| match i {
-                InterpolationArg::Linear => "linear".to_string(),
-                InterpolationArg::Cubic => "cubic".to_string(),
-            }),
-            duration: self.duration,
-            velocity: self.velocity,
-            start: self.start,
-            accuracy: self.accuracy,
-            method: self.method.clone(),
-            keep_original: self.keep_original.then_some(true),
-            embed: None,
-            animation: list(&self.animations),
-            node: list(&self.nodes),
-            follow: list(&self.follow),
-            allow_outside: None,
-            max_output: self.max_output,
-        }
-    }
-}
-
-/// Where a file's URIs may lead: the flag of every command, and the key of arcbake.toml.
-#[derive(Debug, Args)]
-pub(crate) struct AccessArgs {
-    /// Let buffer and image URIs and speed tables reach into DIR too; repeatable.
-    ///
-    /// Otherwise they must stay inside the file's input root: the folder given for the files
-    /// found in it; for a file given by name, the current folder when the file lies under it,
-    /// else the file's own folder.
-    #[arg(long = "allow-outside", value_name = "DIR", value_parser = folder,
-          help_heading = "Input")]
-    pub allow_outside: Vec<PathBuf>,
-}
-
-impl AccessArgs {
-    /// The folders, as the `allow-outside` setting (unset when none is given).
-    pub(crate) fn setting(&self) -> Option<Vec<String>> {
-        (!self.allow_outside.is_empty()).then(|| {
-            self.allow_outside
-                .iter()
-                .map(|p| p.display().to_string())
-                .collect()
-        })
-    }
-}
-
 #[derive(Debug, Args)]
 pub(crate) struct CheckArgs {
     /// glTF files (.gltf or .glb) and folders (searched recursively for them).
@@ -247,7 +107,7 @@ pub(crate) struct CheckArgs {
     pub max_cv: f64,
 
     /// The speed curve the motions should follow [default: constant, or arcbake.toml's].
-    #[arg(long, value_name = "CURVE", value_parser = parse_speed)]
+    #[arg(long, value_name = "CURVE", value_parser = speed)]
     pub speed: Option<String>,
 
     /// Settings file for every input [default: arcbake.toml at the root of each input].
@@ -259,7 +119,7 @@ pub(crate) struct CheckArgs {
     pub jobs: Option<u16>,
 
     #[command(flatten)]
-    pub access: AccessArgs,
+    pub settings: SettingFlags<flags::Input>,
 
     /// Print JSON (every file and channel) instead of text.
     #[arg(long)]
@@ -289,10 +149,7 @@ pub(crate) struct PlotArgs {
     pub config: Option<PathBuf>,
 
     #[command(flatten)]
-    pub motion: MotionArgs,
-
-    #[command(flatten)]
-    pub access: AccessArgs,
+    pub settings: SettingFlags<flags::Plot>,
 }
 
 #[derive(Debug, Args)]
@@ -302,80 +159,28 @@ pub(crate) struct InspectArgs {
     pub input: PathBuf,
 
     #[command(flatten)]
-    pub access: AccessArgs,
+    pub settings: SettingFlags<flags::Input>,
 
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub(crate) enum InterpolationArg {
-    /// LINEAR samplers.
-    Linear,
-    /// CUBICSPLINE samplers with tangents from the exact derivative.
-    Cubic,
-}
-
-/// Checks a `--speed` spec; a `table:FILE` is read later.
-fn parse_speed(s: &str) -> Result<String, String> {
-    if let Some(file) = s.strip_prefix("table:") {
-        if file.is_empty() {
-            return Err("table: needs a file, e.g. table:speed.json".into());
-        }
-        return Ok(s.to_string());
-    }
-    s.parse::<SpeedCurve>()
-        .map(|_| s.to_string())
-        .map_err(|e: SpeedError| e.to_string())
-}
-
-fn parse_follow(s: &str) -> Result<String, String> {
-    s.parse::<FollowSpec>().map(|_| s.to_string())
-}
-
-fn parse_method(s: &str) -> Result<String, String> {
-    arcbake::parse_method(s).map(|_| s.to_string())
+/// A `--speed` value, checked as the library checks the setting (a `table:FILE` is read later).
+fn speed(s: &str) -> Result<String, String> {
+    Settings::default()
+        .set_flag("speed", s)
+        .map(|()| s.to_string())
 }
 
 fn parse_shard(s: &str) -> Result<Shard, String> {
     s.parse()
 }
 
-fn folder(s: &str) -> Result<PathBuf, String> {
-    let p = PathBuf::from(s);
-    if p.is_dir() {
-        Ok(p)
-    } else {
-        Err(format!("'{s}' is not a folder"))
-    }
-}
-
-fn finite(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok(v),
-        _ => Err(format!("expected a number, got {s:?}")),
-    }
-}
-
 fn non_negative(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
         Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
         _ => Err(format!("expected a number ≥ 0, got {s:?}")),
-    }
-}
-
-fn positive(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
-        _ => Err(format!("expected a positive number, got {s:?}")),
-    }
-}
-
-fn accuracy(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(v) if v.is_finite() && v > 0.0 && v < 1.0 => Ok(v),
-        _ => Err(format!("expected a number between 0 and 1, got {s:?}")),
     }
 }
 
@@ -405,16 +210,10 @@ mod tests {
 
     #[test]
     fn parses_values() {
-        assert_eq!(parse_speed("table:x.json").as_deref(), Ok("table:x.json"));
-        assert!(parse_speed("table:").is_err());
-        assert!(
-            parse_speed("zoom")
-                .unwrap_err()
-                .contains("unknown speed curve")
-        );
-        assert_eq!(parse_method("uniform:8").as_deref(), Ok("uniform:8"));
-        assert!(parse_method("uniform:0").is_err());
-        assert!(positive("0").is_err() && positive("nan").is_err() && positive("2.5").is_ok());
-        assert!(accuracy("1").is_err() && accuracy("1e-9").is_ok());
+        assert_eq!(speed("table:x.json").as_deref(), Ok("table:x.json"));
+        assert!(speed("table:").is_err());
+        assert!(speed("zoom").unwrap_err().contains("unknown speed curve"));
+        assert!(non_negative("-1").is_err() && non_negative("0").is_ok());
+        assert!("2/3".parse::<Shard>().is_ok());
     }
 }

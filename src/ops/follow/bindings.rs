@@ -4,7 +4,9 @@
 
 use std::collections::BTreeMap;
 
-use super::{BindingInfo, DEFAULT_FOLLOW_ANIMATION, FollowOverrides, FollowSpec};
+use super::{
+    BindingInfo, DEFAULT_FOLLOW_ANIMATION, DEFAULT_FOLLOW_START, FollowOverrides, FollowSpec,
+};
 use crate::error::ErrorKind;
 use crate::gltf::Asset;
 use crate::gltf::document::Document;
@@ -65,7 +67,7 @@ fn from_document(doc: &Document, f: FollowPath) -> Binding {
             path_name: doc.name("nodes", f.path),
             duration: f.duration,
             velocity: f.velocity,
-            start: f.start.unwrap_or(0.0),
+            start: f.start.unwrap_or(DEFAULT_FOLLOW_START),
             speed: speed_text,
             animation: f
                 .animation
@@ -104,7 +106,7 @@ fn from_command_line(
         None => (
             None,
             None,
-            0.0,
+            DEFAULT_FOLLOW_START,
             SpeedCurve::default(),
             SpeedCurve::default().to_string(),
             DEFAULT_FOLLOW_ANIMATION.into(),

@@ -28,6 +28,8 @@ pub(crate) use plan::{Planned, plan};
 pub const DEFAULT_FOLLOW_ANIMATION: &str = "follow_path";
 /// Duration of a binding that gives neither a duration nor a velocity, seconds.
 pub const DEFAULT_FOLLOW_DURATION: f64 = 10.0;
+/// Start time of a binding that gives none, seconds.
+pub const DEFAULT_FOLLOW_START: f64 = 0.0;
 
 /// A binding given on the command line (or by a library caller): `PATH=MOVER`, node names or
 /// indices, with settings that win over the mover's `extras.follow_path`.

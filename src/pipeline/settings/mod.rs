@@ -1,5 +1,13 @@
 //! Bake settings as layers: library defaults, then `arcbake.toml` (its defaults, then every rule
 //! whose glob matches the file), then the command line. A later layer wins field by field.
+//!
+//! Every setting is declared once, below: its documentation (the `--help` text), type, flag,
+//! default, how layers combine it and how it is checked. The struct, the layering, the
+//! defaults, the checks, the command line's flags and the config file's keys all come from that
+//! one list ([`declare`]).
+
+mod checks;
+mod declare;
 
 use std::path::{Path, PathBuf};
 
@@ -9,114 +17,210 @@ use crate::error::ErrorKind;
 use crate::gltf::SaveOptions;
 use crate::gltf::access::Access;
 use crate::gltf::speed_table::read_speed;
-use crate::math::arclen::Method;
-use crate::math::reparam::{OutputInterpolation, Timing};
+use crate::math::arclen::{DEFAULT_ACCURACY, Method};
+use crate::math::reparam::{DEFAULT_FPS, OutputInterpolation, ReparamOptions, Timing};
 use crate::math::speed::SpeedCurve;
 use crate::ops::bake::BakeOptions;
-use crate::ops::follow::{FollowOverrides, FollowSpec};
+use crate::ops::estimate::DEFAULT_MAX_OUTPUT;
+use crate::ops::follow::{DEFAULT_FOLLOW_START, FollowOverrides, FollowSpec};
 use crate::size::ByteSize;
-use crate::text::short_number as short;
 
-/// One layer of settings; `None` leaves the field to the layers below.
-///
-/// The field names are the command line's flags (and `arcbake.toml`'s keys).
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "kebab-case")]
-pub struct Settings {
-    /// `--speed`: a speed curve spec (`table:FILE` paths already resolved).
-    pub speed: Option<String>,
-    /// `--fps`.
-    pub fps: Option<f64>,
-    /// `--interpolation`: `linear` or `cubic`.
-    pub interpolation: Option<String>,
-    /// `--duration`, seconds.
-    pub duration: Option<f64>,
-    /// `--velocity`, units per second.
-    pub velocity: Option<f64>,
-    /// `--start`, seconds (motions along splines).
-    pub start: Option<f64>,
-    /// `--accuracy`.
-    pub accuracy: Option<f64>,
-    /// `--method`: `gauss`, `adaptive` or `uniform:M`.
-    pub method: Option<String>,
-    /// `--keep-original`.
-    pub keep_original: Option<bool>,
-    /// `--embed`.
-    pub embed: Option<bool>,
-    /// `--animation` filters.
-    pub animation: Option<Vec<String>>,
-    /// `--node` filters.
-    pub node: Option<Vec<String>>,
-    /// `--follow PATH=MOVER` bindings.
-    pub follow: Option<Vec<String>>,
-    /// `--allow-outside`: folders a file's URIs and speed tables may reach besides its input
-    /// root (already resolved); the folders of every layer add up.
-    pub allow_outside: Option<Vec<String>>,
-    /// `--max-output`: most bytes of new animation data a bake may write.
-    pub max_output: Option<ByteSize>,
+pub use declare::{Flag, FlagKind};
+
+/// The values of `interpolation`: the name, what it writes (for `--help`), and what it asks for.
+const INTERPOLATIONS: &[(&str, &str, OutputInterpolation)] = &[
+    ("linear", "LINEAR samplers", OutputInterpolation::Linear),
+    (
+        "cubic",
+        "CUBICSPLINE samplers with tangents from the exact derivative",
+        OutputInterpolation::Cubic,
+    ),
+];
+
+declare::settings! {
+    $
+
+    /// With .gltf: embed the buffer as a data URI, no sidecar.
+    embed: bool {
+        flag: switch,
+        heading: "Output",
+        default: Some(false),
+        shown: None,
+        layer: replace,
+        check: checks::any,
+    }
+
+    /// Speed curve S(τ).
+    ///
+    /// One of: constant, ease-in, ease-out, ease-in-out, smoothstep, smootherstep,
+    /// trapezoid:A,B (constant acceleration until A, deceleration from B), sine-ramp:A,B
+    /// (sinusoidal ramps), cubic-bezier:X1,Y1,X2,Y2 (the CSS timing function), or table:FILE
+    /// (a JSON array of [t, s] pairs from [0,0] to [1,1], s never decreasing).
+    speed: String {
+        flag: value("CURVE"),
+        heading: "Motion",
+        default: Some(SpeedCurve::default().to_string()),
+        shown: Some(SpeedCurve::default().to_string()),
+        layer: replace,
+        check: checks::speed,
+    }
+
+    /// Output keys per second.
+    ///
+    /// Keys go at t0, t0 + 1/N, …, and always one exactly at t1, plus one wherever the motion
+    /// reaches a corner of the path.
+    fps: f64 {
+        flag: value("N"),
+        heading: "Motion",
+        default: Some(DEFAULT_FPS),
+        shown: Some(DEFAULT_FPS.to_string()),
+        layer: replace,
+        check: checks::positive,
+    }
+
+    /// Interpolation of the written samplers.
+    ///
+    /// cubic writes CUBICSPLINE samplers whose tangents are the exact derivative of the new
+    /// motion, with separate in- and out-tangents at corners.
+    interpolation: String {
+        flag: choice("KIND", INTERPOLATIONS),
+        heading: "Motion",
+        default: Some(interpolation_name(OutputInterpolation::default()).to_string()),
+        shown: Some(interpolation_name(OutputInterpolation::default()).to_string()),
+        layer: replace,
+        check: |name: &str, v: &String| checks::one_of(name, v, INTERPOLATIONS),
+    }
+
+    /// New duration in seconds, start time kept.
+    duration: f64 {
+        flag: value("SECONDS"),
+        heading: "Motion",
+        default: None,
+        shown: Some("keep t0 and t1".to_string()),
+        layer: together(duration, velocity),
+        check: checks::positive,
+    }
+
+    /// Mean speed (units/s); the duration becomes length / speed.
+    velocity: f64 {
+        flag: value("UNITS_PER_SECOND"),
+        heading: "Motion",
+        default: None,
+        shown: None,
+        layer: together(duration, velocity),
+        check: checks::positive,
+    }
+
+    /// Bake only this animation (name or index); repeatable.
+    ///
+    /// With --follow, the first one also names the animation the bindings write to (default
+    /// follow_path).
+    animation: Vec<String> {
+        flag: list("NAME"),
+        heading: "Selection",
+        default: Some(Vec::new()),
+        shown: None,
+        layer: replace,
+        check: checks::any,
+    }
+
+    /// Bake only channels of this node (name or index); repeatable.
+    node: Vec<String> {
+        flag: list("NAME"),
+        heading: "Selection",
+        default: Some(Vec::new()),
+        shown: None,
+        layer: replace,
+        check: checks::any,
+    }
+
+    /// Keep the originals; add baked copies named '<name>.baked'.
+    keep_original: bool {
+        flag: switch,
+        heading: "Selection",
+        default: Some(false),
+        shown: None,
+        layer: replace,
+        check: checks::any,
+    }
+
+    /// Move MOVER_NODE along the spline of PATH_NODE; repeatable.
+    ///
+    /// Writes a translation channel for the mover in the animation named by --animation (default
+    /// follow_path). --duration, --velocity, --start and --speed, when given, win over the
+    /// mover's extras.follow_path; without either, a binding lasts 10 s.
+    follow: Vec<String> {
+        flag: list("PATH_NODE=MOVER_NODE"),
+        heading: "Spline paths",
+        default: Some(Vec::new()),
+        shown: None,
+        layer: replace,
+        check: checks::bindings,
+    }
+
+    /// Start time of the motion along a spline, seconds.
+    start: f64 {
+        flag: value("SECONDS"),
+        heading: "Spline paths",
+        default: None,
+        shown: Some(DEFAULT_FOLLOW_START.to_string()),
+        layer: replace,
+        check: checks::finite,
+    }
+
+    /// Arc-length accuracy relative to the path length.
+    accuracy: f64 {
+        flag: value("A"),
+        heading: "Accuracy",
+        default: Some(DEFAULT_ACCURACY),
+        shown: Some(DEFAULT_ACCURACY.to_string()),
+        layer: replace,
+        check: checks::fraction,
+    }
+
+    /// Arc-length method: gauss, adaptive or uniform:M.
+    ///
+    /// gauss: adaptive Gauss–Legendre integration inverted by safeguarded Newton, the only one
+    /// that meets --accuracy on every path. adaptive: adaptive forward differencing. uniform:M:
+    /// M chords per segment (forward differencing).
+    method: String {
+        flag: value("METHOD"),
+        heading: "Accuracy",
+        default: Some(method_spec(Method::default())),
+        shown: Some(method_spec(Method::default())),
+        layer: replace,
+        check: checks::method,
+    }
+
+    /// Most new animation data a bake may write.
+    ///
+    /// A file that could need more (e.g. long motions at the key rate asked) is refused before
+    /// anything is resampled, with the estimate. Sizes: 4GiB, 512MiB, 100MB, or bytes.
+    max_output: crate::size::ByteSize {
+        flag: value("SIZE"),
+        heading: "Limits",
+        default: Some(ByteSize(DEFAULT_MAX_OUTPUT)),
+        shown: Some(ByteSize(DEFAULT_MAX_OUTPUT).to_string()),
+        layer: replace,
+        check: checks::any,
+    }
+
+    /// Let buffer and image URIs and speed tables reach into DIR too; repeatable.
+    ///
+    /// Otherwise they must stay inside the file's input root: the folder given for the files
+    /// found in it; for a file given by name, the current folder when the file lies under it,
+    /// else the file's own folder.
+    allow_outside: Vec<String> {
+        flag: list("DIR"),
+        heading: "Input",
+        default: Some(Vec::new()),
+        shown: None,
+        layer: union,
+        check: checks::folders,
+    }
 }
 
 impl Settings {
-    /// `self` with every field `over` sets replaced by `over`'s.
-    pub fn then(&self, over: &Settings) -> Settings {
-        fn pick<T: Clone>(a: &Option<T>, b: &Option<T>) -> Option<T> {
-            b.clone().or_else(|| a.clone())
-        }
-        // Duration and velocity are one choice: whichever the later layer makes wins.
-        let (duration, velocity) = if over.duration.is_some() || over.velocity.is_some() {
-            (over.duration, over.velocity)
-        } else {
-            (self.duration, self.velocity)
-        };
-        Settings {
-            speed: pick(&self.speed, &over.speed),
-            fps: pick(&self.fps, &over.fps),
-            interpolation: pick(&self.interpolation, &over.interpolation),
-            duration,
-            velocity,
-            start: pick(&self.start, &over.start),
-            accuracy: pick(&self.accuracy, &over.accuracy),
-            method: pick(&self.method, &over.method),
-            keep_original: pick(&self.keep_original, &over.keep_original),
-            embed: pick(&self.embed, &over.embed),
-            animation: pick(&self.animation, &over.animation),
-            node: pick(&self.node, &over.node),
-            follow: pick(&self.follow, &over.follow),
-            allow_outside: match (&self.allow_outside, &over.allow_outside) {
-                (Some(a), Some(b)) => {
-                    let mut all = a.clone();
-                    all.extend(b.iter().filter(|f| !a.contains(f)).cloned());
-                    Some(all)
-                }
-                (a, b) => pick(a, b),
-            },
-            max_output: pick(&self.max_output, &over.max_output),
-        }
-    }
-
-    /// These settings with the library's default written into every unset field (`duration`,
-    /// `velocity` and `start` stay unset: keep the source's timing), as reports show them.
-    pub fn with_defaults(&self) -> Settings {
-        let defaults = Settings {
-            speed: Some("constant".into()),
-            fps: Some(crate::math::reparam::DEFAULT_FPS),
-            interpolation: Some("linear".into()),
-            duration: None,
-            velocity: None,
-            start: None,
-            accuracy: Some(crate::math::arclen::DEFAULT_ACCURACY),
-            method: Some("gauss".into()),
-            keep_original: Some(false),
-            embed: Some(false),
-            animation: Some(Vec::new()),
-            node: Some(Vec::new()),
-            follow: Some(Vec::new()),
-            allow_outside: Some(Vec::new()),
-            max_output: Some(ByteSize(crate::ops::estimate::DEFAULT_MAX_OUTPUT)),
-        };
-        defaults.then(self)
-    }
-
     /// Makes the `table:FILE` of `speed` and the `allow-outside` folders relative to `base`
     /// (for settings read from a file in that folder).
     pub fn resolve_paths(mut self, base: &Path) -> Settings {
@@ -146,10 +250,8 @@ impl Settings {
     ///
     /// A message naming the entry or the table at fault.
     pub(crate) fn check_paths(&self, access: &Access) -> Result<(), String> {
-        for f in self.allowed_folders() {
-            if !f.is_dir() {
-                return Err(format!("allow-outside '{}' is not a folder", f.display()));
-            }
+        if let Some(folders) = &self.allow_outside {
+            checks::folders("allow-outside", folders)?;
         }
         if let Some(file) = self.speed.as_deref().and_then(|s| s.strip_prefix("table:")) {
             let access = access.clone().allow(self.allowed_folders());
@@ -160,102 +262,93 @@ impl Settings {
         Ok(())
     }
 
-    /// The bake and save options these settings mean (library defaults where unset).
+    /// The bake and save options these settings mean (library defaults where unset), once
+    /// every setting is checked ([`Settings::check`]) and a speed table read.
     ///
     /// # Errors
     ///
-    /// A message naming the setting that is out of range or does not parse, or the speed table
-    /// that cannot be read.
+    /// [`ErrorKind::Setting`] naming the setting that is out of range or does not parse, or
+    /// whose speed table cannot be read; the caller names the file the settings are for.
     pub fn options(&self) -> Result<(BakeOptions, SaveOptions), ErrorKind> {
-        self.options_checked()
-            .map_err(|problem| ErrorKind::Setting {
-                name: String::new(),
-                problem,
-            })
-    }
-
-    fn options_checked(&self) -> Result<(BakeOptions, SaveOptions), String> {
-        let mut bake = BakeOptions::default();
-        let r = &mut bake.reparam;
-        let speed = match &self.speed {
-            None => None,
-            Some(spec) => Some(parse_speed(spec)?),
+        self.check()?;
+        let setting = |name: &str| {
+            let name = name.to_string();
+            move |problem| ErrorKind::Setting { name, problem }
         };
-        if let Some(s) = &speed {
-            r.speed = s.clone();
-        }
-        if let Some(fps) = self.fps {
-            if !(fps.is_finite() && fps > 0.0) {
-                return Err(format!("fps must be positive, found {}", short(fps)));
-            }
-            r.fps = fps;
-        }
-        if let Some(i) = &self.interpolation {
-            r.interpolation = match i.as_str() {
-                "linear" => OutputInterpolation::Linear,
-                "cubic" => OutputInterpolation::Cubic,
-                other => {
-                    return Err(format!(
-                        "interpolation must be linear or cubic, found {other:?}"
-                    ));
-                }
-            };
-        }
-        for (name, v) in [("duration", self.duration), ("velocity", self.velocity)] {
-            if let Some(v) = v {
-                if !(v.is_finite() && v > 0.0) {
-                    return Err(format!("{name} must be positive, found {}", short(v)));
-                }
-            }
-        }
-        r.timing = match (self.duration, self.velocity) {
-            (Some(d), _) => Timing::Duration(d),
-            (_, Some(v)) => Timing::Velocity(v),
-            _ => Timing::Keep,
+        let speed = self
+            .speed
+            .as_deref()
+            .map(parse_speed)
+            .transpose()
+            .map_err(setting("speed"))?;
+        let defaults = ReparamOptions::default();
+        let reparam = ReparamOptions {
+            speed: speed.clone().unwrap_or(defaults.speed),
+            fps: self.fps.unwrap_or(defaults.fps),
+            interpolation: match &self.interpolation {
+                Some(name) => interpolation_of(name),
+                None => defaults.interpolation,
+            },
+            timing: match (self.duration, self.velocity) {
+                (Some(d), _) => Timing::Duration(d),
+                (_, Some(v)) => Timing::Velocity(v),
+                _ => Timing::Keep,
+            },
+            accuracy: self.accuracy.unwrap_or(defaults.accuracy),
+            method: match &self.method {
+                Some(m) => parse_method(m).map_err(setting("method"))?,
+                None => defaults.method,
+            },
         };
-        if let Some(a) = self.accuracy {
-            if !(a.is_finite() && a > 0.0 && a < 1.0) {
-                return Err(format!(
-                    "accuracy must be between 0 and 1, found {}",
-                    short(a)
-                ));
-            }
-            r.accuracy = a;
-        }
-        if let Some(m) = &self.method {
-            r.method = parse_method(m)?;
-        }
-        if let Some(s) = self.start {
-            if !s.is_finite() {
-                return Err(format!("start must be a number, found {}", short(s)));
-            }
-        }
-        bake.keep_original = self.keep_original.unwrap_or(false);
-        bake.max_output = self.max_output.map(|b| b.0);
-        bake.animations = self.animation.clone().unwrap_or_default();
-        bake.nodes = self.node.clone().unwrap_or_default();
-        bake.follow = self
+        let follow: Vec<FollowSpec> = self
             .follow
             .iter()
             .flatten()
             .map(|f| f.parse::<FollowSpec>())
-            .collect::<Result<_, _>>()?;
-        bake.follow_overrides = FollowOverrides {
+            .collect::<Result<_, _>>()
+            .map_err(setting("follow"))?;
+        let animations = self.animation.clone().unwrap_or_default();
+        let follow_overrides = FollowOverrides {
             duration: self.duration,
             velocity: self.velocity,
             start: self.start,
             speed,
-            animation: if bake.follow.is_empty() {
+            animation: if follow.is_empty() {
                 None
             } else {
-                bake.animations.first().cloned()
+                animations.first().cloned()
             },
+        };
+        let bake = BakeOptions {
+            reparam,
+            animations,
+            nodes: self.node.clone().unwrap_or_default(),
+            keep_original: self.keep_original.unwrap_or(false),
+            follow,
+            follow_overrides,
+            max_output: self.max_output.map(|b| b.0),
         };
         let save = SaveOptions {
             embed: self.embed.unwrap_or(false),
         };
         Ok((bake, save))
     }
+}
+
+/// The name of an output interpolation (`linear`, `cubic`).
+fn interpolation_name(i: OutputInterpolation) -> &'static str {
+    INTERPOLATIONS
+        .iter()
+        .find(|c| c.2 == i)
+        .map_or("linear", |c| c.0)
+}
+
+/// The output interpolation a (checked) name asks for.
+fn interpolation_of(name: &str) -> OutputInterpolation {
+    INTERPOLATIONS
+        .iter()
+        .find(|c| c.0 == name)
+        .map_or(OutputInterpolation::default(), |c| c.2)
 }
 
 /// A `--speed` spec, reading `table:FILE` (relative to the working folder; a regular file).
@@ -280,6 +373,15 @@ pub fn parse_method(s: &str) -> Result<Method, String> {
             Some(Ok(steps)) if (1..=65536).contains(&steps) => Ok(Method::Uniform { steps }),
             _ => Err("expected gauss, adaptive or uniform:M with 1 ≤ M ≤ 65536".into()),
         },
+    }
+}
+
+/// The spec of a method, as [`parse_method`] reads it.
+fn method_spec(m: Method) -> String {
+    match m {
+        Method::Gauss => "gauss".into(),
+        Method::Adaptive => "adaptive".into(),
+        Method::Uniform { steps } => format!("uniform:{steps}"),
     }
 }
 
@@ -326,6 +428,68 @@ mod tests {
             }
             .options()
             .is_err()
+        );
+    }
+
+    #[test]
+    fn each_setting_is_one_flag_one_key_and_one_default() {
+        let flags = Settings::flags();
+        let defaults = serde_json::to_value(Settings::default().with_defaults()).unwrap();
+        let keys: Vec<&String> = defaults.as_object().unwrap().keys().collect();
+        let names: Vec<&String> = flags.iter().map(|f| &f.name).collect();
+        assert_eq!(keys, names, "the flags are the config keys, in one order");
+        let shown = |name: &str| {
+            let flag = flags.iter().find(|f| f.name == name).unwrap();
+            flag.default.clone()
+        };
+        assert_eq!(shown("fps").as_deref(), Some("30"));
+        assert_eq!(shown("accuracy").as_deref(), Some("0.000001"));
+        assert_eq!(shown("max-output").as_deref(), Some("4GiB"));
+        assert_eq!(shown("method").as_deref(), Some("gauss"));
+        assert_eq!(defaults["fps"], DEFAULT_FPS);
+        assert_eq!(defaults["method"], "gauss");
+        let duration = flags.iter().find(|f| f.name == "duration").unwrap();
+        assert_eq!(duration.conflicts, vec!["velocity".to_string()]);
+    }
+
+    #[test]
+    fn flags_set_and_check_as_files_do() {
+        let mut s = Settings::default();
+        s.set_flag("keep-original", "true").unwrap();
+        s.set_flag("node", "Wheel").unwrap();
+        s.set_flag("node", "Body").unwrap();
+        s.set_flag("max-output", "1MiB").unwrap();
+        assert_eq!(s.keep_original, Some(true));
+        assert_eq!(s.node, Some(vec!["Wheel".into(), "Body".into()]));
+        assert_eq!(s.max_output, Some(ByteSize(1 << 20)));
+        assert_eq!(
+            s.set_flag("fps", "0"),
+            Err("fps must be positive, found 0".into())
+        );
+        assert!(s.set_flag("frobnicate", "1").is_err());
+        let from_file = Settings {
+            fps: Some(0.0),
+            ..Settings::default()
+        };
+        let Err(ErrorKind::Setting { name, problem }) = from_file.options() else {
+            panic!("a file's fps = 0 is refused as the flag is");
+        };
+        assert_eq!(
+            (name.as_str(), problem.as_str()),
+            ("fps", "fps must be positive, found 0")
+        );
+        let outside = Settings {
+            allow_outside: Some(vec!["a".into()]),
+            ..Settings::default()
+        };
+        let more = Settings {
+            allow_outside: Some(vec!["b".into(), "a".into()]),
+            ..Settings::default()
+        };
+        assert_eq!(
+            outside.then(&more).allow_outside,
+            Some(vec!["a".into(), "b".into()]),
+            "folders add up across layers"
         );
     }
 }
