@@ -68,6 +68,7 @@ pub use ops::follow::{
     FollowOverrides, FollowReport, FollowSpec,
 };
 pub use ops::inspect::{Inspection, PathInfo, SplineInfo, inspect};
+#[cfg(feature = "plot")]
 pub use ops::plot::{AFTER_COLOR, BEFORE_COLOR, PLOT_SIZE, plot};
 pub use ops::report::{Reason, Status, VERSION};
 

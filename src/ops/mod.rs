@@ -1,9 +1,11 @@
-//! The operations layer.
+//! The operations layer: what can be done to one asset, each operation with its options and
+//! its report.
 
 pub(crate) mod bake;
 pub(crate) mod check;
 pub(crate) mod estimate;
 pub(crate) mod follow;
 pub(crate) mod inspect;
+#[cfg(feature = "plot")]
 pub(crate) mod plot;
 pub(crate) mod report;

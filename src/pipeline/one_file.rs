@@ -12,7 +12,9 @@ use crate::error::{Error, ErrorKind};
 use crate::gltf::atomic::Staged;
 use crate::gltf::load_with;
 use crate::gltf::{Asset, SaveOptions};
+use crate::math::speed::SpeedCurve;
 use crate::ops::bake::{Report, bake};
+#[cfg(feature = "plot")]
 use crate::ops::plot;
 use crate::pipeline::cache::{CacheEntry, Manifest, cache_key};
 use crate::pipeline::plan::{BatchOptions, Job, Output, plot_file};
@@ -149,12 +151,8 @@ impl<'a> File<'a> {
         // What loading noticed comes first among the notes.
         report.notes.splice(0..0, asset.notes().iter().cloned());
         let mut staged = self.stage(&asset, &save)?;
-        if let (Some(file), Some(before)) = (&self.plot, &before) {
-            create_folder_of(file)?;
-            let (pages, pictures) = plot::stage(before, &asset, &bake_options.reparam.speed, file)?;
-            staged.append(pictures);
-            outcome.plots = pages.iter().map(|p| p.display().to_string()).collect();
-        }
+        let speed = &bake_options.reparam.speed;
+        self.stage_picture(before.as_ref(), &asset, speed, &mut staged, outcome)?;
         if self.cancel.load(Ordering::SeqCst) {
             return Err(Failure::Cancelled);
         }
@@ -172,6 +170,29 @@ impl<'a> File<'a> {
             key,
             output: self.job.output.display().to_string(),
         }))
+    }
+
+    /// With `--plot`, the before/after picture of `before` and `after` against `speed`, drawn
+    /// in full into `staged` (its folder created) and listed in `outcome`.
+    fn stage_picture(
+        &self,
+        before: Option<&Asset>,
+        after: &Asset,
+        speed: &SpeedCurve,
+        staged: &mut Staged,
+        outcome: &mut FileOutcome,
+    ) -> Result<(), Error> {
+        #[cfg(feature = "plot")]
+        if let (Some(file), Some(before)) = (&self.plot, before) {
+            create_folder_of(file)?;
+            let (pages, pictures) = plot::stage(before, after, speed, file)?;
+            staged.append(pictures);
+            outcome.plots = pages.iter().map(|p| p.display().to_string()).collect();
+        }
+        // Without the feature, `plan_files` refuses `--plot`: there is never a picture to draw.
+        #[cfg(not(feature = "plot"))]
+        let _ = (before, after, speed, staged, outcome);
+        Ok(())
     }
 
     /// The cache key of `asset` with these settings, output and picture.

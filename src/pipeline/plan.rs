@@ -58,13 +58,19 @@ pub struct Job {
 ///
 /// # Errors
 ///
-/// [`discover_with`]'s, and [`ErrorKind::Usage`] when `-o` is given more than one file, two
+/// [`discover_with`]'s; [`ErrorKind::Unsupported`] for pictures in a build without the `plot`
+/// feature; [`ErrorKind::Usage`] when `-o` is given more than one file, two
 /// inputs would be written to the same output, or `--out-dir` is an input folder or inside one;
 /// [`ErrorKind::Overwrite`] when a file would be written over a file the run reads (an input,
 /// or a buffer or image file of one; `-o` naming the input and `--in-place` replace the input,
 /// and its sidecar its own buffer). Paths are compared as the files they resolve to, through
 /// symlinks.
 pub fn plan_files(options: &BatchOptions) -> Result<Vec<Job>, Error> {
+    if cfg!(not(feature = "plot")) && options.plot.is_some() {
+        return Err(Error::of_run(ErrorKind::Unsupported(
+            "pictures (--plot) need arcbake's plot feature, which this build leaves out".into(),
+        )));
+    }
     refuse_output_inside_inputs(options)?;
     let found = discover_with(
         &options.inputs,

@@ -120,6 +120,11 @@ macro_rules! settings {
         /// file are already resolved against its folder ([`Settings::resolve_paths`]).
         #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
         #[serde(deny_unknown_fields, rename_all = "kebab-case")]
+        #[allow(
+            rustdoc::broken_intra_doc_links,
+            rustdoc::invalid_html_tags,
+            reason = "the fields' docs are their --help text, written for a terminal"
+        )]
         pub struct Settings {
             $(
                 $(#[doc = $doc])*
