@@ -9,14 +9,21 @@
 //! Example: a LINEAR track with keys at 0, 1, 3 s over 1 + 3 units (speeds 1, 1.5 m/s) comes
 //! back at constant speed: 4 units over 3 s, 1.33 m/s throughout, with its corner at 0.75 s.
 
-use glam::{DVec3, Vec3};
+mod keys;
+mod motion;
+
+use glam::Vec3;
 
 use crate::math::arclen::{ArclenTable, DEFAULT_ACCURACY, Method};
-use crate::math::curve::cubic::{Cubic, Side};
+use crate::math::curve::cubic::Cubic;
 use crate::math::curve::path::Path;
 use crate::math::speed::SpeedCurve;
-use crate::math::track::{Interpolation, SpeedStats, Track};
+use crate::math::track::{Interpolation, SpeedStats, Track, TrackError};
 use crate::text::short_number;
+
+pub use keys::key_bound;
+use keys::{Kind, refine_profile};
+use motion::{CubicKey, Motion, Sample, fix_infinite_rates};
 
 /// Default output key rate, keys per second.
 pub const DEFAULT_FPS: f64 = 30.0;
@@ -186,24 +193,6 @@ pub struct Reparameterized {
     pub key_lengths: Vec<f64>,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-enum Kind {
-    Grid,
-    Corner(usize),
-    Start,
-    End,
-}
-
-impl Kind {
-    fn priority(self) -> u8 {
-        match self {
-            Kind::Grid => 0,
-            Kind::Corner(_) => 1,
-            Kind::Start | Kind::End => 2,
-        }
-    }
-}
-
 /// Resamples `track` along its own path by arc length under `options.speed`.
 ///
 /// The result starts at the source's first key time and value and ends at its last value, at
@@ -293,6 +282,8 @@ struct Source<'a> {
     end: f32,
 }
 
+/// The steps of both entry points: measure the path, time the motion, place its keys, build
+/// the track (refined where it would stray from the true motion between keys).
 fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameterized, Skip> {
     let path = source.path;
     let n = path.segment_count() + 1;
@@ -308,62 +299,104 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
     if below_precision(&vertices) {
         return Err(Skip::BelowPrecision);
     }
-    let t0 = f64::from(source.start);
-    let t1_f32 = match options.timing {
-        Timing::Keep => source.end,
-        Timing::Duration(d) => (t0 + d) as f32,
-        Timing::Velocity(v) => (t0 + length / v) as f32,
-    };
-    // The duration as stored: time is f32 in glTF.
-    let duration = f64::from(t1_f32) - t0;
-    if !duration.is_finite() {
-        return Err(Skip::DurationOutOfRange);
-    }
-    if !(duration > 0.0) {
-        return Err(Skip::ZeroDuration);
-    }
-    let t1 = f64::from(t1_f32);
+    let span = Span::new(source, options, length, n)?;
     let speed = &options.speed;
-    let frame = 1.0 / options.fps;
-    let merge = MERGE_FRACTION * frame;
-    // Every key would merge into the start key: there is no motion left to write.
-    if duration < merge {
+    let (mut keys, mut budget) = keys::schedule(
+        span.t0,
+        span.t1,
+        span.duration,
+        options.fps,
+        source.corners,
+        &table,
+        length,
+        speed,
+    );
+    if options.interpolation == OutputInterpolation::Linear {
+        keys = refine_profile(keys, speed, span.t0, span.duration, &mut budget);
+    }
+    let motion = Motion {
+        path,
+        table: &table,
+        speed,
+        t0: span.t0,
+        duration: span.duration,
+        length,
+    };
+    let (samples, mut residual) = place(&motion, &keys, &vertices);
+    let (new_track, refined) = match options.interpolation {
+        OutputInterpolation::Linear => linear_track(&motion, samples, &mut budget),
+        OutputInterpolation::Cubic => cubic_track(&motion, samples, &mut budget),
+    }
+    // Keys are strictly increasing and counted per interpolation by construction; a value or
+    // tangent can still overflow f32 on a path near the ends of its range.
+    .map_err(|_| Skip::OutOfRange)?;
+    if let Some(r) = refined {
+        residual = residual.max(r);
+    }
+    if new_track.len() < 2 || new_track.start() == new_track.end() {
         return Err(Skip::Collapsed);
     }
-    if duration * options.fps + n as f64 > MAX_KEYS as f64 {
-        return Err(Skip::TooManyKeys);
-    }
+    Ok(Reparameterized {
+        speed_after: new_track.speed_stats(),
+        track: new_track,
+        length,
+        arclen_error: (table.error() + residual) / length,
+        corners: source.corners.len(),
+        speed_before: SpeedStats::default(),
+        key_lengths: (0..n).map(|k| table.arclen_at_key(k)).collect(),
+    })
+}
 
-    // Candidate keys: start, fps grid, corners, end.
-    let mut keys: Vec<(f64, Kind)> = Vec::with_capacity((duration * options.fps) as usize + 2);
-    keys.push((t0, Kind::Start));
-    for i in 1.. {
-        let t = t0 + i as f64 * frame;
-        if t >= t1 - merge {
-            break;
-        }
-        keys.push((t, Kind::Grid));
-    }
-    let corner_keys = source.corners;
-    let mut corner_times = Vec::with_capacity(corner_keys.len());
-    for &k in corner_keys {
-        let sigma = table.arclen_at_key(k) / length;
-        if sigma <= 0.0 || sigma >= 1.0 {
-            continue;
-        }
-        let tau = speed.inverse(sigma);
-        corner_times.push((t0 + tau * duration, Kind::Corner(k)));
-    }
-    keys.push((t1, Kind::End));
-    merge_sorted(&mut keys, corner_times);
-    let mut keys = dedupe(keys, merge);
-    // The keys refinement may add: as many again as the grid and corners, plus a few.
-    let mut budget = (keys.len() + REFINE_EXTRA).min(MAX_KEYS.saturating_sub(keys.len()));
-    if options.interpolation == OutputInterpolation::Linear {
-        keys = refine_profile(keys, speed, t0, duration, &mut budget);
-    }
+/// When the new motion starts and ends, as stored (time is `f32` in glTF).
+struct Span {
+    t0: f64,
+    t1: f64,
+    duration: f64,
+}
 
-    // Times as stored, then τ, the arc length and the path parameter of every key.
+impl Span {
+    /// The time span of a motion along `source` (of `length`, `keys` keys) as `options` ask.
+    fn new(
+        source: &Source<'_>,
+        options: &ReparamOptions,
+        length: f64,
+        keys: usize,
+    ) -> Result<Span, Skip> {
+        let t0 = f64::from(source.start);
+        let t1_f32 = match options.timing {
+            Timing::Keep => source.end,
+            Timing::Duration(d) => (t0 + d) as f32,
+            Timing::Velocity(v) => (t0 + length / v) as f32,
+        };
+        // The duration as stored: time is f32 in glTF.
+        let duration = f64::from(t1_f32) - t0;
+        if !duration.is_finite() {
+            return Err(Skip::DurationOutOfRange);
+        }
+        if !(duration > 0.0) {
+            return Err(Skip::ZeroDuration);
+        }
+        // Every key would merge into the start key: there is no motion left to write.
+        let frame = 1.0 / options.fps;
+        if duration < MERGE_FRACTION * frame {
+            return Err(Skip::Collapsed);
+        }
+        if duration * options.fps + keys as f64 > MAX_KEYS as f64 {
+            return Err(Skip::TooManyKeys);
+        }
+        Ok(Span {
+            t0,
+            t1: f64::from(t1_f32),
+            duration,
+        })
+    }
+}
+
+/// The sample of every key: its time as stored, τ, the arc length it should reach and the path
+/// parameter there (by one sorted inversion), and its position: the source's own vertices at
+/// the start, the end and the corners, exactly. Also returns the inversion's residual.
+fn place(motion: &Motion<'_>, keys: &[(f64, Kind)], vertices: &[Vec3]) -> (Vec<Sample>, f64) {
+    let (t0, duration, length) = (motion.t0, motion.duration, motion.length);
     let tau_of = |t: f32| ((f64::from(t) - t0) / duration).clamp(0.0, 1.0);
     let times: Vec<f32> = keys.iter().map(|&(t, _)| t as f32).collect();
     let targets: Vec<f64> = keys
@@ -372,21 +405,22 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
         .map(|(&(_, kind), &t)| match kind {
             Kind::Start => 0.0,
             Kind::End => length,
-            Kind::Corner(k) => table.arclen_at_key(k),
-            Kind::Grid => speed.eval(tau_of(t)) * length,
+            Kind::Corner(k) => motion.table.arclen_at_key(k),
+            Kind::Grid => motion.speed.eval(tau_of(t)) * length,
         })
         .collect();
     let mut params = Vec::new();
-    let mut residual = table.inv_arclen_all(&targets, &mut params);
-    let samples: Vec<Sample> = keys
+    let residual = motion.table.inv_arclen_all(&targets, &mut params);
+    let last = vertices.len() - 1;
+    let samples = keys
         .iter()
         .zip(times.iter().zip(targets.iter().zip(&params)))
         .map(|(&(_, kind), (&time, (&s, &u)))| {
             let (u, value) = match kind {
                 Kind::Start => (0.0, vertices[0]),
-                Kind::End => (path.end(), vertices[n - 1]),
+                Kind::End => (motion.path.end(), vertices[last]),
                 Kind::Corner(k) => (k as f64, vertices[k]),
-                Kind::Grid => (u, path.eval(u).as_vec3()),
+                Kind::Grid => (u, motion.path.eval(u).as_vec3()),
             };
             Sample {
                 time,
@@ -397,345 +431,43 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
             }
         })
         .collect();
-
-    let new_track = match options.interpolation {
-        OutputInterpolation::Linear => {
-            // Chords of a straight path lie on it; on a curved one, keys are added where a
-            // chord's midpoint strays from the true motion.
-            let samples = if path.segments().iter().all(Cubic::is_line) {
-                samples
-            } else {
-                let motion = Motion {
-                    path,
-                    table: &table,
-                    speed,
-                    t0,
-                    duration,
-                    length,
-                };
-                let (refined, r) = motion.refine_linear(samples, &mut budget);
-                residual = residual.max(r);
-                refined
-            };
-            let times = samples.iter().map(|k| k.time).collect();
-            let values = samples.iter().map(|k| k.value).collect();
-            Track::linear(times, values)
-        }
-        OutputInterpolation::Cubic => {
-            let motion = Motion {
-                path,
-                table: &table,
-                speed,
-                t0,
-                duration,
-                length,
-            };
-            let mut keys: Vec<CubicKey> = samples.iter().map(|k| motion.cubic_key(*k)).collect();
-            fix_infinite_rates(&mut keys);
-            let (keys, r) = motion.refine_cubic(keys, &mut budget);
-            residual = residual.max(r);
-            let times = keys.iter().map(|k| k.sample.time).collect();
-            let values = keys.iter().map(|k| k.sample.value).collect();
-            let ins = keys.iter().map(CubicKey::in_tangent).collect();
-            let outs = keys.iter().map(CubicKey::out_tangent).collect();
-            Track::cubic(times, values, ins, outs)
-        }
-    }
-    // Keys are strictly increasing and counted per interpolation by construction; a value or
-    // tangent can still overflow f32 on a path near the ends of its range.
-    .map_err(|_| Skip::OutOfRange)?;
-    if new_track.len() < 2 || new_track.start() == new_track.end() {
-        return Err(Skip::Collapsed);
-    }
-    Ok(Reparameterized {
-        speed_after: new_track.speed_stats(),
-        track: new_track,
-        length,
-        arclen_error: (table.error() + residual) / length,
-        corners: corner_keys.len(),
-        speed_before: SpeedStats::default(),
-        key_lengths: (0..n).map(|k| table.arclen_at_key(k)).collect(),
-    })
+    (samples, residual)
 }
 
-/// A key of the new motion: its stored time, normalized time, arc length, path parameter and
-/// position.
-#[derive(Clone, Copy, Debug)]
-struct Sample {
-    time: f32,
-    tau: f64,
-    s: f64,
-    u: f64,
-    value: Vec3,
-}
-
-/// A CUBICSPLINE key: a sample with its directions of motion and speed.
-#[derive(Clone, Copy, Debug)]
-struct CubicKey {
-    sample: Sample,
-    /// Unit direction of motion arriving at the key.
-    before: DVec3,
-    /// Unit direction of motion leaving the key (differs from `before` at corners).
-    after: DVec3,
-    /// `ds/dt` in units per second; infinite where `S'` is, until fixed from the neighbours.
-    rate: f64,
-}
-
-impl CubicKey {
-    fn in_tangent(&self) -> Vec3 {
-        (self.before * self.finite_rate()).as_vec3()
-    }
-
-    fn out_tangent(&self) -> Vec3 {
-        (self.after * self.finite_rate()).as_vec3()
-    }
-
-    fn finite_rate(&self) -> f64 {
-        if self.rate.is_finite() {
-            self.rate
-        } else {
-            0.0
-        }
-    }
-}
-
-/// The new motion as a function of time, for computing keys one at a time.
-struct Motion<'a> {
-    path: &'a Path,
-    table: &'a ArclenTable,
-    speed: &'a SpeedCurve,
-    t0: f64,
-    duration: f64,
-    length: f64,
-}
-
-impl Motion<'_> {
-    /// The key at the stored time `time` (a grid-like key: position by inversion).
-    fn sample_at(&self, time: f32) -> (Sample, f64) {
-        let tau = ((f64::from(time) - self.t0) / self.duration).clamp(0.0, 1.0);
-        let s = self.speed.eval(tau) * self.length;
-        let mut u = Vec::with_capacity(1);
-        let residual = self.table.inv_arclen_all(&[s], &mut u);
-        let u = u[0];
-        let value = self.path.eval(u).as_vec3();
-        (
-            Sample {
-                time,
-                tau,
-                s,
-                u,
-                value,
-            },
-            residual,
-        )
-    }
-
-    /// Tangents `dP/dt = T̂ · L·S'(τ)/duration`, with the direction of motion taken before and
-    /// after the key (they differ at corners).
-    fn cubic_key(&self, sample: Sample) -> CubicKey {
-        let rate = self.speed.deriv(sample.tau) * self.length / self.duration;
-        let before = self
-            .path
-            .unit_tangent(sample.u, Side::Before)
-            .unwrap_or(DVec3::ZERO);
-        let after = self
-            .path
-            .unit_tangent(sample.u, Side::After)
-            .unwrap_or(before);
-        CubicKey {
-            sample,
-            before,
-            after,
-            rate,
-        }
-    }
-
-    /// Adds keys inside intervals whose Hermite midpoint is off the true motion by more than
-    /// [`CUBIC_TOLERANCE`] of the length, halving them (at most [`MAX_REFINE`] times, and at
-    /// most `budget` keys in all).
-    fn refine_cubic(&self, keys: Vec<CubicKey>, budget: &mut usize) -> (Vec<CubicKey>, f64) {
-        let mut out = Vec::with_capacity(keys.len());
-        let mut residual: f64 = 0.0;
-        for pair in keys.windows(2) {
-            out.push(pair[0]);
-            self.split_cubic(pair[0], pair[1], 0, &mut out, &mut residual, budget);
-        }
-        out.push(*keys.last().expect("at least start and end"));
-        (out, residual)
-    }
-
-    /// Adds keys inside intervals whose chord midpoint is off the true motion by more than
-    /// [`LINEAR_TOLERANCE`] of the length, halving them (at most [`MAX_REFINE`] times, and at
-    /// most `budget` keys in all).
-    fn refine_linear(&self, keys: Vec<Sample>, budget: &mut usize) -> (Vec<Sample>, f64) {
-        let mut out = Vec::with_capacity(keys.len());
-        let mut residual: f64 = 0.0;
-        for pair in keys.windows(2) {
-            out.push(pair[0]);
-            self.split_linear(pair[0], pair[1], 0, &mut out, &mut residual, budget);
-        }
-        out.push(*keys.last().expect("at least start and end"));
-        (out, residual)
-    }
-
-    fn split_linear(
-        &self,
-        a: Sample,
-        b: Sample,
-        depth: u32,
-        out: &mut Vec<Sample>,
-        residual: &mut f64,
-        budget: &mut usize,
-    ) {
-        let mid = (0.5 * (f64::from(a.time) + f64::from(b.time))) as f32;
-        if *budget == 0 || depth >= MAX_REFINE || mid <= a.time || mid >= b.time {
-            return;
-        }
-        let (m, r) = self.sample_at(mid);
-        let x = (f64::from(mid) - f64::from(a.time)) / (f64::from(b.time) - f64::from(a.time));
-        let chord = a.value.as_dvec3().lerp(b.value.as_dvec3(), x);
-        if (chord - m.value.as_dvec3()).length() <= LINEAR_TOLERANCE * self.length {
-            return;
-        }
-        *residual = residual.max(r);
-        self.split_linear(a, m, depth + 1, out, residual, budget);
-        if *budget == 0 {
-            return;
-        }
-        *budget -= 1;
-        out.push(m);
-        self.split_linear(m, b, depth + 1, out, residual, budget);
-    }
-
-    fn split_cubic(
-        &self,
-        a: CubicKey,
-        b: CubicKey,
-        depth: u32,
-        out: &mut Vec<CubicKey>,
-        residual: &mut f64,
-        budget: &mut usize,
-    ) {
-        let (ta, tb) = (f64::from(a.sample.time), f64::from(b.sample.time));
-        let mid = (0.5 * (ta + tb)) as f32;
-        if *budget == 0 || depth >= MAX_REFINE || mid <= a.sample.time || mid >= b.sample.time {
-            return;
-        }
-        let h = tb - ta;
-        let hermite = Cubic::hermite(
-            a.sample.value.as_dvec3(),
-            a.out_tangent().as_dvec3() * h,
-            b.sample.value.as_dvec3(),
-            b.in_tangent().as_dvec3() * h,
-        );
-        let x = (f64::from(mid) - ta) / h;
-        let (m, r) = self.sample_at(mid);
-        let err = (hermite.eval(x) - m.value.as_dvec3()).length();
-        if err <= CUBIC_TOLERANCE * self.length {
-            return;
-        }
-        *residual = residual.max(r);
-        let mut key = self.cubic_key(m);
-        if !key.rate.is_finite() {
-            key.rate = (b.sample.s - a.sample.s) / h;
-        }
-        self.split_cubic(a, key, depth + 1, out, residual, budget);
-        if *budget == 0 {
-            return;
-        }
-        *budget -= 1;
-        out.push(key);
-        self.split_cubic(key, b, depth + 1, out, residual, budget);
-    }
-}
-
-/// Where `S'` is infinite (a vertical `cubic-bezier` end), the secant over the neighbouring
-/// keys stands in for the speed.
-fn fix_infinite_rates(keys: &mut [CubicKey]) {
-    let n = keys.len();
-    for i in 0..n {
-        if keys[i].rate.is_finite() {
-            continue;
-        }
-        let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
-        let dt = f64::from(keys[b].sample.time) - f64::from(keys[a].sample.time);
-        keys[i].rate = if dt > 0.0 {
-            (keys[b].sample.s - keys[a].sample.s) / dt
-        } else {
-            0.0
-        };
-    }
-}
-
-/// Adds keys inside intervals of LINEAR output where the straight interpolation of the
-/// distance strays from `S(τ)` by more than [`LINEAR_TOLERANCE`] (at the midpoint, where a
-/// smooth `S` strays most), halving them at most [`MAX_REFINE`] times and adding at most
-/// `budget` keys. With constant speed nothing is added; eased curves on short clips get a few
-/// keys where `S` bends most.
-fn refine_profile(
-    keys: Vec<(f64, Kind)>,
-    speed: &SpeedCurve,
-    t0: f64,
-    duration: f64,
+/// LINEAR output: chords of a straight path lie on it; on a curved one, keys are added where a
+/// chord's midpoint strays from the true motion. Also returns the refinement's residual, if it
+/// refined.
+fn linear_track(
+    motion: &Motion<'_>,
+    samples: Vec<Sample>,
     budget: &mut usize,
-) -> Vec<(f64, Kind)> {
-    if *speed == SpeedCurve::Constant {
-        return keys;
-    }
-    let s = |t: f64| speed.eval(((f64::from(t as f32) - t0) / duration).clamp(0.0, 1.0));
-    fn split(
-        a: f64,
-        b: f64,
-        depth: u32,
-        s: &impl Fn(f64) -> f64,
-        out: &mut Vec<(f64, Kind)>,
-        budget: &mut usize,
-    ) {
-        let mid = 0.5 * (a + b);
-        if *budget == 0 || depth >= MAX_REFINE || mid as f32 <= a as f32 || mid as f32 >= b as f32 {
-            return;
-        }
-        if (s(mid) - 0.5 * (s(a) + s(b))).abs() <= LINEAR_TOLERANCE {
-            return;
-        }
-        split(a, mid, depth + 1, s, out, budget);
-        if *budget == 0 {
-            return;
-        }
-        *budget -= 1;
-        out.push((mid, Kind::Grid));
-        split(mid, b, depth + 1, s, out, budget);
-    }
-    let mut out = Vec::with_capacity(keys.len());
-    for pair in keys.windows(2) {
-        out.push(pair[0]);
-        split(pair[0].0, pair[1].0, 0, &s, &mut out, budget);
-    }
-    out.push(*keys.last().expect("at least start and end"));
-    out
+) -> Result<(Track, Option<f64>), TrackError> {
+    let (samples, residual) = if motion.path.segments().iter().all(Cubic::is_line) {
+        (samples, None)
+    } else {
+        let (refined, r) = motion.refine_linear(samples, budget);
+        (refined, Some(r))
+    };
+    let times = samples.iter().map(|k| k.time).collect();
+    let values = samples.iter().map(|k| k.value).collect();
+    Ok((Track::linear(times, values)?, residual))
 }
 
-/// The most keys [`reparameterize`] (or [`reparameterize_path`]) writes for a motion of
-/// `duration` seconds at `fps` along a path of `source_keys` keys (segments + 1): the grid, a
-/// key per interior source key (corners) and the start and end keys, and when the output may be
-/// refined (`refines`: an eased speed curve, a curved path or CUBICSPLINE output) as many again
-/// plus [`REFINE_EXTRA`], never more than [`MAX_KEYS`]. Zero when the motion would be skipped
-/// (no duration, collapsed, or too many keys).
-///
-/// It needs nothing but these four numbers, so a bake can be bounded before any work is done.
-pub fn key_bound(duration: f64, fps: f64, source_keys: usize, refines: bool) -> usize {
-    let frames = duration * fps;
-    if !(frames.is_finite() && frames >= MERGE_FRACTION)
-        || frames + source_keys as f64 > MAX_KEYS as f64
-    {
-        return 0;
-    }
-    let base = frames.floor() as usize + source_keys + 2;
-    if refines {
-        (2 * base + REFINE_EXTRA).min(base.max(MAX_KEYS))
-    } else {
-        base
-    }
+/// CUBICSPLINE output: tangents from the exact derivative, keys added where the Hermite curve
+/// strays from the true motion. Also returns the refinement's residual.
+fn cubic_track(
+    motion: &Motion<'_>,
+    samples: Vec<Sample>,
+    budget: &mut usize,
+) -> Result<(Track, Option<f64>), TrackError> {
+    let mut keys: Vec<CubicKey> = samples.iter().map(|k| motion.cubic_key(*k)).collect();
+    fix_infinite_rates(&mut keys);
+    let (keys, residual) = motion.refine_cubic(keys, budget);
+    let times = keys.iter().map(|k| k.sample.time).collect();
+    let values = keys.iter().map(|k| k.sample.value).collect();
+    let ins = keys.iter().map(CubicKey::in_tangent).collect();
+    let outs = keys.iter().map(CubicKey::out_tangent).collect();
+    Ok((Track::cubic(times, values, ins, outs)?, Some(residual)))
 }
 
 /// Whether the extent of `values` is under [`PRECISION_ULPS`] `f32` steps of their largest
@@ -747,47 +479,6 @@ pub(crate) fn below_precision(values: &[Vec3]) -> bool {
     );
     let largest = lo.abs().max(hi.abs()).max_element();
     (hi - lo).length() < PRECISION_ULPS * f32::EPSILON * largest
-}
-
-/// Merges the (sorted) `extra` keys into the sorted `keys`.
-fn merge_sorted(keys: &mut Vec<(f64, Kind)>, mut extra: Vec<(f64, Kind)>) {
-    if extra.is_empty() {
-        return;
-    }
-    extra.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut out = Vec::with_capacity(keys.len() + extra.len());
-    let (mut i, mut j) = (0, 0);
-    while i < keys.len() || j < extra.len() {
-        let take_extra = j < extra.len() && (i >= keys.len() || extra[j].0 < keys[i].0);
-        if take_extra {
-            out.push(extra[j]);
-            j += 1;
-        } else {
-            out.push(keys[i]);
-            i += 1;
-        }
-    }
-    *keys = out;
-}
-
-/// Drops keys that are closer than `merge` seconds to a neighbour or that would not be
-/// strictly increasing once stored as `f32`, keeping the more important key of each pair
-/// (start and end over corners over grid keys).
-fn dedupe(keys: Vec<(f64, Kind)>, merge: f64) -> Vec<(f64, Kind)> {
-    let mut out: Vec<(f64, Kind)> = Vec::with_capacity(keys.len());
-    for key in keys {
-        if let Some(last) = out.last_mut() {
-            let close = key.0 - last.0 < merge || key.0 as f32 <= last.0 as f32;
-            if close {
-                if key.1.priority() > last.1.priority() {
-                    *last = key;
-                }
-                continue;
-            }
-        }
-        out.push(key);
-    }
-    out
 }
 
 #[cfg(test)]

@@ -1,0 +1,229 @@
+//! Where the new keys go: the start, a grid at the key rate, one where each corner of the path
+//! is reached, the end; near-duplicates merged; and for LINEAR output, keys between grid keys
+//! where the straight interpolation of the distance would stray from `S(τ)`.
+
+use super::{LINEAR_TOLERANCE, MAX_KEYS, MAX_REFINE, MERGE_FRACTION, REFINE_EXTRA};
+use crate::math::arclen::ArclenTable;
+use crate::math::speed::SpeedCurve;
+
+/// What a candidate key is, which decides which of two keys too close together stays.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub(super) enum Kind {
+    Grid,
+    Corner(usize),
+    Start,
+    End,
+}
+
+impl Kind {
+    pub(super) fn priority(self) -> u8 {
+        match self {
+            Kind::Grid => 0,
+            Kind::Corner(_) => 1,
+            Kind::Start | Kind::End => 2,
+        }
+    }
+}
+
+/// The keys of a motion from `t0` to `t1` (`duration` apart, as stored) at `fps`, with one at
+/// the time each of `corners` (keys of the path, with their arc lengths in `table`, of total
+/// `length`) is reached under `speed`; near-duplicates merged ([`dedupe`]). Also returns the
+/// budget of keys the refinements may still add.
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the motion's parameters, each one number"
+)]
+pub(super) fn schedule(
+    t0: f64,
+    t1: f64,
+    duration: f64,
+    fps: f64,
+    corners: &[usize],
+    table: &ArclenTable,
+    length: f64,
+    speed: &SpeedCurve,
+) -> (Vec<(f64, Kind)>, usize) {
+    let frame = 1.0 / fps;
+    let merge = MERGE_FRACTION * frame;
+    let mut keys: Vec<(f64, Kind)> = Vec::with_capacity((duration * fps) as usize + 2);
+    keys.push((t0, Kind::Start));
+    for i in 1.. {
+        let t = t0 + i as f64 * frame;
+        if t >= t1 - merge {
+            break;
+        }
+        keys.push((t, Kind::Grid));
+    }
+    let mut corner_times = Vec::with_capacity(corners.len());
+    for &k in corners {
+        let sigma = table.arclen_at_key(k) / length;
+        if sigma <= 0.0 || sigma >= 1.0 {
+            continue;
+        }
+        let tau = speed.inverse(sigma);
+        corner_times.push((t0 + tau * duration, Kind::Corner(k)));
+    }
+    keys.push((t1, Kind::End));
+    merge_sorted(&mut keys, corner_times);
+    let keys = dedupe(keys, merge);
+    // The keys refinement may add: as many again as the grid and corners, plus a few.
+    let budget = (keys.len() + REFINE_EXTRA).min(MAX_KEYS.saturating_sub(keys.len()));
+    (keys, budget)
+}
+
+/// Merges the (sorted) `extra` keys into the sorted `keys`.
+pub(super) fn merge_sorted(keys: &mut Vec<(f64, Kind)>, mut extra: Vec<(f64, Kind)>) {
+    if extra.is_empty() {
+        return;
+    }
+    extra.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut out = Vec::with_capacity(keys.len() + extra.len());
+    let (mut i, mut j) = (0, 0);
+    while i < keys.len() || j < extra.len() {
+        let take_extra = j < extra.len() && (i >= keys.len() || extra[j].0 < keys[i].0);
+        if take_extra {
+            out.push(extra[j]);
+            j += 1;
+        } else {
+            out.push(keys[i]);
+            i += 1;
+        }
+    }
+    *keys = out;
+}
+
+/// Drops keys that are closer than `merge` seconds to a neighbour or that would not be
+/// strictly increasing once stored as `f32`, keeping the more important key of each pair
+/// (start and end over corners over grid keys).
+///
+/// One pass is enough: `keys` are sorted, so a key that replaces the last one kept is later
+/// than it, and only moves further from the key kept before; the result has no close pair left
+/// (dedupe of it changes nothing).
+pub(super) fn dedupe(keys: Vec<(f64, Kind)>, merge: f64) -> Vec<(f64, Kind)> {
+    let mut out: Vec<(f64, Kind)> = Vec::with_capacity(keys.len());
+    for key in keys {
+        if let Some(last) = out.last_mut() {
+            let close = key.0 - last.0 < merge || key.0 as f32 <= last.0 as f32;
+            if close {
+                if key.1.priority() > last.1.priority() {
+                    *last = key;
+                }
+                continue;
+            }
+        }
+        out.push(key);
+    }
+    out
+}
+
+/// Adds keys inside intervals of LINEAR output where the straight interpolation of the
+/// distance strays from `S(τ)` by more than [`LINEAR_TOLERANCE`] (at the midpoint, where a
+/// smooth `S` strays most), halving them at most [`MAX_REFINE`] times and adding at most
+/// `budget` keys. With constant speed nothing is added; eased curves on short clips get a few
+/// keys where `S` bends most.
+pub(super) fn refine_profile(
+    keys: Vec<(f64, Kind)>,
+    speed: &SpeedCurve,
+    t0: f64,
+    duration: f64,
+    budget: &mut usize,
+) -> Vec<(f64, Kind)> {
+    if *speed == SpeedCurve::Constant {
+        return keys;
+    }
+    let s = |t: f64| speed.eval(((f64::from(t as f32) - t0) / duration).clamp(0.0, 1.0));
+    fn split(
+        a: f64,
+        b: f64,
+        depth: u32,
+        s: &impl Fn(f64) -> f64,
+        out: &mut Vec<(f64, Kind)>,
+        budget: &mut usize,
+    ) {
+        let mid = 0.5 * (a + b);
+        if *budget == 0 || depth >= MAX_REFINE || mid as f32 <= a as f32 || mid as f32 >= b as f32 {
+            return;
+        }
+        if (s(mid) - 0.5 * (s(a) + s(b))).abs() <= LINEAR_TOLERANCE {
+            return;
+        }
+        split(a, mid, depth + 1, s, out, budget);
+        if *budget == 0 {
+            return;
+        }
+        *budget -= 1;
+        out.push((mid, Kind::Grid));
+        split(mid, b, depth + 1, s, out, budget);
+    }
+    let mut out = Vec::with_capacity(keys.len());
+    for pair in keys.windows(2) {
+        out.push(pair[0]);
+        split(pair[0].0, pair[1].0, 0, &s, &mut out, budget);
+    }
+    out.push(*keys.last().expect("at least start and end"));
+    out
+}
+
+/// The most keys [`reparameterize`] (or [`reparameterize_path`]) writes for a motion of
+/// `duration` seconds at `fps` along a path of `source_keys` keys (segments + 1): the grid, a
+/// key per interior source key (corners) and the start and end keys, and when the output may be
+/// refined (`refines`: an eased speed curve, a curved path or CUBICSPLINE output) as many again
+/// plus [`REFINE_EXTRA`], never more than [`MAX_KEYS`]. Zero when the motion would be skipped
+/// (no duration, collapsed, or too many keys).
+///
+/// It needs nothing but these four numbers, so a bake can be bounded before any work is done.
+pub fn key_bound(duration: f64, fps: f64, source_keys: usize, refines: bool) -> usize {
+    let frames = duration * fps;
+    if !(frames.is_finite() && frames >= MERGE_FRACTION)
+        || frames + source_keys as f64 > MAX_KEYS as f64
+    {
+        return 0;
+    }
+    let base = frames.floor() as usize + source_keys + 2;
+    if refines {
+        (2 * base + REFINE_EXTRA).min(base.max(MAX_KEYS))
+    } else {
+        base
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_dedupe_leaves_no_close_pair() {
+        let merge = 0.01;
+        // A grid key close to the start, a corner close to a grid key and to the key after it,
+        // two keys one f32 apart, and the end close to a corner.
+        let keys = vec![
+            (0.0, Kind::Start),
+            (0.004, Kind::Grid),
+            (0.5, Kind::Grid),
+            (0.508, Kind::Corner(1)),
+            (0.516, Kind::Grid),
+            (1.0, Kind::Grid),
+            (1.0 + 1e-9, Kind::Grid),
+            (1.995, Kind::Corner(2)),
+            (2.0, Kind::End),
+        ];
+        let once = dedupe(keys, merge);
+        assert_eq!(
+            once,
+            vec![
+                (0.0, Kind::Start),
+                (0.508, Kind::Corner(1)),
+                (1.0, Kind::Grid),
+                (2.0, Kind::End),
+            ]
+        );
+        assert_eq!(
+            dedupe(once.clone(), merge),
+            once,
+            "a second pass changes nothing"
+        );
+        for pair in once.windows(2) {
+            assert!(pair[1].0 - pair[0].0 >= merge && (pair[1].0 as f32) > (pair[0].0 as f32));
+        }
+    }
+}
