@@ -87,113 +87,38 @@ pub(crate) fn animation_place(index: usize, name: Option<&str>) -> String {
 ///
 /// [`ErrorKind::Animation`] naming the animation, channel or sampler at fault.
 pub(crate) fn channels(doc: &Document) -> Result<Vec<ChannelInfo>, ErrorKind> {
-    let nodes = doc.len("nodes");
-    let accessors = doc.len("accessors");
-    #[derive(serde::Deserialize)]
-    struct Count {
-        count: Option<u64>,
-    }
-    let count_of = |i: usize| doc.item_as::<Count>("accessors", i).and_then(|a| a.count);
     let mut out = Vec::new();
     for (a, anim) in doc.items("animations").enumerate() {
         let anim = &*anim;
         let name = anim.get("name").and_then(Value::as_str).map(str::to_string);
         let here = animation_place(a, name.as_deref());
-        let fail = |place: String, problem: String| ErrorKind::Animation { place, problem };
         if !anim.is_object() {
-            return Err(fail(here, "is not an object".into()));
+            return Err(ErrorKind::Animation {
+                place: here,
+                problem: "is not an object".into(),
+            });
         }
         let samplers = json::array(anim, "samplers");
         for (c, ch) in json::array(anim, "channels").iter().enumerate() {
             let place = format!("{here} channel {c}");
+            let fail = |problem: String| ErrorKind::Animation {
+                place: place.clone(),
+                problem,
+            };
             let s = json::index_field(ch, "sampler")
-                .ok_or_else(|| fail(place.clone(), "has no valid sampler index".into()))?;
+                .ok_or_else(|| fail("has no valid sampler index".into()))?;
             let sampler = samplers.get(s).filter(|v| v.is_object()).ok_or_else(|| {
-                fail(
-                    place.clone(),
-                    format!("sampler {s} does not exist ({} samplers)", samplers.len()),
-                )
+                fail(format!(
+                    "sampler {s} does not exist ({} samplers)",
+                    samplers.len()
+                ))
             })?;
-            let target = ch
-                .get("target")
-                .filter(|t| t.is_object())
-                .ok_or_else(|| fail(place.clone(), "has no target".into()))?;
-            let node = match target.get("node") {
-                None => None,
-                Some(v) => {
-                    let n = v
-                        .as_u64()
-                        .map(|n| n as usize)
-                        .ok_or_else(|| fail(place.clone(), "target.node is not an index".into()))?;
-                    if n >= nodes {
-                        return Err(fail(
-                            place,
-                            format!("target node {n} does not exist ({nodes} nodes)"),
-                        ));
-                    }
-                    Some(n)
-                }
-            };
-            let path = target
-                .get("path")
-                .and_then(Value::as_str)
-                .ok_or_else(|| fail(place.clone(), "target.path is missing".into()))?;
-            let (target_kind, node) = match path {
-                "translation" => (Target::Translation, node),
-                "rotation" => (Target::Rotation, node),
-                "scale" => (Target::Scale, node),
-                "weights" => (Target::Weights, node),
-                "pointer" => pointer_target(target, nodes).map_err(|m| fail(place.clone(), m))?,
-                other => (Target::Other(other.to_string()), node),
-            };
-            let splace = format!("{here} sampler {s}");
-            let interpolation = match sampler.get("interpolation") {
-                None => Interpolation::Linear,
-                Some(v) => v
-                    .as_str()
-                    .and_then(Interpolation::from_gltf)
-                    .ok_or_else(|| fail(splace.clone(), format!("unknown interpolation {v}")))?,
-            };
-            let mut io = [0usize; 2];
-            for (slot, key) in io.iter_mut().zip(["input", "output"]) {
-                let i = json::index_field(sampler, key)
-                    .ok_or_else(|| fail(splace.clone(), format!("has no valid {key} accessor")))?;
-                if i >= accessors {
-                    return Err(fail(
-                        splace.clone(),
-                        format!("{key} accessor {i} does not exist ({accessors} accessors)"),
-                    ));
-                }
-                *slot = i;
-            }
-            let [input, output] = io;
-            if let (Some(ni), Some(no)) = (count_of(input), count_of(output)) {
-                let per = if interpolation == Interpolation::CubicSpline {
-                    3
-                } else {
-                    1
-                };
-                let ok = match target_kind {
-                    Target::Weights | Target::Pointer(_) | Target::Other(_) => {
-                        no % (ni * per).max(1) == 0
-                    }
-                    _ => no == ni * per,
-                };
-                if !ok {
-                    return Err(fail(
-                        splace,
-                        format!(
-                            "{} output accessor {output} has {no} elements for {ni} keys (expected {})",
-                            interpolation.as_gltf(),
-                            if per == 3 {
-                                "three per key"
-                            } else {
-                                "one per key"
-                            }
-                        ),
-                    ));
-                }
-            }
+            let (target, node) = target(doc, ch).map_err(fail)?;
+            let (interpolation, input, output) =
+                sampler_of(doc, sampler, &target).map_err(|problem| ErrorKind::Animation {
+                    place: format!("{here} sampler {s}"),
+                    problem,
+                })?;
             out.push(ChannelInfo {
                 animation: a,
                 animation_name: name.clone(),
@@ -201,7 +126,7 @@ pub(crate) fn channels(doc: &Document) -> Result<Vec<ChannelInfo>, ErrorKind> {
                 sampler: s,
                 node,
                 node_name: node.and_then(|n| doc.name("nodes", n)),
-                target: target_kind,
+                target,
                 interpolation,
                 input,
                 output,
@@ -209,6 +134,97 @@ pub(crate) fn channels(doc: &Document) -> Result<Vec<ChannelInfo>, ErrorKind> {
         }
     }
     Ok(out)
+}
+
+/// What channel `ch` animates, and its node.
+fn target(doc: &Document, ch: &Value) -> Result<(Target, Option<usize>), String> {
+    let nodes = doc.len("nodes");
+    let target = ch
+        .get("target")
+        .filter(|t| t.is_object())
+        .ok_or("has no target")?;
+    let node = match target.get("node") {
+        None => None,
+        Some(v) => {
+            let n = v
+                .as_u64()
+                .map(|n| n as usize)
+                .ok_or("target.node is not an index")?;
+            if n >= nodes {
+                return Err(format!("target node {n} does not exist ({nodes} nodes)"));
+            }
+            Some(n)
+        }
+    };
+    let path = target
+        .get("path")
+        .and_then(Value::as_str)
+        .ok_or("target.path is missing")?;
+    Ok(match path {
+        "translation" => (Target::Translation, node),
+        "rotation" => (Target::Rotation, node),
+        "scale" => (Target::Scale, node),
+        "weights" => (Target::Weights, node),
+        "pointer" => pointer_target(target, nodes)?,
+        other => (Target::Other(other.to_string()), node),
+    })
+}
+
+/// A channel's `sampler` (for a channel that animates `target`): its interpolation and input and
+/// output accessors, which must exist and whose counts must fit each other.
+fn sampler_of(
+    doc: &Document,
+    sampler: &Value,
+    target: &Target,
+) -> Result<(Interpolation, usize, usize), String> {
+    let accessors = doc.len("accessors");
+    let interpolation = match sampler.get("interpolation") {
+        None => Interpolation::Linear,
+        Some(v) => v
+            .as_str()
+            .and_then(Interpolation::from_gltf)
+            .ok_or_else(|| format!("unknown interpolation {v}"))?,
+    };
+    let mut io = [0usize; 2];
+    for (slot, key) in io.iter_mut().zip(["input", "output"]) {
+        let i = json::index_field(sampler, key)
+            .ok_or_else(|| format!("has no valid {key} accessor"))?;
+        if i >= accessors {
+            return Err(format!(
+                "{key} accessor {i} does not exist ({accessors} accessors)"
+            ));
+        }
+        *slot = i;
+    }
+    let [input, output] = io;
+    #[derive(serde::Deserialize)]
+    struct Count {
+        count: Option<u64>,
+    }
+    let count_of = |i: usize| doc.item_as::<Count>("accessors", i).and_then(|a| a.count);
+    if let (Some(ni), Some(no)) = (count_of(input), count_of(output)) {
+        let per = if interpolation == Interpolation::CubicSpline {
+            3
+        } else {
+            1
+        };
+        let ok = match target {
+            Target::Weights | Target::Pointer(_) | Target::Other(_) => no % (ni * per).max(1) == 0,
+            _ => no == ni * per,
+        };
+        if !ok {
+            return Err(format!(
+                "{} output accessor {output} has {no} elements for {ni} keys (expected {})",
+                interpolation.as_gltf(),
+                if per == 3 {
+                    "three per key"
+                } else {
+                    "one per key"
+                }
+            ));
+        }
+    }
+    Ok((interpolation, input, output))
 }
 
 /// A `KHR_animation_pointer` target: `/nodes/N/translation` is a translation channel of node N;

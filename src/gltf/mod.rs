@@ -11,6 +11,7 @@ pub(crate) mod animation;
 pub(crate) mod atomic;
 pub(crate) mod buffer;
 pub(crate) mod cache;
+mod cut;
 pub(crate) mod document;
 pub(crate) mod edit;
 mod external;

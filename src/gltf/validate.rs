@@ -209,157 +209,188 @@ fn check_path(v: &Value, steps: &[&str], at: &mut String) -> Result<(), ErrorKin
     result
 }
 
+/// A buffer view's `byteLength` and `byteStride`, for the accessor checks.
+type ViewShape = (u64, Option<u64>);
+
 /// Checks every buffer view and accessor against the data.
+///
+/// # Errors
+///
+/// [`ErrorKind::BufferView`] or [`ErrorKind::Accessor`] for the first one at fault.
 pub(crate) fn structure(doc: &Document, buffers: &[Option<Buffer>]) -> Result<(), ErrorKind> {
-    // Each view's (byteLength, byteStride), for the accessor checks below.
-    let mut views: Vec<(u64, Option<u64>)> = Vec::with_capacity(doc.len("bufferViews"));
-    for index in 0..doc.len("bufferViews") {
-        let v = &doc
-            .item_pick(
-                "bufferViews",
-                index,
-                &["buffer", "byteOffset", "byteLength", "byteStride"],
-            )
-            .unwrap_or(Value::Null);
-        let fail = |problem: String| ErrorKind::BufferView { index, problem };
-        if !v.is_object() {
-            return Err(fail("is not an object".into()));
-        }
-        let b = json::index_field(v, "buffer")
-            .ok_or_else(|| fail("has no valid buffer index".into()))?;
-        if b >= buffers.len() {
-            return Err(fail(format!(
-                "buffer {b} does not exist ({} buffers)",
-                buffers.len()
-            )));
-        }
-        let offset = json::u64_field(v, "byteOffset").unwrap_or(0);
-        let length = json::u64_field(v, "byteLength")
-            .ok_or_else(|| fail("has no valid byteLength".into()))?;
-        let end = offset
-            .checked_add(length)
-            .ok_or_else(|| fail("byteOffset + byteLength overflows".into()))?;
-        if let Some(data) = &buffers[b] {
-            if end > data.len() as u64 {
-                return Err(fail(format!(
-                    "bytes {offset}..{end} are past the end of buffer {b} ({} bytes)",
-                    data.len()
-                )));
-            }
-        }
-        let stride = match v.get("byteStride") {
-            None => None,
-            Some(stride) => match stride.as_u64() {
-                Some(s) if (4..=252).contains(&s) && s % 4 == 0 => Some(s),
-                _ => {
-                    return Err(fail(format!(
-                        "byteStride {stride} is not a multiple of 4 in 4..=252"
-                    )));
-                }
-            },
-        };
-        views.push((length, stride));
-    }
-    let view_len = |i: usize| views[i].0;
+    let views = (0..doc.len("bufferViews"))
+        .map(|index| view(doc, buffers, index))
+        .collect::<Result<Vec<ViewShape>, ErrorKind>>()?;
     for index in 0..doc.len("accessors") {
-        let a = &doc
-            .item_pick(
-                "accessors",
-                index,
-                &[
-                    "bufferView",
-                    "byteOffset",
-                    "componentType",
-                    "count",
-                    "sparse",
-                    "type",
-                ],
-            )
-            .unwrap_or(Value::Null);
-        let fail = |problem: String| ErrorKind::Accessor { index, problem };
-        if !a.is_object() {
-            return Err(fail("is not an object".into()));
-        }
-        let component = json::u64_field(a, "componentType")
-            .ok_or_else(|| fail("has no valid componentType".into()))?;
-        let kind = a.get("type").and_then(Value::as_str).unwrap_or("");
-        let elem = element_size(kind, component).ok_or_else(|| {
-            fail(format!(
-                "has an invalid type {kind:?} or componentType {component}"
-            ))
-        })?;
-        let count = json::u64_field(a, "count").ok_or_else(|| fail("has no valid count".into()))?;
-        if count == 0 {
-            return Err(fail("has count 0".into()));
-        }
-        let fits = |view: usize,
-                    offset: u64,
-                    count: u64,
-                    elem: u64,
-                    what: &str|
-         -> Result<(), ErrorKind> {
-            if view >= views.len() {
-                return Err(fail(format!("{what}bufferView {view} does not exist")));
-            }
-            let stride = views[view].1.unwrap_or(elem).max(elem);
-            let need = (count - 1)
-                .checked_mul(stride)
-                .and_then(|n| n.checked_add(elem))
-                .and_then(|n| n.checked_add(offset));
-            match need {
-                Some(n) if n <= view_len(view) => Ok(()),
-                _ => Err(fail(format!(
-                    "{what}{count} elements of {elem} bytes from byteOffset {offset} do not fit in \
-                     bufferView {view} ({} bytes)",
-                    view_len(view)
-                ))),
-            }
-        };
-        if let Some(v) = a.get("bufferView") {
-            let view = v
-                .as_u64()
-                .ok_or_else(|| fail("bufferView is not an index".into()))?
-                as usize;
-            fits(
-                view,
-                json::u64_field(a, "byteOffset").unwrap_or(0),
-                count,
-                elem,
-                "",
-            )?;
-        }
-        if let Some(sparse) = a.get("sparse") {
-            let n = json::u64_field(sparse, "count")
-                .ok_or_else(|| fail("sparse has no valid count".into()))?;
-            if n == 0 || n > count {
-                return Err(fail(format!("sparse count {n} is not in 1..={count}")));
-            }
-            let part = |key: &str, size: u64| -> Result<(), ErrorKind> {
-                let p = sparse
-                    .get(key)
-                    .ok_or_else(|| fail(format!("sparse has no {key}")))?;
-                let view = json::index_field(p, "bufferView")
-                    .ok_or_else(|| fail(format!("sparse {key} has no valid bufferView")))?;
-                fits(
-                    view,
-                    json::u64_field(p, "byteOffset").unwrap_or(0),
-                    n,
-                    size,
-                    &format!("sparse {key}: "),
-                )
-            };
-            let index_size = match sparse
-                .get("indices")
-                .and_then(|i| json::u64_field(i, "componentType"))
-            {
-                Some(5121) => 1,
-                Some(5123) => 2,
-                Some(5125) => 4,
-                _ => return Err(fail("sparse indices have no valid componentType".into())),
-            };
-            part("indices", index_size)?;
-            part("values", elem)?;
-        }
+        accessor(doc, index, &views)?;
     }
     Ok(())
+}
+
+/// Buffer view `index`: a buffer that exists, a range inside its data, a valid stride.
+fn view(doc: &Document, buffers: &[Option<Buffer>], index: usize) -> Result<ViewShape, ErrorKind> {
+    let v = &doc
+        .item_pick(
+            "bufferViews",
+            index,
+            &["buffer", "byteOffset", "byteLength", "byteStride"],
+        )
+        .unwrap_or(Value::Null);
+    let fail = |problem: String| ErrorKind::BufferView { index, problem };
+    if !v.is_object() {
+        return Err(fail("is not an object".into()));
+    }
+    let b =
+        json::index_field(v, "buffer").ok_or_else(|| fail("has no valid buffer index".into()))?;
+    if b >= buffers.len() {
+        return Err(fail(format!(
+            "buffer {b} does not exist ({} buffers)",
+            buffers.len()
+        )));
+    }
+    let offset = json::u64_field(v, "byteOffset").unwrap_or(0);
+    let length =
+        json::u64_field(v, "byteLength").ok_or_else(|| fail("has no valid byteLength".into()))?;
+    let end = offset
+        .checked_add(length)
+        .ok_or_else(|| fail("byteOffset + byteLength overflows".into()))?;
+    if let Some(data) = &buffers[b] {
+        if end > data.len() as u64 {
+            return Err(fail(format!(
+                "bytes {offset}..{end} are past the end of buffer {b} ({} bytes)",
+                data.len()
+            )));
+        }
+    }
+    let stride = match v.get("byteStride") {
+        None => None,
+        Some(stride) => match stride.as_u64() {
+            Some(s) if (4..=252).contains(&s) && s % 4 == 0 => Some(s),
+            _ => {
+                return Err(fail(format!(
+                    "byteStride {stride} is not a multiple of 4 in 4..=252"
+                )));
+            }
+        },
+    };
+    Ok((length, stride))
+}
+
+/// Accessor `index`: a valid type and count, elements that fit its buffer view, and a sparse
+/// part whose indices and values fit theirs.
+fn accessor(doc: &Document, index: usize, views: &[ViewShape]) -> Result<(), ErrorKind> {
+    let a = &doc
+        .item_pick(
+            "accessors",
+            index,
+            &[
+                "bufferView",
+                "byteOffset",
+                "componentType",
+                "count",
+                "sparse",
+                "type",
+            ],
+        )
+        .unwrap_or(Value::Null);
+    let fail = |problem: String| ErrorKind::Accessor { index, problem };
+    if !a.is_object() {
+        return Err(fail("is not an object".into()));
+    }
+    let component = json::u64_field(a, "componentType")
+        .ok_or_else(|| fail("has no valid componentType".into()))?;
+    let kind = a.get("type").and_then(Value::as_str).unwrap_or("");
+    let elem = element_size(kind, component).ok_or_else(|| {
+        fail(format!(
+            "has an invalid type {kind:?} or componentType {component}"
+        ))
+    })?;
+    let count = json::u64_field(a, "count").ok_or_else(|| fail("has no valid count".into()))?;
+    if count == 0 {
+        return Err(fail("has count 0".into()));
+    }
+    if let Some(v) = a.get("bufferView") {
+        let view = v
+            .as_u64()
+            .ok_or_else(|| fail("bufferView is not an index".into()))? as usize;
+        let place = Fit {
+            view,
+            offset: json::u64_field(a, "byteOffset").unwrap_or(0),
+            count,
+            elem,
+        };
+        place.check(views, "").map_err(fail)?;
+    }
+    if let Some(sparse) = a.get("sparse") {
+        sparse_part(sparse, views, count, elem).map_err(fail)?;
+    }
+    Ok(())
+}
+
+/// The `sparse` part of an accessor of `count` elements of `elem` bytes.
+fn sparse_part(sparse: &Value, views: &[ViewShape], count: u64, elem: u64) -> Result<(), String> {
+    let n = json::u64_field(sparse, "count").ok_or("sparse has no valid count")?;
+    if n == 0 || n > count {
+        return Err(format!("sparse count {n} is not in 1..={count}"));
+    }
+    let part = |key: &str, size: u64| -> Result<(), String> {
+        let p = sparse
+            .get(key)
+            .ok_or_else(|| format!("sparse has no {key}"))?;
+        let view = json::index_field(p, "bufferView")
+            .ok_or_else(|| format!("sparse {key} has no valid bufferView"))?;
+        let place = Fit {
+            view,
+            offset: json::u64_field(p, "byteOffset").unwrap_or(0),
+            count: n,
+            elem: size,
+        };
+        place.check(views, &format!("sparse {key}: "))
+    };
+    let index_size = match sparse
+        .get("indices")
+        .and_then(|i| json::u64_field(i, "componentType"))
+    {
+        Some(5121) => 1,
+        Some(5123) => 2,
+        Some(5125) => 4,
+        _ => return Err("sparse indices have no valid componentType".into()),
+    };
+    part("indices", index_size)?;
+    part("values", elem)
+}
+
+/// `count` elements of `elem` bytes from `offset` in buffer view `view`.
+struct Fit {
+    view: usize,
+    offset: u64,
+    count: u64,
+    elem: u64,
+}
+
+impl Fit {
+    /// Whether the elements fit their view (at its stride); the message starts with `what`.
+    fn check(&self, views: &[ViewShape], what: &str) -> Result<(), String> {
+        let Fit {
+            view,
+            offset,
+            count,
+            elem,
+        } = *self;
+        let Some(&(view_len, stride)) = views.get(view) else {
+            return Err(format!("{what}bufferView {view} does not exist"));
+        };
+        let stride = stride.unwrap_or(elem).max(elem);
+        let need = (count - 1)
+            .checked_mul(stride)
+            .and_then(|n| n.checked_add(elem))
+            .and_then(|n| n.checked_add(offset));
+        match need {
+            Some(n) if n <= view_len => Ok(()),
+            _ => Err(format!(
+                "{what}{count} elements of {elem} bytes from byteOffset {offset} do not fit in \
+                 bufferView {view} ({view_len} bytes)"
+            )),
+        }
+    }
 }

@@ -19,7 +19,8 @@ use crate::math::speed::SpeedCurve;
 use crate::math::track::Interpolation;
 use crate::ops::follow::Planned;
 
-/// The default limit of [`BakeOptions::max_output`](crate::BakeOptions::max_output): 4 GiB (also the largest GLB).
+/// The default limit of [`BakeOptions::max_output`](crate::BakeOptions::max_output): 4 GiB
+/// (also the largest GLB).
 pub const DEFAULT_MAX_OUTPUT: u64 = 4 << 30;
 
 /// Refuses a bake whose new animation data could exceed `limit` bytes (the bake's
@@ -45,51 +46,56 @@ pub(crate) fn check(
     options: &ReparamOptions,
     limit: u64,
 ) -> Result<(), ErrorKind> {
-    let o = options;
-    let cubic = o.interpolation == OutputInterpolation::Cubic;
+    let cubic = options.interpolation == OutputInterpolation::Cubic;
     let per_key: u64 = if cubic { 40 } else { 16 };
-    let mut total: u64 = 0;
-    let mut largest: (u64, String) = (0, String::new());
-    // The uniform chord method builds a table of `steps` entries per segment, one path at a time.
-    let steps = match o.method {
-        Method::Uniform { steps } => Some(u64::from(steps.clamp(1, 1 << 16))),
-        _ => None,
-    };
-    let mut table: (u64, String) = (0, String::new());
-    let mut count = |bytes: u64, place: &dyn Fn() -> String, keys: usize, segments: usize| {
-        total = total.saturating_add(bytes);
-        if bytes > largest.0 {
-            largest = (bytes, format!("{}: up to {keys} keys", place()));
-        }
-        if let Some(steps) = steps {
-            let entries = (segments as u64).saturating_mul(steps).saturating_add(1);
-            let bytes = entries.saturating_mul(16);
-            if bytes > table.0 {
-                table = (
-                    bytes,
-                    format!("{}: a uniform:{steps} table of {entries} entries", place()),
-                );
-            }
-        }
-    };
+    let mut bound = Bound::new(options.method);
     for p in planned {
         let (keys, bytes) = p.key_bound();
-        let segments = p.segments();
-        count(
+        bound.add(
             keys as u64 * bytes as u64,
             &|| p.place(&asset.doc),
             keys,
-            segments,
+            p.segments(),
         );
     }
+    let sources = sources(asset, channels, selected, planned);
+    let velocity = matches!(options.timing, Timing::Velocity(_));
+    let plan = sources.iter().flat_map(|ch| {
+        [Some(ch.input), velocity.then_some(ch.output)]
+            .into_iter()
+            .flatten()
+    });
+    let cache = AccessorCache::new(asset.reader(), plan);
+    for ch in sources {
+        let (keys, duration) = keys_and_duration(&cache, ch, options.timing)?;
+        if keys < 2 {
+            continue;
+        }
+        let refines = cubic
+            || options.speed != SpeedCurve::Constant
+            || ch.interpolation == Interpolation::CubicSpline;
+        let most = key_bound(duration, options.fps, keys, refines);
+        bound.add(most as u64 * per_key, &|| ch.place(), most, keys - 1);
+    }
+    bound.within(limit)
+}
+
+/// The distinct source samplers of the `selected` channels that will be resampled: not STEP,
+/// and not the translation of a mover whose binding writes into that animation.
+fn sources<'a>(
+    asset: &Asset,
+    channels: &'a [ChannelInfo],
+    selected: &[bool],
+    planned: &[Planned],
+) -> Vec<&'a ChannelInfo> {
     // The translation channels bindings replace are not baked on their own.
     let animations = Names::animations(&asset.doc);
     let replaced: BTreeSet<(usize, usize)> = planned
         .iter()
         .filter_map(|p| Some((animations.first_named(p.animation())?, p.mover())))
         .collect();
-    let mut sources = HashSet::new();
-    let mut works = Vec::new();
+    let mut seen = HashSet::new();
+    let mut sources = Vec::new();
     for (ch, &sel) in channels.iter().zip(selected) {
         let replaced = ch.node.is_some_and(|n| {
             ch.target == Target::Translation && replaced.contains(&(ch.animation, n))
@@ -97,51 +103,90 @@ pub(crate) fn check(
         if sel
             && !replaced
             && ch.interpolation != Interpolation::Step
-            && sources.insert((ch.input, ch.output, ch.interpolation))
+            && seen.insert((ch.input, ch.output, ch.interpolation))
         {
-            works.push(ch);
+            sources.push(ch);
         }
     }
-    let velocity = matches!(o.timing, Timing::Velocity(_));
-    let plan = works.iter().flat_map(|ch| {
-        [Some(ch.input), velocity.then_some(ch.output)]
-            .into_iter()
-            .flatten()
-    });
-    let cache = AccessorCache::new(asset.reader(), plan);
-    for ch in works {
-        let (keys, duration) = if velocity {
-            let track = read_track_from(&cache, ch)?;
-            let Timing::Velocity(v) = o.timing else {
-                unreachable!("velocity timing")
-            };
-            (track.len(), track.length_bound() / v)
-        } else {
-            let times = cache.read(ch.input, &["SCALAR"]).map_err(ErrorKind::from)?;
-            let (first, last) = (times.data[0], times.data[times.data.len() - 1]);
-            let duration = match o.timing {
-                Timing::Duration(d) => d,
-                _ => f64::from(last) - f64::from(first),
-            };
-            (times.data.len(), duration)
-        };
-        if keys < 2 {
-            continue;
+    sources
+}
+
+/// The source keys of `ch`'s sampler and the duration of its new motion under `timing` (with a
+/// velocity, from an upper bound of the path's length).
+fn keys_and_duration(
+    cache: &AccessorCache<'_>,
+    ch: &ChannelInfo,
+    timing: Timing,
+) -> Result<(usize, f64), ErrorKind> {
+    if let Timing::Velocity(v) = timing {
+        let track = read_track_from(cache, ch)?;
+        return Ok((track.len(), track.length_bound() / v));
+    }
+    let times = cache.read(ch.input, &["SCALAR"]).map_err(ErrorKind::from)?;
+    let (first, last) = (times.data[0], times.data[times.data.len() - 1]);
+    let duration = match timing {
+        Timing::Duration(d) => d,
+        _ => f64::from(last) - f64::from(first),
+    };
+    Ok((times.data.len(), duration))
+}
+
+/// The bound being added up: its total, its largest part, and with the `uniform:M` method the
+/// largest chord table (which is built one path at a time).
+struct Bound {
+    total: u64,
+    largest: (u64, String),
+    /// `M`, with the `uniform:M` method.
+    steps: Option<u64>,
+    table: (u64, String),
+}
+
+impl Bound {
+    fn new(method: Method) -> Self {
+        Bound {
+            total: 0,
+            largest: (0, String::new()),
+            steps: match method {
+                Method::Uniform { steps } => Some(u64::from(steps.clamp(1, 1 << 16))),
+                _ => None,
+            },
+            table: (0, String::new()),
         }
-        let refines = cubic
-            || o.speed != SpeedCurve::Constant
-            || ch.interpolation == Interpolation::CubicSpline;
-        let bound = key_bound(duration, o.fps, keys, refines);
-        count(bound as u64 * per_key, &|| ch.place(), bound, keys - 1);
     }
-    let bytes = total.saturating_add(table.0);
-    if bytes > limit {
-        let (_, largest) = if table.0 > largest.0 { table } else { largest };
-        return Err(ErrorKind::OutputLimit {
-            bytes,
-            limit,
-            largest,
-        });
+
+    /// Adds `bytes` for up to `keys` keys of the motion at `place`, along `segments` segments.
+    fn add(&mut self, bytes: u64, place: &dyn Fn() -> String, keys: usize, segments: usize) {
+        self.total = self.total.saturating_add(bytes);
+        if bytes > self.largest.0 {
+            self.largest = (bytes, format!("{}: up to {keys} keys", place()));
+        }
+        if let Some(steps) = self.steps {
+            let entries = (segments as u64).saturating_mul(steps).saturating_add(1);
+            let bytes = entries.saturating_mul(16);
+            if bytes > self.table.0 {
+                self.table = (
+                    bytes,
+                    format!("{}: a uniform:{steps} table of {entries} entries", place()),
+                );
+            }
+        }
     }
-    Ok(())
+
+    /// Refuses a bound over `limit`, naming its largest part.
+    fn within(self, limit: u64) -> Result<(), ErrorKind> {
+        let bytes = self.total.saturating_add(self.table.0);
+        if bytes > limit {
+            let (_, largest) = if self.table.0 > self.largest.0 {
+                self.table
+            } else {
+                self.largest
+            };
+            return Err(ErrorKind::OutputLimit {
+                bytes,
+                limit,
+                largest,
+            });
+        }
+        Ok(())
+    }
 }
