@@ -4,8 +4,10 @@
 //! equal steps of distance. arcbake measures the path's arc length `s(u)`, inverts it, and
 //! resamples the channel so that the distance travelled follows a chosen speed curve `S(τ)`:
 //! constant speed, ease-in/ease-out, or a user's table. The math lives in pure modules
-//! ([`Path`], [`ArclenTable`], [`SpeedCurve`], [`reparameterize`]); the glTF reading and writing
-//! sits at the edge.
+//! ([`Path`], [`ArclenTable`], [`SpeedCurve`], [`reparameterize`]); the glTF document
+//! ([`Asset`], [`load`]), the operations on it ([`bake`], [`inspect`], [`check`]) and the runs over
+//! many files ([`bake_files`], [`check_files`], [`Settings`]) are layers above it, each naming
+//! only those below (see the README's "Architecture").
 //!
 //! ```
 //! use arcbake::{reparameterize, ReparamOptions, Track};

@@ -1,9 +1,15 @@
-//! glTF files in and out: the document kept as JSON, buffers as shared bytes.
+//! The document layer: glTF files in and out, and what a document says about motion.
 //!
 //! The document is a [`document::Document`]: the file's JSON text with edits on top, so that
 //! everything a command does not change is written back token for token (unknown extensions,
 //! extras, key order and the text of every number) and costs about its own size in memory.
-//! Only animations, accessors, buffer views, buffers and image URIs are ever edited.
+//! Only animations, accessors, buffer views, buffers and image URIs are ever edited. Buffers are
+//! shared bytes, read once under the file-system policy ([`access`]).
+//!
+//! Besides loading and saving, this layer reads what the operations act on: animation channels
+//! and their tracks, the scene hierarchy, spline nodes and the movers bound to them, elements
+//! by name; and it writes what they produce: accessors placed in the buffers and samplers
+//! pointed at them. It names only the math below it.
 
 pub(crate) mod access;
 pub(crate) mod accessor;
@@ -35,6 +41,10 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
+use crate::error::{Error, Result};
+use crate::math::track::{Interpolation, Track};
+use animation::ChannelInfo;
+
 pub use access::Access;
 pub use atomic::write_bytes;
 use document::{Document, Layout};
@@ -47,7 +57,7 @@ use buffer::{Buffer, Bytes};
 #[derive(Clone, Debug, PartialEq)]
 pub struct ChannelData {
     /// Sampler interpolation.
-    pub interpolation: crate::Interpolation,
+    pub interpolation: Interpolation,
     /// Key times, seconds.
     pub times: Vec<f32>,
     /// Components per output element.
@@ -119,19 +129,19 @@ impl Asset {
     ///
     /// # Errors
     ///
-    /// An [`Error`](crate::Error) naming the file when an animation is malformed.
-    pub fn channels(&self) -> crate::Result<Vec<crate::ChannelInfo>> {
-        crate::gltf::animation::channels(&self.doc).map_err(|k| crate::Error::new(&self.path, k))
+    /// An [`Error`] naming the file when an animation is malformed.
+    pub fn channels(&self) -> Result<Vec<ChannelInfo>> {
+        animation::channels(&self.doc).map_err(|k| Error::new(&self.path, k))
     }
 
-    /// The keys of a translation channel (from [`Asset::channels`]) as a [`Track`](crate::Track).
+    /// The keys of a translation channel (from [`Asset::channels`]) as a [`Track`].
     ///
     /// # Errors
     ///
-    /// An [`Error`](crate::Error) naming the file when the channel's data cannot be read or is
+    /// An [`Error`] naming the file when the channel's data cannot be read or is
     /// not a valid track (or is not `VEC3`).
-    pub fn track(&self, channel: &crate::ChannelInfo) -> crate::Result<crate::Track> {
-        tracks::read_track(self, channel).map_err(|k| crate::Error::new(&self.path, k))
+    pub fn track(&self, channel: &ChannelInfo) -> Result<Track> {
+        tracks::read_track(self, channel).map_err(|k| Error::new(&self.path, k))
     }
 
     /// The raw keys of any channel's sampler: interpolation, input times and output
@@ -139,9 +149,9 @@ impl Asset {
     ///
     /// # Errors
     ///
-    /// An [`Error`](crate::Error) naming the file when an accessor cannot be read.
-    pub fn channel_data(&self, channel: &crate::ChannelInfo) -> crate::Result<ChannelData> {
-        let fail = |e: accessor::ReadError| crate::Error::new(&self.path, e.into());
+    /// An [`Error`] naming the file when an accessor cannot be read.
+    pub fn channel_data(&self, channel: &ChannelInfo) -> Result<ChannelData> {
+        let fail = |e: accessor::ReadError| Error::new(&self.path, e.into());
         let r = self.reader();
         let input = r.read(channel.input, &["SCALAR"]).map_err(fail)?;
         let output = r

@@ -1,4 +1,6 @@
-//! The math layer.
+//! The math layer: curves, their arc length, speed curves, glTF sampler semantics and the
+//! resampling by arc length. Pure functions of numbers: no I/O, no glTF documents; every contract
+//! is stated where it is declared.
 
 pub(crate) mod arclen;
 pub(crate) mod curve;

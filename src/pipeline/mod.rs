@@ -1,4 +1,6 @@
-//! The pipeline layer: operations run over many files, with layered settings.
+//! The pipeline layer: the operations run over many files, with settings in layers (defaults,
+//! `arcbake.toml`, the command line), in parallel, with a cache, shards and one report; a file
+//! that fails never stops the others.
 
 pub(crate) mod batch;
 pub(crate) mod cache;

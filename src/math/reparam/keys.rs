@@ -164,7 +164,8 @@ pub(super) fn refine_profile(
     out
 }
 
-/// The most keys [`reparameterize`] (or [`reparameterize_path`]) writes for a motion of
+/// The most keys [`reparameterize`](super::reparameterize) (or
+/// [`reparameterize_path`](super::reparameterize_path)) writes for a motion of
 /// `duration` seconds at `fps` along a path of `source_keys` keys (segments + 1): the grid, a
 /// key per interior source key (corners) and the start and end keys, and when the output may be
 /// refined (`refines`: an eased speed curve, a curved path or CUBICSPLINE output) as many again

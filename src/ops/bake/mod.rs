@@ -2,9 +2,9 @@
 //! length and written back into the document, after the movers along splines.
 //!
 //! The steps, one file each: [`select`] the channels; bound the output
-//! ([`estimate`](crate::ops::estimate)) and bake the movers ([`follow`]) first; [`resample`]
-//! every distinct source once (its [`data`] checked); write the result [`write`] in place or
-//! into [`copies`]; [`report`] what happened.
+//! ([`estimate`]) and bake the movers ([`follow`]) first; [`resample`]
+//! every distinct source once (its [`data`] checked); write the result in place
+//! ([`mod@write`]) or into [`copies`]; [`report`] what happened.
 
 mod copies;
 mod data;
@@ -43,7 +43,7 @@ pub struct BakeOptions {
     /// Most bytes of new animation data the bake may write: a file that could need more (by an
     /// upper bound from every channel's and mover's duration, key rate and source keys, see
     /// [`key_bound`](crate::key_bound)) is refused with [`ErrorKind::OutputLimit`] before
-    /// anything is resampled. `None`: [`DEFAULT_MAX_OUTPUT`](crate::DEFAULT_MAX_OUTPUT).
+    /// anything is resampled. `None`: [`DEFAULT_MAX_OUTPUT`].
     pub max_output: Option<u64>,
 }
 

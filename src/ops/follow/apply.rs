@@ -31,7 +31,7 @@ pub(crate) struct Outcome {
 /// # Errors
 ///
 /// [`ErrorKind::Output`] when the duration or velocity the caller asked for would collapse a
-/// motion to one key; otherwise as [`write`].
+/// motion to one key; otherwise as [`write()`].
 pub(crate) fn apply(asset: &mut Asset, planned: Vec<Planned>) -> Result<Outcome, ErrorKind> {
     let mut outcome = Outcome::default();
     if planned.is_empty() {

@@ -2,9 +2,9 @@
 //! `extras.follow_path`, or by `--follow PATH=MOVER`) gets a translation channel that moves it
 //! along the curve by arc length, measured in world space, with keys in the mover's parent space.
 //!
-//! The steps: [`bindings`] merges the document's bindings with the caller's; [`plan`] places
+//! The steps: [`bindings()`] merges the document's bindings with the caller's; [`plan()`] places
 //! each path in world space (nothing resampled yet, so that the bake can bound its output);
-//! [`apply`] resamples every binding and writes its channel. The spline nodes themselves are
+//! [`apply()`] resamples every binding and writes its channel. The spline nodes themselves are
 //! read by the document layer and written back as they were, so a file can be baked again.
 
 mod apply;

@@ -78,7 +78,7 @@ impl Planned {
     }
 }
 
-/// Resolves every binding (see [`bindings`]): spline, world-space path, parent transform,
+/// Resolves every binding (see [`bindings()`]): spline, world-space path, parent transform,
 /// settings (`reparam`, with each binding's speed curve and timing).
 ///
 /// # Errors
