@@ -1,8 +1,8 @@
 //! What a bake did, channel by channel, as data (the CLI writes it as JSON with `--report`).
 
-use serde::Serialize;
-
 use std::collections::BTreeMap;
+
+use serde::Serialize;
 
 use super::BakeOptions;
 use super::resample::{Groups, Work};
