@@ -4,8 +4,10 @@
 //! equal steps of distance. arcbake measures the path's arc length `s(u)`, inverts it, and
 //! resamples the channel so that the distance travelled follows a chosen speed curve `S(τ)`:
 //! constant speed, ease-in/ease-out, or a user's table. The math lives in pure modules
-//! ([`Path`], [`ArclenTable`], [`SpeedCurve`], [`reparameterize`]); the glTF reading and writing
-//! sits at the edge.
+//! ([`Path`], [`ArclenTable`], [`SpeedCurve`], [`reparameterize`]); the glTF document
+//! ([`Asset`], [`load`]), the operations on it ([`bake`], [`inspect`], [`check`]) and the runs over
+//! many files ([`bake_files`], [`check_files`], [`Settings`]) are layers above it, each naming
+//! only those below (see the README's "Architecture").
 //!
 //! ```
 //! use arcbake::{reparameterize, ReparamOptions, Track};
@@ -22,70 +24,65 @@
 // These lints aren't in Cargo.toml because they shouldn't apply to the binary, examples and tests.
 #![warn(clippy::print_stdout, clippy::print_stderr)]
 
-mod anim;
-mod arclen;
-mod bake;
-mod batch;
-mod check;
-mod config;
-mod curve;
 mod error;
-mod estimate;
-mod follow;
-mod inspect;
-mod io;
-mod measure;
-mod plot;
-mod quadrature;
-mod reparam;
-mod report;
-mod scene;
-mod settings;
+mod gltf;
+mod math;
+mod ops;
+mod pipeline;
 mod size;
-mod speed;
-mod spline;
 mod text;
-mod track;
 
-pub use anim::{ChannelInfo, Target};
-pub use arclen::{ArclenTable, ChordTable, DEFAULT_ACCURACY, GaussTable, Method};
-pub use bake::{BakeOptions, bake};
-pub use batch::{
-    BatchOptions, BatchReport, BatchTotals, FileOutcome, FileStatus, Found, Job, Output, Progress,
-    Shard, bake_files, bake_files_cancellable, discover, discover_with, plan_files,
-};
-pub use check::{
-    ChannelCheck, CheckOptions, CheckReport, CheckTotals, DEFAULT_MAX_CV, FileCheck, Verdict,
-    check, check_files,
-};
-pub use config::{CONFIG_FILE, Config};
-pub use curve::cubic::{Cubic, Hodograph, Side};
-pub use curve::path::Path;
-pub use error::{Error, ErrorKind, FileError, Result};
-pub use estimate::DEFAULT_MAX_OUTPUT;
-pub use follow::{
-    BindingInfo, DEFAULT_FOLLOW_ANIMATION, DEFAULT_FOLLOW_DURATION, FollowOverrides, FollowReport,
-    FollowSpec, SplineInfo,
-};
-pub use inspect::{Inspection, PathInfo, inspect};
-pub use io::{
-    Access, Asset, ChannelData, SaveOptions, load, load_bytes, load_bytes_with, load_with,
-    write_bytes as write_file,
-};
-pub use measure::{Deviation, deviation, deviation_along};
-pub use plot::{AFTER_COLOR, BEFORE_COLOR, PLOT_SIZE, plot};
-pub use reparam::{
+// Shared by every layer: the crate's errors, and how names, numbers and sizes are written.
+pub use error::{Error, ErrorKind, Result};
+pub use size::ByteSize;
+pub use text::{escape_name, escape_path, short_number};
+
+// The math (`math/`): curves, arc length, speed curves, tracks, reparameterization. Pure: no
+// I/O, no glTF.
+/// The vector and matrix types of the public API (`Vec3`, `DVec3`, …), as this crate uses them.
+pub use glam;
+pub use math::arclen::{ArclenTable, ChordTable, DEFAULT_ACCURACY, GaussTable, Method};
+pub use math::curve::cubic::{Cubic, Hodograph, Side};
+pub use math::curve::path::Path;
+pub use math::measure::{Deviation, deviation, deviation_along};
+pub use math::reparam::{
     CUBIC_TOLERANCE, DEFAULT_FPS, LINEAR_TOLERANCE, MAX_KEYS, OutputInterpolation, PRECISION_ULPS,
     REFINE_EXTRA, ReparamOptions, Reparameterized, Skip, Timing, key_bound, reparameterize,
     reparameterize_path,
 };
-pub use report::{ChannelReport, Reason, Report, Status, Totals, VERSION};
-pub use settings::{Settings, parse_method, parse_speed};
-pub use size::ByteSize;
-pub use speed::{CubicBezier, SpeedCurve, SpeedError, SpeedTable, TableError};
-pub use spline::{SplineError, SplineKind, bspline, catmull_rom, spline_path};
-pub use text::{escape_name, escape_path, short_number};
-pub use track::{Interpolation, SpeedStats, Track, TrackError};
+pub use math::speed::{CubicBezier, SpeedCurve, SpeedError, SpeedTable, TableError};
+pub use math::spline::{SplineError, SplineKind, bspline, catmull_rom, spline_path};
+pub use math::track::{Interpolation, SpeedStats, Track, TrackError};
+
+// The glTF document (`gltf/`): loading and saving losslessly, the file-system policy, channels.
+pub use gltf::animation::{ChannelInfo, Target};
+pub use gltf::{
+    Access, Asset, ChannelData, SaveOptions, load, load_bytes, load_bytes_with, load_with,
+    write_bytes as write_file,
+};
+
+// Operations on one asset (`ops/`), each with its options and report.
+pub use ops::bake::{BakeOptions, ChannelReport, Report, Totals, bake};
+pub use ops::check::{ChannelCheck, DEFAULT_MAX_CV, Verdict, check};
+pub use ops::estimate::DEFAULT_MAX_OUTPUT;
+pub use ops::follow::{
+    BindingInfo, DEFAULT_FOLLOW_ANIMATION, DEFAULT_FOLLOW_DURATION, DEFAULT_FOLLOW_START,
+    FollowOverrides, FollowReport, FollowSpec,
+};
+pub use ops::inspect::{Inspection, PathInfo, SplineInfo, inspect};
+#[cfg(feature = "plot")]
+pub use ops::plot::{AFTER_COLOR, BEFORE_COLOR, PLOT_SIZE, plot};
+pub use ops::report::{Reason, Status, VERSION};
+
+// Many files (`pipeline/`): settings in layers, `arcbake.toml`, discovery, batches, checks.
+pub use pipeline::batch::{BatchReport, BatchTotals, Progress, bake_files, bake_files_cancellable};
+pub use pipeline::check::{CheckOptions, CheckReport, CheckTotals, FileCheck, check_files};
+pub use pipeline::config::{CONFIG_FILE, Config};
+pub use pipeline::discover::{Found, discover, discover_with};
+pub use pipeline::one_file::{FileOutcome, FileStatus};
+pub use pipeline::plan::{BatchOptions, Job, Output, plan_files};
+pub use pipeline::settings::{Flag, FlagKind, Settings, parse_method, parse_speed};
+pub use pipeline::shard::Shard;
 
 /// The README's examples, compiled and run as doctests.
 #[cfg(doctest)]

@@ -1,0 +1,485 @@
+//! Resampling a track so that it moves along the same path by arc length under a speed curve.
+//!
+//! For normalized time `τ = (t − t0)/(t1 − t0)`, the new position is `P(u(S(τ)·L))`: the point
+//! reached after the fraction `S(τ)` of the path length `L`. Keys go on an fps grid from `t0`
+//! with one exactly at `t1`, plus one at the time each corner of the path is reached, so that
+//! a LINEAR source's polyline is followed exactly. Cubic output gets the exact derivative
+//! `dP/dt = T̂ · L·S'(τ)/(t1 − t0)` as tangents, with separate in- and out-tangents at corners.
+//!
+//! Example: a LINEAR track with keys at 0, 1, 3 s over 1 + 3 units (speeds 1, 1.5 m/s) comes
+//! back at constant speed: 4 units over 3 s, 1.33 m/s throughout, with its corner at 0.75 s.
+
+mod keys;
+mod motion;
+
+use glam::Vec3;
+
+use crate::math::arclen::{ArclenTable, DEFAULT_ACCURACY, Method};
+use crate::math::curve::cubic::Cubic;
+use crate::math::curve::path::Path;
+use crate::math::speed::SpeedCurve;
+use crate::math::track::{Interpolation, SpeedStats, Track, TrackError};
+use crate::text::short_number;
+
+pub use keys::key_bound;
+use keys::{Kind, refine_profile};
+use motion::{CubicKey, Motion, Sample, fix_infinite_rates};
+
+/// Default output key rate, keys per second.
+pub const DEFAULT_FPS: f64 = 30.0;
+
+/// Grid keys closer than this fraction of a frame to a corner key (or to `t1`) are merged into
+/// it, so that already-baked input does not grow near-duplicate keys.
+const MERGE_FRACTION: f64 = 1e-3;
+
+/// LINEAR output: keys are added between grid keys until the straight interpolation of the
+/// distance is within this of `S(τ)`, and (on curved paths) each chord's midpoint within this
+/// fraction of the length of the true motion (a quarter of the 1e-3 the output is checked
+/// against).
+pub const LINEAR_TOLERANCE: f64 = 2.5e-4;
+
+/// CUBICSPLINE output: keys are added between grid keys until the Hermite curve through them
+/// is within this fraction of the path length of the true motion.
+pub const CUBIC_TOLERANCE: f64 = 2.5e-5;
+
+/// Most halvings of one key interval by the refinements above.
+const MAX_REFINE: u32 = 12;
+
+/// Most keys the refinements above may add to a channel beyond as many as its grid and corner
+/// keys: so that [`key_bound`] bounds the output before any work is done.
+pub const REFINE_EXTRA: usize = 1024;
+
+/// Most keys one resampled channel may have (16 bytes each for LINEAR, 40 for CUBICSPLINE): a
+/// channel that would need more (a huge time range at the fps asked) is skipped, not baked.
+pub const MAX_KEYS: usize = 10_000_000;
+
+/// Paths whose keys span fewer `f32` steps than this (at their largest coordinate) are rounding
+/// noise rather than motion: resampled positions could not be stored to 1e-3 of their length.
+pub const PRECISION_ULPS: f32 = 1024.0;
+
+/// Interpolation of the written sampler.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum OutputInterpolation {
+    /// LINEAR keys.
+    #[default]
+    Linear,
+    /// CUBICSPLINE keys with exact tangents.
+    Cubic,
+}
+
+/// When the new motion ends.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum Timing {
+    /// Keep the source's start and end times.
+    #[default]
+    Keep,
+    /// Keep the start time; last this many seconds.
+    Duration(f64),
+    /// Keep the start time; travel at this mean speed (scene units per second), so the duration
+    /// is `L / v`.
+    Velocity(f64),
+}
+
+/// Options of [`reparameterize`]. Field names follow the command-line flags.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReparamOptions {
+    /// The speed curve `S(τ)`.
+    pub speed: SpeedCurve,
+    /// Output keys per second (`> 0`).
+    pub fps: f64,
+    /// Output interpolation.
+    pub interpolation: OutputInterpolation,
+    /// Start and end time of the new motion.
+    pub timing: Timing,
+    /// Arc-length accuracy relative to the path length (`> 0`).
+    pub accuracy: f64,
+    /// How the arc-length table is built.
+    pub method: Method,
+}
+
+impl ReparamOptions {
+    /// Why a motion collapsed into one key when it is these options' duration or velocity (the
+    /// caller's, not the file's) that made it last less than 1e-3 of a frame.
+    pub(crate) fn collapse_message(&self) -> String {
+        let asked = match self.timing {
+            Timing::Duration(d) => format!("the duration asked for ({} s)", short_number(d)),
+            Timing::Velocity(v) => {
+                format!("the velocity asked for ({} units/s)", short_number(v))
+            }
+            Timing::Keep => "the timing asked for".to_string(),
+        };
+        format!(
+            "{asked} makes the motion last less than 1e-3 of a frame at {} fps, so its keys \
+             would collapse into one",
+            short_number(self.fps)
+        )
+    }
+}
+
+impl Default for ReparamOptions {
+    fn default() -> Self {
+        ReparamOptions {
+            speed: SpeedCurve::Constant,
+            fps: DEFAULT_FPS,
+            interpolation: OutputInterpolation::Linear,
+            timing: Timing::Keep,
+            accuracy: DEFAULT_ACCURACY,
+            method: Method::Gauss,
+        }
+    }
+}
+
+/// Why a track is left as it is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, thiserror::Error)]
+#[serde(rename_all = "kebab-case")]
+pub enum Skip {
+    /// STEP interpolation jumps between keys: there is no path to move along.
+    #[error("STEP interpolation jumps from key to key, so there is no path to move along")]
+    Step,
+    /// A single key never moves.
+    #[error("a single key never moves")]
+    SingleKey,
+    /// Every key is at the same position.
+    #[error("the path has zero length")]
+    ZeroLength,
+    /// The keys span less than [`PRECISION_ULPS`] `f32` steps of their own coordinates:
+    /// rounding noise (e.g. a motion-capture bone that does not really move), which `f32`
+    /// cannot store resampled to the requested accuracy.
+    #[error("the path spans only f32 rounding noise (under 1024 ulps of its coordinates)")]
+    BelowPrecision,
+    /// All keys are at the same time, or the requested duration rounds to zero.
+    #[error("the motion takes no time")]
+    ZeroDuration,
+    /// The requested duration (or length over velocity) does not fit in glTF's `f32` time.
+    #[error("the requested duration does not fit in a 32-bit float")]
+    DurationOutOfRange,
+    /// A resampled position or tangent does not fit in `f32` (a path near the ends of its range,
+    /// or a speed beyond it).
+    #[error("the resampled positions or tangents do not fit in 32-bit floats")]
+    OutOfRange,
+    /// The output would need more than [`MAX_KEYS`] keys.
+    #[error("the motion would need more than 10,000,000 keys at the fps asked")]
+    TooManyKeys,
+    /// The path's length is infinite or not a number: its coordinates are so large (near the
+    /// end of the floating-point range) that their differences overflow.
+    #[error("the path's length overflows: its coordinates are too large to measure it")]
+    LengthOverflow,
+    /// The motion lasts less than 1e-3 of a frame (e.g. key times a subnormal
+    /// `f32` apart, or a duration of 1e-30 s): its keys would all collapse into one.
+    #[error(
+        "the motion lasts less than 1e-3 of a frame at the fps asked, so its keys would collapse \
+         into one"
+    )]
+    Collapsed,
+}
+
+/// The result of [`reparameterize`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reparameterized {
+    /// The new track.
+    pub track: Track,
+    /// Path length `L` in scene units.
+    pub length: f64,
+    /// Achieved arc-length error relative to `L`: the table's error estimate plus the largest
+    /// inversion residual at the written keys.
+    pub arclen_error: f64,
+    /// Number of corner keys added.
+    pub corners: usize,
+    /// Speed statistics of the source track (with its arc lengths from the same table).
+    pub speed_before: SpeedStats,
+    /// Speed statistics of the new track, as written.
+    pub speed_after: SpeedStats,
+    /// Arc length at each of the source's keys (the path's integer parameters), from the table.
+    pub key_lengths: Vec<f64>,
+}
+
+/// Resamples `track` along its own path by arc length under `options.speed`.
+///
+/// The result starts at the source's first key time and value and ends at its last value, at
+/// the source's last key time (or as `options.timing` says); it passes through every corner of
+/// the path (for LINEAR sources every key that is not on a straight line through its
+/// neighbours). A stationary stretch (hold) has no length, so it takes no time: the motion
+/// passes it at the curve's speed. A jump (two keys at one time) becomes part of the path.
+///
+/// Accuracy: at every key, the arc length travelled is `S(τ)·L` within `options.accuracy × L`
+/// (before rounding positions to `f32`). Between keys LINEAR output follows chords; CUBICSPLINE
+/// output follows the cubic Hermite through the keys' exact positions and derivatives.
+///
+/// # Errors
+///
+/// [`Skip`] when there is nothing to move along (STEP, one key, zero length) or no time to do
+/// it in.
+pub fn reparameterize(track: &Track, options: &ReparamOptions) -> Result<Reparameterized, Skip> {
+    if track.interpolation() == Interpolation::Step {
+        return Err(Skip::Step);
+    }
+    if track.len() < 2 {
+        return Err(Skip::SingleKey);
+    }
+    // What the checks of `resample` would find, told before the path and its table are built:
+    // a file of many still or instant channels costs a pass over its keys, not a table each.
+    if track.is_still() {
+        return Err(Skip::ZeroLength);
+    }
+    if below_precision(track.values()) {
+        return Err(Skip::BelowPrecision);
+    }
+    if options.timing == Timing::Keep && track.start() == track.end() {
+        return Err(Skip::ZeroDuration);
+    }
+    let path = track.path();
+    let corners = track.corner_keys(&path);
+    let values = track.values();
+    let source = Source {
+        path: &path,
+        corners: &corners,
+        vertex: &|k| values[k],
+        start: track.start(),
+        end: track.end(),
+    };
+    let mut out = resample(&source, options)?;
+    out.speed_before = track
+        .speed_stats_with(|k, _| out.key_lengths[k + 1] - out.key_lengths[k])
+        .unwrap_or_default();
+    Ok(out)
+}
+
+/// Moves along `path` from its start to its end by arc length under `options.speed`, from
+/// time `start` for as long as `options.timing` says (`Keep`, which has no source duration to
+/// keep, takes one second per segment).
+///
+/// The path's corners (the keys where it turns, see [`Track::corner_keys`]) get keys of their
+/// own, at exactly the path's positions there. The result's `speed_before` is left at zero: a
+/// path alone has no timing to measure.
+///
+/// # Errors
+///
+/// As [`reparameterize`].
+pub fn reparameterize_path(
+    path: &Path,
+    corners: &[usize],
+    start: f32,
+    options: &ReparamOptions,
+) -> Result<Reparameterized, Skip> {
+    let end = (f64::from(start) + path.end()) as f32;
+    let source = Source {
+        path,
+        corners,
+        vertex: &|k| path.eval(k as f64).as_vec3(),
+        start,
+        end,
+    };
+    resample(&source, options)
+}
+
+/// What [`resample`] moves along: a path with the exact positions of its keys, and the time span
+/// `Timing::Keep` keeps.
+struct Source<'a> {
+    path: &'a Path,
+    corners: &'a [usize],
+    vertex: &'a dyn Fn(usize) -> Vec3,
+    start: f32,
+    end: f32,
+}
+
+/// The steps of both entry points: measure the path, time the motion, place its keys, build
+/// the track (refined where it would stray from the true motion between keys).
+fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameterized, Skip> {
+    let path = source.path;
+    let n = path.segment_count() + 1;
+    let table = ArclenTable::new(path, options.method, options.accuracy);
+    let length = table.length();
+    if !length.is_finite() {
+        return Err(Skip::LengthOverflow);
+    }
+    if !(length > 0.0) {
+        return Err(Skip::ZeroLength);
+    }
+    let vertices: Vec<Vec3> = (0..n).map(source.vertex).collect();
+    if below_precision(&vertices) {
+        return Err(Skip::BelowPrecision);
+    }
+    let span = Span::new(source, options, length, n)?;
+    let speed = &options.speed;
+    let (mut keys, mut budget) = keys::schedule(
+        span.t0,
+        span.t1,
+        span.duration,
+        options.fps,
+        source.corners,
+        &table,
+        length,
+        speed,
+    );
+    if options.interpolation == OutputInterpolation::Linear {
+        keys = refine_profile(keys, speed, span.t0, span.duration, &mut budget);
+    }
+    let motion = Motion {
+        path,
+        table: &table,
+        speed,
+        t0: span.t0,
+        duration: span.duration,
+        length,
+    };
+    let (samples, mut residual) = place(&motion, &keys, &vertices);
+    let (new_track, refined) = match options.interpolation {
+        OutputInterpolation::Linear => linear_track(&motion, samples, &mut budget),
+        OutputInterpolation::Cubic => cubic_track(&motion, samples, &mut budget),
+    }
+    // Keys are strictly increasing and counted per interpolation by construction; a value or
+    // tangent can still overflow f32 on a path near the ends of its range.
+    .map_err(|_| Skip::OutOfRange)?;
+    if let Some(r) = refined {
+        residual = residual.max(r);
+    }
+    if new_track.len() < 2 || new_track.start() == new_track.end() {
+        return Err(Skip::Collapsed);
+    }
+    Ok(Reparameterized {
+        speed_after: new_track.speed_stats(),
+        track: new_track,
+        length,
+        arclen_error: (table.error() + residual) / length,
+        corners: source.corners.len(),
+        speed_before: SpeedStats::default(),
+        key_lengths: (0..n).map(|k| table.arclen_at_key(k)).collect(),
+    })
+}
+
+/// When the new motion starts and ends, as stored (time is `f32` in glTF).
+struct Span {
+    t0: f64,
+    t1: f64,
+    duration: f64,
+}
+
+impl Span {
+    /// The time span of a motion along `source` (of `length`, `keys` keys) as `options` ask.
+    fn new(
+        source: &Source<'_>,
+        options: &ReparamOptions,
+        length: f64,
+        keys: usize,
+    ) -> Result<Span, Skip> {
+        let t0 = f64::from(source.start);
+        let t1_f32 = match options.timing {
+            Timing::Keep => source.end,
+            Timing::Duration(d) => (t0 + d) as f32,
+            Timing::Velocity(v) => (t0 + length / v) as f32,
+        };
+        // The duration as stored: time is f32 in glTF.
+        let duration = f64::from(t1_f32) - t0;
+        if !duration.is_finite() {
+            return Err(Skip::DurationOutOfRange);
+        }
+        if !(duration > 0.0) {
+            return Err(Skip::ZeroDuration);
+        }
+        // Every key would merge into the start key: there is no motion left to write.
+        let frame = 1.0 / options.fps;
+        if duration < MERGE_FRACTION * frame {
+            return Err(Skip::Collapsed);
+        }
+        if duration * options.fps + keys as f64 > MAX_KEYS as f64 {
+            return Err(Skip::TooManyKeys);
+        }
+        Ok(Span {
+            t0,
+            t1: f64::from(t1_f32),
+            duration,
+        })
+    }
+}
+
+/// The sample of every key: its time as stored, τ, the arc length it should reach and the path
+/// parameter there (by one sorted inversion), and its position: the source's own vertices at
+/// the start, the end and the corners, exactly. Also returns the inversion's residual.
+fn place(motion: &Motion<'_>, keys: &[(f64, Kind)], vertices: &[Vec3]) -> (Vec<Sample>, f64) {
+    let (t0, duration, length) = (motion.t0, motion.duration, motion.length);
+    let tau_of = |t: f32| ((f64::from(t) - t0) / duration).clamp(0.0, 1.0);
+    let times: Vec<f32> = keys.iter().map(|&(t, _)| t as f32).collect();
+    let targets: Vec<f64> = keys
+        .iter()
+        .zip(&times)
+        .map(|(&(_, kind), &t)| match kind {
+            Kind::Start => 0.0,
+            Kind::End => length,
+            Kind::Corner(k) => motion.table.arclen_at_key(k),
+            Kind::Grid => motion.speed.eval(tau_of(t)) * length,
+        })
+        .collect();
+    let mut params = Vec::new();
+    let residual = motion.table.inv_arclen_all(&targets, &mut params);
+    let last = vertices.len() - 1;
+    let samples = keys
+        .iter()
+        .zip(times.iter().zip(targets.iter().zip(&params)))
+        .map(|(&(_, kind), (&time, (&s, &u)))| {
+            let (u, value) = match kind {
+                Kind::Start => (0.0, vertices[0]),
+                Kind::End => (motion.path.end(), vertices[last]),
+                Kind::Corner(k) => (k as f64, vertices[k]),
+                Kind::Grid => (u, motion.path.eval(u).as_vec3()),
+            };
+            Sample {
+                time,
+                tau: tau_of(time),
+                s,
+                u,
+                value,
+            }
+        })
+        .collect();
+    (samples, residual)
+}
+
+/// LINEAR output: chords of a straight path lie on it; on a curved one, keys are added where a
+/// chord's midpoint strays from the true motion. Also returns the refinement's residual, if it
+/// refined.
+fn linear_track(
+    motion: &Motion<'_>,
+    samples: Vec<Sample>,
+    budget: &mut usize,
+) -> Result<(Track, Option<f64>), TrackError> {
+    let (samples, residual) = if motion.path.segments().iter().all(Cubic::is_line) {
+        (samples, None)
+    } else {
+        let (refined, r) = motion.refine_linear(samples, budget);
+        (refined, Some(r))
+    };
+    let times = samples.iter().map(|k| k.time).collect();
+    let values = samples.iter().map(|k| k.value).collect();
+    Ok((Track::linear(times, values)?, residual))
+}
+
+/// CUBICSPLINE output: tangents from the exact derivative, keys added where the Hermite curve
+/// strays from the true motion. Also returns the refinement's residual.
+fn cubic_track(
+    motion: &Motion<'_>,
+    samples: Vec<Sample>,
+    budget: &mut usize,
+) -> Result<(Track, Option<f64>), TrackError> {
+    let mut keys: Vec<CubicKey> = samples.iter().map(|k| motion.cubic_key(*k)).collect();
+    fix_infinite_rates(&mut keys);
+    let (keys, residual) = motion.refine_cubic(keys, budget);
+    let times = keys.iter().map(|k| k.sample.time).collect();
+    let values = keys.iter().map(|k| k.sample.value).collect();
+    let ins = keys.iter().map(CubicKey::in_tangent).collect();
+    let outs = keys.iter().map(CubicKey::out_tangent).collect();
+    Ok((Track::cubic(times, values, ins, outs)?, Some(residual)))
+}
+
+/// Whether the extent of `values` is under [`PRECISION_ULPS`] `f32` steps of their largest
+/// coordinate.
+pub(crate) fn below_precision(values: &[Vec3]) -> bool {
+    let (lo, hi) = values.iter().fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |(lo, hi), v| (lo.min(*v), hi.max(*v)),
+    );
+    let largest = lo.abs().max(hi.abs()).max_element();
+    (hi - lo).length() < PRECISION_ULPS * f32::EPSILON * largest
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,103 @@
+//! The bake operation: every selected translation channel of an asset, reparameterized by arc
+//! length and written back into the document, after the movers along splines.
+//!
+//! The steps, one file each: [`select`] the channels; bound the output
+//! ([`estimate`]) and bake the movers ([`follow`]) first; [`resample`]
+//! every distinct source once (its [`data`] checked); write the result in place
+//! ([`mod@write`]) or into [`copies`]; [`report`] what happened.
+
+mod copies;
+mod data;
+mod report;
+mod resample;
+mod select;
+mod write;
+
+use crate::error::{Error, ErrorKind, Result};
+use crate::gltf::Asset;
+use crate::gltf::animation;
+use crate::math::reparam::ReparamOptions;
+use crate::ops::estimate::{self, DEFAULT_MAX_OUTPUT};
+use crate::ops::follow::{self, FollowOverrides, FollowSpec};
+
+pub(crate) use copies::baked_name;
+pub use report::{ChannelReport, Report, Totals};
+
+/// Options of [`bake`]. Field names follow the command-line flags.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct BakeOptions {
+    /// How each channel is resampled.
+    pub reparam: ReparamOptions,
+    /// Bake only animations with these names (or indices); empty means all.
+    pub animations: Vec<String>,
+    /// Bake only channels targeting nodes with these names (or indices); empty means all.
+    pub nodes: Vec<String>,
+    /// Leave the original animations untouched and add the baked ones as copies named
+    /// `<name>.baked`.
+    pub keep_original: bool,
+    /// Bindings of movers to spline nodes, besides the ones in the movers' `extras.follow_path`
+    /// (these win, mover by mover).
+    pub follow: Vec<FollowSpec>,
+    /// Settings that win over every binding's own.
+    pub follow_overrides: FollowOverrides,
+    /// Most bytes of new animation data the bake may write: a file that could need more (by an
+    /// upper bound from every channel's and mover's duration, key rate and source keys, see
+    /// [`key_bound`](crate::key_bound)) is refused with [`ErrorKind::OutputLimit`] before
+    /// anything is resampled. `None`: [`DEFAULT_MAX_OUTPUT`].
+    pub max_output: Option<u64>,
+}
+
+/// Bakes `asset` in place and reports what happened to every channel.
+///
+/// Every LINEAR or CUBICSPLINE translation channel (including `KHR_animation_pointer` channels
+/// to `/nodes/N/translation`) that passes the filters is resampled with
+/// [`reparameterize`](crate::reparameterize). Everything else stays exactly as it was,
+/// including rotation, scale and weights channels that share a time accessor with a baked one.
+/// A sampler shared with a channel that is not baked is never modified: the baked channel gets
+/// a new sampler. Each accessor is decoded once, and samplers that read the same accessors with
+/// the same interpolation are resampled once and share the new accessors.
+///
+/// # Errors
+///
+/// An [`Error`] naming the asset's file when an animation is malformed, a baked channel's data
+/// cannot be read or is not a valid track, a filter matches nothing, the new animation data
+/// could exceed [`BakeOptions::max_output`] ([`ErrorKind::OutputLimit`]), or the duration or
+/// velocity asked for would collapse a motion into one key ([`ErrorKind::Output`]). The asset
+/// is unchanged then, except that the channels of movers along splines may already be written
+/// when the error is in a regular channel (the limit is checked before either).
+pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
+    let file = asset.path.clone();
+    let fail = |kind: ErrorKind| Error::new(&file, kind);
+    let followed = follow_first(asset, options).map_err(fail)?;
+    let channels = animation::channels(&asset.doc).map_err(fail)?;
+    let selected = select::after_bindings(&asset.doc, &channels, options, &followed.generated)
+        .map_err(fail)?;
+    let mut groups =
+        resample::resample(asset, &channels, &selected, &options.reparam).map_err(fail)?;
+    let written = if options.keep_original {
+        copies::write(asset, &channels, &selected, &mut groups)
+    } else {
+        write::in_place(asset, &channels, &selected, &mut groups)
+    }
+    .map_err(fail)?;
+    Ok(report::build(
+        options, &channels, &selected, &groups, written, followed,
+    ))
+}
+
+/// The movers along splines, baked first (the channels they write are new motion, not
+/// re-timed), once the whole bake is bounded: nothing is resampled before the output is.
+fn follow_first(asset: &mut Asset, options: &BakeOptions) -> Result<follow::Outcome, ErrorKind> {
+    let before = animation::channels(&asset.doc)?;
+    let planned = follow::plan(
+        asset,
+        &options.follow,
+        &options.follow_overrides,
+        &options.reparam,
+    )?;
+    // A filter may name the animation a binding creates: before the bindings, it matches nothing.
+    let selected = select::select(&asset.doc, &before, options, false)?;
+    let limit = options.max_output.unwrap_or(DEFAULT_MAX_OUTPUT);
+    estimate::check(asset, &before, &selected, &planned, &options.reparam, limit)?;
+    follow::apply(asset, planned)
+}

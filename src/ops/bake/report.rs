@@ -1,0 +1,235 @@
+//! What a bake did, channel by channel, as data (the CLI writes it as JSON with `--report`).
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use super::BakeOptions;
+use super::resample::{Groups, Work};
+use super::write::Written;
+use crate::gltf::animation::{ChannelInfo, Target};
+use crate::ops::follow::{FollowReport, Outcome};
+use crate::ops::report::{Reason, Status, VERSION};
+
+/// One channel's line of the report.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ChannelReport {
+    /// Animation index.
+    pub animation: usize,
+    /// Animation name, if any.
+    pub animation_name: Option<String>,
+    /// Channel index within the animation.
+    pub channel: usize,
+    /// Target node index, if any.
+    pub node: Option<usize>,
+    /// Target node name, if any.
+    pub node_name: Option<String>,
+    /// Animated property (`translation`, `rotation`, … or a pointer).
+    pub target: String,
+    /// Baked or skipped.
+    pub status: Status,
+    /// Why it was skipped.
+    pub reason: Option<Reason>,
+    /// The reason in words.
+    pub message: Option<String>,
+    /// Interpolation of the source sampler.
+    pub interpolation_in: String,
+    /// Interpolation written.
+    pub interpolation_out: Option<String>,
+    /// Keys in the source sampler.
+    pub keys_in: Option<usize>,
+    /// Keys written.
+    pub keys_out: Option<usize>,
+    /// Source start time, seconds.
+    pub t0_in: Option<f32>,
+    /// Source end time, seconds.
+    pub t1_in: Option<f32>,
+    /// Written start time, seconds.
+    pub t0_out: Option<f32>,
+    /// Written end time, seconds.
+    pub t1_out: Option<f32>,
+    /// Path length in scene units.
+    pub path_length: Option<f64>,
+    /// Speed coefficient of variation of the source sampler.
+    pub speed_cv_before: Option<f64>,
+    /// Speed coefficient of variation of the written sampler.
+    pub speed_cv_after: Option<f64>,
+    /// Estimated arc-length error relative to the path length.
+    pub arclen_error: Option<f64>,
+    /// Corner keys added so the path is followed exactly.
+    pub corner_keys: Option<usize>,
+    /// Name of the animation written (with `--keep-original`, the `.baked` copy).
+    pub written_to: Option<String>,
+}
+
+/// Totals over a report's channels.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Totals {
+    /// Channels in the file.
+    pub channels: usize,
+    /// Channels baked.
+    pub baked: usize,
+    /// Channels skipped.
+    pub skipped: usize,
+    /// Source keys of the baked channels.
+    pub keys_in: usize,
+    /// Written keys of the baked channels.
+    pub keys_out: usize,
+    /// Largest arc-length error estimate over the baked channels.
+    pub max_arclen_error: f64,
+    /// Replaced accessors whose slots were reused.
+    pub accessors_reused: usize,
+    /// Bytes of replaced data removed from the buffers.
+    pub bytes_removed: usize,
+}
+
+/// The report of one bake.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Report {
+    /// `arcbake`.
+    pub tool: &'static str,
+    /// The tool's version.
+    pub version: &'static str,
+    /// Speed curve used.
+    pub speed: String,
+    /// One line per channel, in file order.
+    pub channels: Vec<ChannelReport>,
+    /// Totals.
+    pub totals: Totals,
+    /// Things worth knowing that are not errors (e.g. kept data).
+    pub notes: Vec<String>,
+    /// Movers baked along spline nodes.
+    pub follow: Vec<FollowReport>,
+}
+
+/// The report of a bake of `channels` (the `selected` ones resampled in `groups`), written as
+/// `written` says, after the movers along splines (`followed`).
+pub(super) fn build(
+    options: &BakeOptions,
+    channels: &[ChannelInfo],
+    selected: &[bool],
+    groups: &Groups,
+    written: Written,
+    followed: Outcome,
+) -> Report {
+    let mut notes = followed.notes;
+    for r in &followed.reports {
+        notes.extend(r.notes.iter().cloned());
+    }
+    notes.extend(written.placed.notes.iter().cloned());
+    let mut report = Report {
+        tool: "arcbake",
+        version: VERSION,
+        speed: options.reparam.speed.to_string(),
+        channels: Vec::with_capacity(channels.len()),
+        totals: Totals {
+            channels: channels.len(),
+            accessors_reused: written.placed.freed_accessors,
+            bytes_removed: written.placed.freed_bytes,
+            ..Totals::default()
+        },
+        notes,
+        follow: followed.reports,
+    };
+    for (ch, &sel) in channels.iter().zip(selected) {
+        if followed.generated.contains(&(ch.animation, ch.channel)) {
+            continue;
+        }
+        let work = if sel { groups.of(ch) } else { None };
+        let line = channel_report(ch, work, &written.names);
+        report.totals.add(&line);
+        report.channels.push(line);
+    }
+    report
+}
+
+impl Totals {
+    /// Counts one channel's line.
+    fn add(&mut self, line: &ChannelReport) {
+        if line.status == Status::Baked {
+            self.baked += 1;
+            self.keys_in += line.keys_in.unwrap_or(0);
+            self.keys_out += line.keys_out.unwrap_or(0);
+            self.max_arclen_error = self.max_arclen_error.max(line.arclen_error.unwrap_or(0.0));
+        } else {
+            self.skipped += 1;
+        }
+    }
+}
+
+/// The line of channel `ch`, resampled by `group` (`None`: not selected); `written` names the
+/// animation each animation's baked channels went to when it is not their own.
+fn channel_report(
+    ch: &ChannelInfo,
+    group: Option<&Work>,
+    written: &BTreeMap<usize, String>,
+) -> ChannelReport {
+    let mut line = ChannelReport {
+        animation: ch.animation,
+        animation_name: ch.animation_name.clone(),
+        channel: ch.channel,
+        node: ch.node,
+        node_name: ch.node_name.clone(),
+        target: ch.target.name().to_string(),
+        status: Status::Skipped,
+        reason: None,
+        message: None,
+        interpolation_in: ch.interpolation.as_gltf().to_string(),
+        interpolation_out: None,
+        keys_in: None,
+        keys_out: None,
+        t0_in: None,
+        t1_in: None,
+        t0_out: None,
+        t1_out: None,
+        path_length: None,
+        speed_cv_before: None,
+        speed_cv_after: None,
+        arclen_error: None,
+        corner_keys: None,
+        written_to: None,
+    };
+    let Some(group) = group else {
+        let (reason, message) = if ch.target == Target::Translation {
+            (
+                Reason::Filtered,
+                "excluded by --animation/--node".to_string(),
+            )
+        } else {
+            (
+                Reason::NotTranslation,
+                format!("{} channels are not motion paths", ch.target.name()),
+            )
+        };
+        line.reason = Some(reason);
+        line.message = Some(message);
+        return line;
+    };
+    let source = group.source.as_ref().expect("read before reporting");
+    line.keys_in = Some(source.keys);
+    line.t0_in = Some(source.t0);
+    line.t1_in = Some(source.t1);
+    line.speed_cv_before = Some(source.cv);
+    match &group.result {
+        Err(skip) => {
+            line.reason = Some(Reason::from(*skip));
+            line.message = Some(skip.to_string());
+        }
+        Ok(baked) => {
+            line.status = Status::Baked;
+            line.interpolation_out = Some(baked.interpolation.as_gltf().to_string());
+            line.keys_out = Some(baked.keys);
+            line.t0_out = Some(baked.t0);
+            line.t1_out = Some(baked.t1);
+            line.path_length = Some(baked.length);
+            line.speed_cv_after = Some(baked.cv);
+            line.arclen_error = Some(baked.arclen_error);
+            line.corner_keys = Some(baked.corners);
+            line.written_to = written
+                .get(&ch.animation)
+                .cloned()
+                .or_else(|| ch.animation_name.clone());
+        }
+    }
+    line
+}

@@ -1,0 +1,153 @@
+//! `check`: a gate for CI. Every translation channel's speed is compared with the speed curve it
+//! should have, and channels further from it than `max_cv` fail, so assets that were never baked
+//! (or were baked with the wrong curve) stop the build. (Over many files:
+//! [`check_files`](crate::check_files).)
+
+use serde::Serialize;
+
+use crate::error::Result;
+use crate::gltf::Asset;
+use crate::gltf::animation::Target;
+use crate::math::arclen::{ArclenTable, DEFAULT_ACCURACY, Method};
+use crate::math::speed::SpeedCurve;
+use crate::math::track::Interpolation;
+
+/// The default `--max-cv`.
+pub const DEFAULT_MAX_CV: f64 = 0.01;
+
+/// Whether a channel passed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Verdict {
+    /// Its speed is within `max_cv` of the target.
+    Pass,
+    /// Its speed is further than `max_cv` from the target.
+    Fail,
+    /// Not a motion to measure (see the reason).
+    Ignored,
+}
+
+/// One translation channel's result.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ChannelCheck {
+    /// Animation index.
+    pub animation: usize,
+    /// Animation name, if any.
+    pub animation_name: Option<String>,
+    /// Channel index within the animation.
+    pub channel: usize,
+    /// Target node index, if any.
+    pub node: Option<usize>,
+    /// Target node name, if any.
+    pub node_name: Option<String>,
+    /// `LINEAR`, `CUBICSPLINE` or `STEP`.
+    pub interpolation: Interpolation,
+    /// Path length in scene units.
+    pub length: f64,
+    /// The speed's deviation from the target relative to the mean speed (see
+    /// [`Track::speed_deviation`](crate::Track::speed_deviation)); the coefficient of variation
+    /// for the constant curve.
+    pub cv: f64,
+    /// The speed curve it was compared with.
+    pub speed: String,
+    /// Pass, fail or ignored.
+    pub verdict: Verdict,
+    /// Why an ignored channel was ignored.
+    pub reason: Option<String>,
+}
+
+/// Checks every translation channel of `asset` against a speed curve with the threshold
+/// `max_cv`: `speed` when given; else, for the channel a binding writes (a mover's
+/// `extras.follow_path`), the binding's curve; else constant speed.
+///
+/// Ignored, not failed: STEP channels, single keys, paths that do not move (zero length or only
+/// `f32` noise), motions that take no time, and the channels of an animation whose baked copy
+/// `<name>.baked` is in the file (the original kept by `--keep-original`).
+///
+/// # Errors
+///
+/// An [`Error`](crate::Error) naming the asset's file when its animations or bindings are
+/// malformed.
+pub fn check(asset: &Asset, speed: Option<&SpeedCurve>, max_cv: f64) -> Result<Vec<ChannelCheck>> {
+    let channels = asset.channels()?;
+    let bindings =
+        crate::ops::follow::bindings(asset, &[], &crate::ops::follow::FollowOverrides::default())
+            .map_err(|kind| crate::error::Error::new(asset.path(), kind))?;
+    let curve_of = |ch: &crate::gltf::animation::ChannelInfo| -> SpeedCurve {
+        if let Some(s) = speed {
+            return s.clone();
+        }
+        bindings
+            .iter()
+            .find(|b| {
+                Some(b.info.mover) == ch.node
+                    && ch.animation_name.as_deref() == Some(b.info.animation.as_str())
+            })
+            .map_or(SpeedCurve::Constant, |b| b.speed.clone())
+    };
+    let names = crate::gltf::names::animation_names(&asset.doc);
+    let kept = |a: usize| {
+        let copy = crate::ops::bake::baked_name(names[a].as_deref(), a);
+        names.iter().any(|n| n.as_deref() == Some(copy.as_str()))
+    };
+    let translation: Vec<_> = channels
+        .iter()
+        .filter(|c| c.target == Target::Translation)
+        .collect();
+    let mut out: Vec<Option<ChannelCheck>> = vec![None; translation.len()];
+    // Samplers that read the same data are measured once (per speed curve).
+    crate::gltf::tracks::tracks_by_source(asset, &translation, |track, users| {
+        let length = if track.is_still() {
+            0.0
+        } else {
+            ArclenTable::new(&track.path(), Method::Gauss, DEFAULT_ACCURACY).length()
+        };
+        let mut cv_of: Vec<(SpeedCurve, f64)> = Vec::new();
+        for &i in users {
+            let ch = translation[i];
+            let ignore = if track.interpolation() == Interpolation::Step {
+                Some("STEP interpolation")
+            } else if track.len() < 2 {
+                Some("one key")
+            } else if !(length > 0.0) || crate::math::reparam::below_precision(track.values()) {
+                Some("the path does not move")
+            } else if !(track.end() > track.start()) {
+                Some("the motion takes no time")
+            } else if kept(ch.animation) {
+                Some("original kept next to its baked copy")
+            } else {
+                None
+            };
+            let curve = curve_of(ch);
+            let cv = if ignore.is_some() {
+                0.0
+            } else if let Some((_, cv)) = cv_of.iter().find(|(c, _)| *c == curve) {
+                *cv
+            } else {
+                let cv = track.speed_deviation(&curve, length);
+                cv_of.push((curve.clone(), cv));
+                cv
+            };
+            out[i] = Some(ChannelCheck {
+                animation: ch.animation,
+                animation_name: ch.animation_name.clone(),
+                channel: ch.channel,
+                node: ch.node,
+                node_name: ch.node_name.clone(),
+                interpolation: track.interpolation(),
+                length,
+                cv,
+                speed: curve.to_string(),
+                verdict: match ignore {
+                    Some(_) => Verdict::Ignored,
+                    None if cv > max_cv => Verdict::Fail,
+                    None => Verdict::Pass,
+                },
+                reason: ignore.map(str::to_string),
+            });
+        }
+        Ok(())
+    })
+    .map_err(|kind| crate::error::Error::new(asset.path(), kind))?;
+    Ok(out.into_iter().flatten().collect())
+}

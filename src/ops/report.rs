@@ -1,0 +1,65 @@
+//! The words every operation's report uses: whether something was done, why not (a stable
+//! code), and the tool's version.
+
+use serde::Serialize;
+
+/// The tool's version, as written into reports.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// Whether a channel was baked.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Status {
+    /// Resampled and written.
+    Baked,
+    /// Left exactly as it was; see the reason.
+    Skipped,
+}
+
+/// Why a channel was left alone, as a stable code (the message says it in words).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Reason {
+    /// Not a translation channel (rotation, scale, weights or another pointer).
+    NotTranslation,
+    /// Excluded by `--animation` / `--node`.
+    Filtered,
+    /// STEP interpolation.
+    Step,
+    /// One key only.
+    SingleKey,
+    /// The path has zero length.
+    ZeroLength,
+    /// The path spans only `f32` rounding noise.
+    BelowPrecision,
+    /// The motion takes no time.
+    ZeroDuration,
+    /// The requested duration does not fit `f32` time.
+    DurationOutOfRange,
+    /// A resampled value or tangent does not fit `f32`.
+    OutOfRange,
+    /// The output would need more keys than one channel may have.
+    TooManyKeys,
+    /// The path's length overflows: coordinates too large to measure it.
+    LengthOverflow,
+    /// The motion lasts less than 1e-3 of a frame: its keys would collapse into one.
+    Collapsed,
+}
+
+impl From<crate::math::reparam::Skip> for Reason {
+    fn from(skip: crate::math::reparam::Skip) -> Self {
+        use crate::math::reparam::Skip;
+        match skip {
+            Skip::Step => Reason::Step,
+            Skip::SingleKey => Reason::SingleKey,
+            Skip::ZeroLength => Reason::ZeroLength,
+            Skip::BelowPrecision => Reason::BelowPrecision,
+            Skip::ZeroDuration => Reason::ZeroDuration,
+            Skip::DurationOutOfRange => Reason::DurationOutOfRange,
+            Skip::TooManyKeys => Reason::TooManyKeys,
+            Skip::OutOfRange => Reason::OutOfRange,
+            Skip::LengthOverflow => Reason::LengthOverflow,
+            Skip::Collapsed => Reason::Collapsed,
+        }
+    }
+}
