@@ -64,6 +64,10 @@ pub use gltf::{
 // Operations on one asset (`ops/`), each with its options and report.
 pub use ops::bake::{BakeOptions, ChannelReport, Report, Totals, bake};
 pub use ops::check::{ChannelCheck, DEFAULT_MAX_CV, Verdict, check};
+pub use ops::compare::{
+    COMPARE_ANIMATION, CompareOptions, CompareReport, Compared, ComparedChannel, ComparedRoot,
+    DEFAULT_BEADS, DEFAULT_THREE_URL, FAST_COLOR, MAX_BEADS, SLOW_COLOR, compare,
+};
 pub use ops::estimate::DEFAULT_MAX_OUTPUT;
 pub use ops::follow::{
     BindingInfo, DEFAULT_FOLLOW_ANIMATION, DEFAULT_FOLLOW_DURATION, DEFAULT_FOLLOW_START,
@@ -71,8 +75,9 @@ pub use ops::follow::{
 };
 pub use ops::inspect::{Inspection, PathInfo, SplineInfo, inspect};
 #[cfg(feature = "plot")]
-pub use ops::plot::{AFTER_COLOR, BEFORE_COLOR, PLOT_SIZE, plot};
+pub use ops::plot::{PLOT_SIZE, plot};
 pub use ops::report::{Reason, Status, VERSION};
+pub use ops::series::{AFTER_COLOR, BEFORE_COLOR};
 
 // Many files (`pipeline/`): settings in layers, `arcbake.toml`, discovery, batches, checks.
 pub use pipeline::batch::{BatchReport, BatchTotals, Progress, bake_files, bake_files_cancellable};

@@ -3,9 +3,11 @@
 
 pub(crate) mod bake;
 pub(crate) mod check;
+pub(crate) mod compare;
 pub(crate) mod estimate;
 pub(crate) mod follow;
 pub(crate) mod inspect;
 #[cfg(feature = "plot")]
 pub(crate) mod plot;
 pub(crate) mod report;
+pub(crate) mod series;

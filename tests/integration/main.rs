@@ -4,6 +4,8 @@
 //! - `batch`: folders, output trees, in place, broken files, arcbake.toml, cache, shards, jobs.
 //! - `check`: the CI gate's exit codes and the curve it compares with.
 //! - `plots`: before/after pictures, decoded and measured.
+//! - `compare`: before and after side by side: played by three.js, beads, two files, skins, the
+//!   page in headless Chromium.
 //! - `samples`: the shipped samples bake and match the generator that wrote them.
 //! - `corpus`: every file of the shared corpus bakes, re-reads and follows S(τ).
 //! - `hardening`: valid files from many exporters bake; broken ones are refused cleanly.
@@ -30,6 +32,7 @@ mod sample_scenes;
 mod batch;
 mod check;
 mod cli;
+mod compare;
 mod corpus;
 mod hardening;
 mod invalid;

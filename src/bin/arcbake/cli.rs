@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use arcbake::{DEFAULT_MAX_CV, Settings, Shard};
+use arcbake::{DEFAULT_BEADS, DEFAULT_MAX_CV, DEFAULT_THREE_URL, MAX_BEADS, Settings, Shard};
 use clap::{ArgGroup, Args, Parser, Subcommand};
 
 use crate::flags::{self, SettingFlags};
@@ -28,6 +28,9 @@ pub(crate) enum Command {
     Check(CheckArgs),
     /// Draw speed, distance and path before and after baking, as PNG or SVG.
     Plot(Box<PlotArgs>),
+    /// Write one glTF file that plays a file before and after baking side by side, with beads
+    /// along the paths, and a web page that plays it.
+    Compare(Box<CompareArgs>),
     /// List the motion paths of a file: keys, times, length and speed.
     Inspect(InspectArgs),
 }
@@ -153,6 +156,53 @@ pub(crate) struct PlotArgs {
 }
 
 #[derive(Debug, Args)]
+pub(crate) struct CompareArgs {
+    /// The glTF file before baking.
+    #[arg(value_name = "INPUT")]
+    pub input: PathBuf,
+
+    /// The same file after baking [default: INPUT baked now, in memory, with the flags below].
+    #[arg(value_name = "BAKED")]
+    pub baked: Option<PathBuf>,
+
+    /// The comparison: .glb, or .gltf with a <stem>.bin sidecar.
+    ///
+    /// Each scene root with baked motion twice, '<name> (before)' and '<name> (after)', one
+    /// animation 'compare' that plays both, and beads along every baked path.
+    #[arg(short, long, value_name = "FILE.glb", help_heading = "Output")]
+    pub output: PathBuf,
+
+    /// Where the (after) copies go relative to the (before) ones, in world units [default:
+    /// sideways (+X) by the scene's width plus a fifth].
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_offset, allow_hyphen_values = true,
+          help_heading = "Output")]
+    pub offset: Option<[f64; 3]>,
+
+    /// Beads along each path, at equal steps of time, coloured by speed; 0 for none.
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_BEADS, value_parser = beads,
+          help_heading = "Output")]
+    pub beads: usize,
+
+    /// Also write a web page that plays the comparison with three.js, with speed graphs.
+    ///
+    /// It loads the comparison by a URL relative to the page, so keep the two together.
+    #[arg(long, value_name = "FILE.html", help_heading = "Output")]
+    pub html: Option<PathBuf>,
+
+    /// The folder the page loads three.js from (build/ and examples/jsm/ below it).
+    #[arg(long, value_name = "URL", default_value = DEFAULT_THREE_URL, requires = "html",
+          help_heading = "Output")]
+    pub three_url: String,
+
+    /// Settings file [default: arcbake.toml in INPUT's folder].
+    #[arg(long, value_name = "FILE.toml")]
+    pub config: Option<PathBuf>,
+
+    #[command(flatten)]
+    pub settings: SettingFlags<flags::Plot>,
+}
+
+#[derive(Debug, Args)]
 pub(crate) struct InspectArgs {
     /// The glTF file to read (.gltf or .glb).
     #[arg(value_name = "INPUT")]
@@ -164,6 +214,28 @@ pub(crate) struct InspectArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+}
+
+/// `X,Y,Z`: three finite numbers.
+fn parse_offset(s: &str) -> Result<[f64; 3], String> {
+    let parts: Vec<Option<f64>> = s
+        .split(',')
+        .map(|p| p.trim().parse::<f64>().ok().filter(|v| v.is_finite()))
+        .collect();
+    match parts.as_slice() {
+        [Some(x), Some(y), Some(z)] => Ok([*x, *y, *z]),
+        _ => Err(format!("expected three numbers X,Y,Z, got {s:?}")),
+    }
+}
+
+/// A bead count from 0 to [`MAX_BEADS`].
+fn beads(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(n) if n <= MAX_BEADS => Ok(n),
+        _ => Err(format!(
+            "expected a whole number from 0 to {MAX_BEADS}, got {s:?}"
+        )),
+    }
 }
 
 /// A `--speed` value, checked as the library checks the setting (a `table:FILE` is read later).

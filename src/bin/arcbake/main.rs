@@ -6,6 +6,7 @@
 mod bake;
 mod check;
 mod cli;
+mod compare;
 mod flags;
 mod inspect;
 mod plot;
@@ -41,6 +42,7 @@ fn run(cli: Cli) -> Result<ExitCode, Failure> {
         Command::Bake(args) => bake::run(&args),
         Command::Check(args) => check::run(&args),
         Command::Plot(args) => plot::run(&args),
+        Command::Compare(args) => compare::run(&args),
         Command::Inspect(args) => inspect::run(&args),
     }
 }

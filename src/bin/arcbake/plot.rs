@@ -4,17 +4,38 @@ use std::io::Write;
 use std::path::Path;
 use std::process::ExitCode;
 
-use arcbake::{Access, Asset};
+use arcbake::{Access, Asset, BakeOptions, Settings};
 
 use crate::Failure;
 use crate::cli::PlotArgs;
 
 pub(crate) fn run(args: &PlotArgs) -> Result<ExitCode, Failure> {
-    let cli = &args.settings.settings;
+    let (before, after, options) = before_after(
+        &args.input,
+        args.baked.as_deref(),
+        args.config.as_deref(),
+        &args.settings.settings,
+    )?;
+    let pages = arcbake::plot(&before, &after, &options.reparam.speed, &args.output)?;
+    let mut err = std::io::stderr().lock();
+    for p in pages {
+        writeln!(err, "picture → {}", p.display())?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `input`, and `baked` or `input` baked now in memory with `cli` over its folder's
+/// arcbake.toml (or `config`), with the bake options in effect: what `plot` and `compare` show.
+pub(crate) fn before_after(
+    input: &Path,
+    baked: Option<&Path>,
+    config: Option<&Path>,
+    cli: &Settings,
+) -> Result<(Asset, Asset, BakeOptions), Failure> {
     let allowed = cli.allowed_folders();
     let found = arcbake::discover_with(
-        std::slice::from_ref(&args.input),
-        args.config.as_deref(),
+        std::slice::from_ref(&input.to_path_buf()),
+        config,
         &[],
         &allowed,
     )?;
@@ -23,13 +44,13 @@ pub(crate) fn run(args: &PlotArgs) -> Result<ExitCode, Failure> {
         .map_or_else(|| cli.clone(), |f| f.settings(cli));
     let (options, _) = settings
         .options()
-        .map_err(|kind| arcbake::Error::new(&args.input, kind))?;
+        .map_err(|kind| arcbake::Error::new(input, kind))?;
     let access = found
         .first()
-        .map_or_else(|| Access::for_file(&args.input), |f| f.access(&settings));
-    let before = arcbake::load_with(&args.input, &access)?;
-    warn_notes(&args.input, &before)?;
-    let after = match &args.baked {
+        .map_or_else(|| Access::for_file(input), |f| f.access(&settings));
+    let before = arcbake::load_with(input, &access)?;
+    warn_notes(input, &before)?;
+    let after = match baked {
         Some(path) => {
             // A baked file's URIs may lead back to where INPUT's lead.
             let reach = Access::for_file(path)
@@ -45,12 +66,7 @@ pub(crate) fn run(args: &PlotArgs) -> Result<ExitCode, Failure> {
             after
         }
     };
-    let pages = arcbake::plot(&before, &after, &options.reparam.speed, &args.output)?;
-    let mut err = std::io::stderr().lock();
-    for p in pages {
-        writeln!(err, "picture → {}", p.display())?;
-    }
-    Ok(ExitCode::SUCCESS)
+    Ok((before, after, options))
 }
 
 /// Prints what loading `path` noticed, as `warning:` lines.

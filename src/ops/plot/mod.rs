@@ -3,7 +3,6 @@
 //! uneven spacing shows at a glance. 1200×800 pages, two channels a page; PNG or SVG.
 
 mod render;
-mod series;
 
 use std::path::{Path, PathBuf};
 
@@ -16,10 +15,7 @@ use crate::math::track::Track;
 
 /// Page size in pixels: width and height.
 pub const PLOT_SIZE: (u32, u32) = (render::WIDTH, render::HEIGHT);
-/// The colour of the source's curves and dots, RGB.
-pub const BEFORE_COLOR: [u8; 3] = [render::BEFORE.0, render::BEFORE.1, render::BEFORE.2];
-/// The colour of the baked curves and dots, RGB.
-pub const AFTER_COLOR: [u8; 3] = [render::AFTER.0, render::AFTER.1, render::AFTER.2];
+use crate::ops::series;
 
 /// The translation channels of `after` that differ from their counterpart in `before`
 /// (same animation — or its `.baked` copy — and channel), or have none (movers along splines):

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::series::{TrackSeries, project};
+use crate::ops::series::{AFTER_COLOR, BEFORE_COLOR, TrackSeries, project};
 use glam::DVec3;
 
 /// Page size in pixels.
@@ -17,9 +17,13 @@ pub(crate) const HEIGHT: u32 = 800;
 pub(crate) const ROWS: usize = 2;
 
 /// The colour of the source's curves and dots.
-pub(crate) const BEFORE: RGBColor = RGBColor(230, 120, 20);
+pub(crate) const BEFORE: RGBColor = rgb(BEFORE_COLOR);
 /// The colour of the baked curves and dots.
-pub(crate) const AFTER: RGBColor = RGBColor(25, 90, 220);
+pub(crate) const AFTER: RGBColor = rgb(AFTER_COLOR);
+
+const fn rgb(c: [u8; 3]) -> RGBColor {
+    RGBColor(c[0], c[1], c[2])
+}
 const TARGET: RGBColor = RGBColor(90, 90, 90);
 const FONT: &str = "sans-serif";
 

@@ -7,6 +7,11 @@ use crate::math::arclen::{ArclenTable, Method};
 use crate::math::speed::SpeedCurve;
 use crate::math::track::Track;
 
+/// The colour of the source's curves and dots (pictures and the comparison page), RGB.
+pub const BEFORE_COLOR: [u8; 3] = [230, 120, 20];
+/// The colour of the baked curves and dots (pictures and the comparison page), RGB.
+pub const AFTER_COLOR: [u8; 3] = [25, 90, 220];
+
 /// Samples per curve.
 const SAMPLES: usize = 600;
 /// Dots at equal time steps on the path view.
