@@ -53,6 +53,7 @@ pub use math::reparam::{
 pub use math::speed::{CubicBezier, SpeedCurve, SpeedError, SpeedTable, TableError};
 pub use math::spline::{SplineError, SplineKind, bspline, catmull_rom, spline_path};
 pub use math::track::{Interpolation, SpeedStats, Track, TrackError};
+pub use math::warp::TimeWarp;
 
 // The glTF document (`gltf/`): loading and saving losslessly, the file-system policy, channels.
 pub use gltf::animation::{ChannelInfo, Target};

@@ -10,3 +10,4 @@ pub(crate) mod reparam;
 pub(crate) mod speed;
 pub(crate) mod spline;
 pub(crate) mod track;
+pub(crate) mod warp;

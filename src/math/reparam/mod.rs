@@ -19,6 +19,7 @@ use crate::math::curve::cubic::Cubic;
 use crate::math::curve::path::Path;
 use crate::math::speed::SpeedCurve;
 use crate::math::track::{Interpolation, SpeedStats, Track, TrackError};
+use crate::math::warp::TimeWarp;
 use crate::text::short_number;
 
 pub use keys::key_bound;
@@ -191,6 +192,9 @@ pub struct Reparameterized {
     pub speed_after: SpeedStats,
     /// Arc length at each of the source's keys (the path's integer parameters), from the table.
     pub key_lengths: Vec<f64>,
+    /// The time warp of the new motion: for each new time, the source time at the same point
+    /// of the path, to re-time whatever moves with the node.
+    pub warp: TimeWarp,
 }
 
 /// Resamples `track` along its own path by arc length under `options.speed`.
@@ -234,6 +238,7 @@ pub fn reparameterize(track: &Track, options: &ReparamOptions) -> Result<Reparam
         path: &path,
         corners: &corners,
         vertex: &|k| values[k],
+        key_time: &|k| f64::from(track.times()[k]),
         start: track.start(),
         end: track.end(),
     };
@@ -266,6 +271,7 @@ pub fn reparameterize_path(
         path,
         corners,
         vertex: &|k| path.eval(k as f64).as_vec3(),
+        key_time: &|k| f64::from(start) + k as f64,
         start,
         end,
     };
@@ -278,6 +284,8 @@ struct Source<'a> {
     path: &'a Path,
     corners: &'a [usize],
     vertex: &'a dyn Fn(usize) -> Vec3,
+    /// The source time of each key (for the warp).
+    key_time: &'a dyn Fn(usize) -> f64,
     start: f32,
     end: f32,
 }
@@ -336,14 +344,25 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
     if new_track.len() < 2 || new_track.start() == new_track.end() {
         return Err(Skip::Collapsed);
     }
+    let key_lengths = (0..n).map(|k| table.arclen_at_key(k)).collect();
+    let arclen_error = (table.error() + residual) / length;
     Ok(Reparameterized {
         speed_after: new_track.speed_stats(),
         track: new_track,
         length,
-        arclen_error: (table.error() + residual) / length,
+        arclen_error,
         corners: source.corners.len(),
         speed_before: SpeedStats::default(),
-        key_lengths: (0..n).map(|k| table.arclen_at_key(k)).collect(),
+        key_lengths,
+        warp: TimeWarp::new(
+            path.clone(),
+            table,
+            speed.clone(),
+            span.t0,
+            span.duration,
+            length,
+            (0..n).map(source.key_time).collect(),
+        ),
     })
 }
 

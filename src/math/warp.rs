@@ -1,0 +1,279 @@
+//! The time warp of a bake: for every time of the new motion, the source time at which the
+//! source was at the same point of its path.
+//!
+//! A bake moves a node along its source's path by arc length, so each new time `t` has a source
+//! time `w(t)`: the time the source reached the point the new motion is at. Everything that moves
+//! with the node (its rotation, its wheels, a skeleton under it) keeps moving with it when it is
+//! re-timed by the same warp: `value_new(t) = value_source(w(t))`.
+
+use crate::math::arclen::ArclenTable;
+use crate::math::curve::cubic::Side;
+use crate::math::curve::path::Path;
+use crate::math::speed::SpeedCurve;
+
+/// `w(t_new) = t_source` of one baked motion: from the new time to the normalized time
+/// `τ = (t − t0)/T`, the arc length `S(τ)·L`, the source path's parameter there (the same table
+/// the bake placed its keys with) and the source time of that parameter (key `k` at its key
+/// time, linear in the parameter between keys, as glTF samplers move).
+///
+/// Outside the new motion's span `w` is a shift: `w(t) = t − t0 + t0_source` before it and
+/// `t − t1 + t1_source` after it, so keys of other channels outside the motion keep their
+/// spacing.
+///
+/// Holds (source stretches of zero length, [`TimeWarp::holds`]) take no new time: `w` jumps over
+/// them. A jump of the source (two keys at one time) is a stretch of new time over which `w`
+/// stands still.
+///
+/// Accuracy: `w` is exact up to the arc-length inversion (half the bake's `accuracy × L`), and
+/// [`TimeWarp::inverse`] up to the speed curve's inverse (a few ulps of `S`).
+#[derive(Clone, Debug)]
+pub struct TimeWarp {
+    t0: f64,
+    duration: f64,
+    speed: SpeedCurve,
+    length: f64,
+    path: Path,
+    table: ArclenTable,
+    /// The source time of every key of the path (the path's integer parameters).
+    times: Vec<f64>,
+}
+
+impl PartialEq for TimeWarp {
+    /// Warps are equal when they are made of the same motion (the table is a function of it).
+    fn eq(&self, other: &Self) -> bool {
+        self.t0 == other.t0
+            && self.duration == other.duration
+            && self.speed == other.speed
+            && self.length == other.length
+            && self.path == other.path
+            && self.times == other.times
+    }
+}
+
+impl TimeWarp {
+    /// The warp of a motion along `path` (arc lengths from `table`, of total `length > 0`) from
+    /// `t0` for `duration > 0` seconds under `speed`, whose source reached the path's key `k` at
+    /// `times[k]` (one time per key: segments + 1, never decreasing).
+    pub(crate) fn new(
+        path: Path,
+        table: ArclenTable,
+        speed: SpeedCurve,
+        t0: f64,
+        duration: f64,
+        length: f64,
+        times: Vec<f64>,
+    ) -> Self {
+        debug_assert_eq!(times.len(), path.segment_count() + 1);
+        TimeWarp {
+            t0,
+            duration,
+            speed,
+            length,
+            path,
+            table,
+            times,
+        }
+    }
+
+    /// The new motion's start and end times, seconds.
+    pub fn span(&self) -> (f64, f64) {
+        (self.t0, self.t0 + self.duration)
+    }
+
+    /// The source motion's start and end times, seconds.
+    pub fn source_span(&self) -> (f64, f64) {
+        (self.times[0], self.times[self.times.len() - 1])
+    }
+
+    /// The source time at path parameter `u` (clamped to the path).
+    fn time_at(&self, u: f64) -> f64 {
+        let (k, x) = self.path.locate(u);
+        let (a, b) = (self.times[k], self.times[k + 1]);
+        a + x * (b - a)
+    }
+
+    /// `w(t)`: the source time at which the source was where the new motion is at time `t`.
+    pub fn eval(&self, t: f64) -> f64 {
+        let (t1, (s0, s1)) = (self.t0 + self.duration, self.source_span());
+        if t <= self.t0 {
+            return s0 + (t - self.t0);
+        }
+        if t >= t1 {
+            return s1 + (t - t1);
+        }
+        let tau = (t - self.t0) / self.duration;
+        let u = self.table.inv_arclen(self.speed.eval(tau) * self.length);
+        self.time_at(u)
+    }
+
+    /// `w⁻¹(t_source)`: the new time at which the new motion is where the source was at
+    /// `t_source` (the first such time where the source jumps; a hold's every time maps to the
+    /// one new time the hold is passed at).
+    pub fn inverse(&self, source_time: f64) -> f64 {
+        let (t1, (s0, s1)) = (self.t0 + self.duration, self.source_span());
+        if source_time <= s0 {
+            return self.t0 + (source_time - s0);
+        }
+        if source_time >= s1 {
+            return t1 + (source_time - s1);
+        }
+        let k = self.times.partition_point(|&tk| tk <= source_time) - 1;
+        let dt = self.times[k + 1] - self.times[k];
+        let u = k as f64 + (source_time - self.times[k]) / dt;
+        let sigma = self.table.arclen(u) / self.length;
+        self.t0 + self.speed.inverse(sigma) * self.duration
+    }
+
+    /// `dw/dt` at `t`, taken on `side` where `w` bends (at the new time of a source key): `1`
+    /// outside the motion. Where the exact rate is infinite (the source stands still, or
+    /// `S'` is) the secant over a millionth of the duration on that side stands in.
+    pub fn rate(&self, t: f64, side: Side) -> f64 {
+        let t1 = self.t0 + self.duration;
+        let outside = match side {
+            Side::Before => t <= self.t0 || t > t1,
+            Side::After => t < self.t0 || t >= t1,
+        };
+        if outside {
+            return 1.0;
+        }
+        let tau = ((t - self.t0) / self.duration).clamp(0.0, 1.0);
+        let u = self.table.inv_arclen(self.speed.eval(tau) * self.length);
+        let (mut k, mut x) = self.path.locate(u);
+        if side == Side::Before && x == 0.0 && k > 0 {
+            k -= 1;
+            x = 1.0;
+        }
+        let dt = self.times[k + 1] - self.times[k];
+        let du_ds = 1.0 / self.path.segments()[k].deriv(x).length();
+        let rate = dt * du_ds * self.length * self.speed.deriv(tau) / self.duration;
+        if rate.is_finite() {
+            return rate;
+        }
+        let h = 1e-6 * self.duration;
+        match side {
+            Side::Before => (self.eval(t) - self.eval(t - h)) / h,
+            Side::After => (self.eval(t + h) - self.eval(t)) / h,
+        }
+    }
+
+    /// The new times where `w` bends: the new time of every interior source key (between them
+    /// `w` is smooth; for a LINEAR source at constant speed, linear).
+    pub fn bends(&self) -> Vec<f64> {
+        let n = self.times.len();
+        (1..n.saturating_sub(1))
+            .map(|k| {
+                let sigma = self.table.arclen_at_key(k) / self.length;
+                self.t0 + self.speed.inverse(sigma) * self.duration
+            })
+            .collect()
+    }
+
+    /// The holds of the source: `(start, end)` source times of every stretch of positive
+    /// duration over which the source does not move (consecutive stretches merged). The warp
+    /// passes each in no new time.
+    pub fn holds(&self) -> Vec<(f64, f64)> {
+        let mut out: Vec<(f64, f64)> = Vec::new();
+        for (k, seg) in self.path.segments().iter().enumerate() {
+            let (a, b) = (self.times[k], self.times[k + 1]);
+            let still = seg.c[1..].iter().all(|c| *c == glam::DVec3::ZERO);
+            if !(still && b > a) {
+                continue;
+            }
+            match out.last_mut() {
+                Some(last) if last.1 == a => last.1 = b,
+                _ => out.push((a, b)),
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec3;
+
+    use crate::math::curve::cubic::Side;
+    use crate::math::reparam::{ReparamOptions, Timing, reparameterize};
+    use crate::math::speed::SpeedCurve;
+    use crate::math::track::Track;
+
+    /// 1 unit in the first second, 3 units in the next two.
+    fn uneven() -> Track {
+        Track::linear(
+            vec![0.0, 1.0, 3.0],
+            vec![Vec3::ZERO, Vec3::X, Vec3::X * 4.0],
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn constant_speed_warp_is_linear_between_source_keys() {
+        let baked = reparameterize(&uneven(), &ReparamOptions::default()).unwrap();
+        let w = &baked.warp;
+        // 4 units in 3 s: the corner key (1 unit) is reached at 0.75 s.
+        assert_eq!(w.span(), (0.0, 3.0));
+        assert!((w.inverse(1.0) - 0.75).abs() < 1e-9);
+        assert!((w.eval(0.75) - 1.0).abs() < 1e-9);
+        // Linear on each source interval: slope 1/0.75 before the corner, 2/2.25 after.
+        assert!((w.eval(0.375) - 0.5).abs() < 1e-9);
+        assert!((w.eval(1.875) - 2.0).abs() < 1e-9);
+        assert!((w.rate(0.75, Side::Before) - 4.0 / 3.0).abs() < 1e-9);
+        assert!((w.rate(0.75, Side::After) - 2.0 / 2.25).abs() < 1e-9);
+        let bends = w.bends();
+        assert_eq!(bends.len(), 1);
+        assert!((bends[0] - 0.75).abs() < 1e-9);
+        // Outside the motion, a shift.
+        assert_eq!(w.eval(-1.0), -1.0);
+        assert_eq!(w.eval(4.0), 4.0);
+        assert_eq!(w.inverse(5.0), 5.0);
+        assert!(w.holds().is_empty());
+    }
+
+    #[test]
+    fn eased_warp_inverts_and_stretches_with_the_duration() {
+        let options = ReparamOptions {
+            speed: SpeedCurve::EaseInOut,
+            timing: Timing::Duration(6.0),
+            ..ReparamOptions::default()
+        };
+        let baked = reparameterize(&uneven(), &options).unwrap();
+        let w = &baked.warp;
+        assert_eq!(w.span(), (0.0, 6.0));
+        assert_eq!(w.source_span(), (0.0, 3.0));
+        for i in 0..=60 {
+            let t = f64::from(i) * 0.1;
+            let back = w.inverse(w.eval(t));
+            assert!((back - t).abs() < 1e-6, "w⁻¹(w({t})) = {back}");
+            // Numerical derivative agrees with the rate.
+            let h = 1e-6;
+            if t > 0.05 && t < 5.95 && (t - w.bends()[0]).abs() > 0.01 {
+                let num = (w.eval(t + h) - w.eval(t - h)) / (2.0 * h);
+                let r = w.rate(t, Side::After);
+                assert!(
+                    (num - r).abs() < 1e-4 * r.abs().max(1.0),
+                    "{t}: {num} vs {r}"
+                );
+            }
+        }
+        assert!(w.eval(6.0) == 3.0 && w.eval(0.0) == 0.0);
+        // Ease-in-out: the source is reached slowly at first.
+        assert!(w.eval(0.6) < 0.6 * 0.5);
+    }
+
+    #[test]
+    fn holds_are_found_and_passed_in_no_time() {
+        let track = Track::linear(
+            vec![0.0, 1.0, 2.0, 3.0],
+            vec![Vec3::ZERO, Vec3::X, Vec3::X, Vec3::X * 2.0],
+        )
+        .unwrap();
+        let baked = reparameterize(&track, &ReparamOptions::default()).unwrap();
+        let w = &baked.warp;
+        assert_eq!(w.holds(), vec![(1.0, 2.0)]);
+        // 2 units over 3 s: the hold is passed at 1.5 s, and the warp jumps over it.
+        assert!((w.inverse(1.0) - 1.5).abs() < 1e-9);
+        assert!((w.inverse(1.5) - 1.5).abs() < 1e-9);
+        assert!((w.inverse(2.0) - 1.5).abs() < 1e-9);
+        assert!(w.eval(1.49) < 1.0 && w.eval(1.51) > 2.0);
+    }
+}
