@@ -50,6 +50,7 @@ pub use math::reparam::{
     REFINE_EXTRA, ReparamOptions, Reparameterized, Skip, Timing, key_bound, reparameterize,
     reparameterize_path,
 };
+pub use math::retime::{Keys, ROTATION_TOLERANCE, Retimed, VALUE_TOLERANCE, ValueKind, retime};
 pub use math::speed::{CubicBezier, SpeedCurve, SpeedError, SpeedTable, TableError};
 pub use math::spline::{SplineError, SplineKind, bspline, catmull_rom, spline_path};
 pub use math::track::{Interpolation, SpeedStats, Track, TrackError};

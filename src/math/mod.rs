@@ -7,6 +7,7 @@ pub(crate) mod curve;
 pub(crate) mod measure;
 pub(crate) mod quadrature;
 pub(crate) mod reparam;
+pub(crate) mod retime;
 pub(crate) mod speed;
 pub(crate) mod spline;
 pub(crate) mod track;

@@ -1,0 +1,196 @@
+use glam::{Quat, Vec3};
+
+use super::*;
+use crate::math::reparam::{ReparamOptions, Timing, reparameterize};
+use crate::math::speed::SpeedCurve;
+use crate::math::track::Track;
+
+/// A driver: 1 unit in the first second, 3 units in the next two (uneven speed).
+fn warp(speed: SpeedCurve, timing: Timing) -> TimeWarp {
+    let track = Track::linear(
+        vec![0.0, 1.0, 3.0],
+        vec![Vec3::ZERO, Vec3::X, Vec3::X * 4.0],
+    )
+    .unwrap();
+    let options = ReparamOptions {
+        speed,
+        timing,
+        ..ReparamOptions::default()
+    };
+    reparameterize(&track, &options).unwrap().warp
+}
+
+/// A rotation about y by `turns` full turns over 0..3 s, in `n` LINEAR keys.
+fn spin(n: usize, turns: f32) -> Keys {
+    let mut times = Vec::new();
+    let mut outputs = Vec::new();
+    for i in 0..n {
+        let x = i as f32 / (n - 1) as f32;
+        times.push(3.0 * x);
+        let q = Quat::from_rotation_y(turns * std::f32::consts::TAU * x);
+        outputs.extend(q.to_array());
+    }
+    Keys {
+        interpolation: Interpolation::Linear,
+        times,
+        width: 4,
+        outputs,
+    }
+}
+
+/// The largest deviation of `out` from `source(w(t))` on a dense grid over the output's keys
+/// and beyond (2000 points, between keys as well as at them), measured independently of
+/// [`measure`].
+fn dense(out: &Keys, source: &Keys, w: &TimeWarp, kind: ValueKind) -> f64 {
+    let range = source.range();
+    let (a, b) = (
+        f64::from(out.times[0]) - 0.1,
+        f64::from(*out.times.last().unwrap()) + 0.1,
+    );
+    (0..=2000)
+        .map(|i| {
+            let t = a + (b - a) * f64::from(i) / 2000.0;
+            distance(
+                &out.sample(t, kind),
+                &source.sample(w.eval(t), kind),
+                kind,
+                range,
+            )
+        })
+        .fold(0.0, f64::max)
+}
+
+fn increasing(keys: &Keys) -> bool {
+    keys.times.windows(2).all(|p| p[0] < p[1])
+}
+
+#[test]
+fn linear_rotation_under_constant_speed_moves_its_keys_exactly() {
+    let w = warp(SpeedCurve::Constant, Timing::Keep);
+    let source = spin(13, 1.0);
+    let r = retime(&source, ValueKind::Rotation, &w, 10_000);
+    // Every source key moved to w⁻¹(t_k); the warp bends at 0.75 s, where the source key at
+    // 1 s goes: no key added.
+    assert_eq!(r.keys.len(), 13);
+    assert!(r.max_deviation < 1e-5, "{}", r.max_deviation);
+    assert!(dense(&r.keys, &source, &w, ValueKind::Rotation) < 1e-5);
+    // The source key at 1 s (a third of a turn) is now at 0.75 s, with its value exactly.
+    let k = r.keys.times.iter().position(|&t| t == 0.75).unwrap();
+    assert_eq!(&r.keys.outputs[4 * k..4 * k + 4], &source.outputs[16..20]);
+    assert!(increasing(&r.keys));
+}
+
+#[test]
+fn eased_curves_and_new_durations_add_keys_until_within_tolerance() {
+    for (speed, timing) in [
+        (SpeedCurve::EaseInOut, Timing::Keep),
+        (SpeedCurve::Constant, Timing::Duration(5.0)),
+        (SpeedCurve::EaseIn, Timing::Duration(1.5)),
+    ] {
+        let w = warp(speed.clone(), timing);
+        let source = spin(13, 2.0);
+        let r = retime(&source, ValueKind::Rotation, &w, 10_000);
+        let d = dense(&r.keys, &source, &w, ValueKind::Rotation);
+        assert!(d < ROTATION_TOLERANCE, "{speed:?} {timing:?}: {d} rad");
+        assert!(r.max_deviation < ROTATION_TOLERANCE);
+        assert!(increasing(&r.keys));
+        // It ends when the driver does.
+        let end = *r.keys.times.last().unwrap();
+        assert!((f64::from(end) - w.span().1).abs() < 1e-6, "{end}");
+    }
+    // Without added keys (a budget of none) the same eased warp is measured off by far more:
+    // the refinement is what keeps it within.
+    let w = warp(SpeedCurve::EaseInOut, Timing::Keep);
+    let bare = retime(&spin(13, 2.0), ValueKind::Rotation, &w, 0);
+    assert!(
+        bare.max_deviation > ROTATION_TOLERANCE,
+        "{}",
+        bare.max_deviation
+    );
+}
+
+#[test]
+fn step_keys_move_to_the_warped_times() {
+    let w = warp(SpeedCurve::EaseInOut, Timing::Duration(6.0));
+    let source = Keys {
+        interpolation: Interpolation::Step,
+        times: vec![0.0, 1.0, 2.0, 3.0],
+        width: 3,
+        outputs: (0..12).map(|i| i as f32).collect(),
+    };
+    let r = retime(&source, ValueKind::Vector, &w, 100);
+    assert_eq!(r.keys.outputs, source.outputs);
+    for (k, &t) in r.keys.times.iter().enumerate() {
+        assert_eq!(t, w.inverse(f64::from(source.times[k])) as f32);
+    }
+    assert_eq!(r.max_deviation, 0.0);
+    assert!(increasing(&r.keys));
+}
+
+#[test]
+fn cubic_tangents_follow_the_warp() {
+    // A scale that grows and shrinks with CUBICSPLINE keys (in, value, out per key).
+    let v = |x: f32| [1.0 + x, 1.0, 1.0 - 0.5 * x];
+    let source = Keys {
+        interpolation: Interpolation::CubicSpline,
+        times: vec![0.0, 1.5, 3.0],
+        width: 3,
+        outputs: [
+            [0.0; 3],
+            v(0.0),
+            [1.0, 0.0, -0.5],
+            [0.0; 3],
+            v(1.0),
+            [0.0; 3],
+            [-1.0, 0.0, 0.5],
+            v(0.0),
+            [0.0; 3],
+        ]
+        .concat(),
+    };
+    for speed in [SpeedCurve::Constant, SpeedCurve::EaseInOut] {
+        let w = warp(speed, Timing::Duration(4.0));
+        let r = retime(&source, ValueKind::Vector, &w, 10_000);
+        assert_eq!(r.keys.interpolation, Interpolation::CubicSpline);
+        let d = dense(&r.keys, &source, &w, ValueKind::Vector);
+        assert!(d < VALUE_TOLERANCE, "{d}");
+        assert!(increasing(&r.keys));
+        // The first key's out-tangent is the source's scaled by dw/dt there.
+        let rate = w.rate(0.0, Side::After);
+        assert!((f64::from(r.keys.outputs[6]) - rate).abs() < 1e-5);
+    }
+}
+
+#[test]
+fn weights_of_any_width_follow_the_warp() {
+    let source = Keys {
+        interpolation: Interpolation::Linear,
+        times: vec![0.0, 0.5, 2.0, 3.0],
+        width: 2,
+        outputs: vec![0.0, 1.0, 1.0, 0.0, 0.0, 1.0, 1.0, 1.0],
+    };
+    let w = warp(SpeedCurve::Smoothstep, Timing::Keep);
+    let r = retime(&source, ValueKind::Vector, &w, 10_000);
+    assert_eq!(r.keys.outputs.len(), 2 * r.keys.len());
+    assert!(dense(&r.keys, &source, &w, ValueKind::Vector) < VALUE_TOLERANCE);
+}
+
+#[test]
+fn keys_inside_a_dropped_hold_happen_at_once_and_times_stay_increasing() {
+    let track = Track::linear(
+        vec![0.0, 1.0, 2.0, 3.0],
+        vec![Vec3::ZERO, Vec3::X, Vec3::X, Vec3::X * 2.0],
+    )
+    .unwrap();
+    let w = reparameterize(&track, &ReparamOptions::default())
+        .unwrap()
+        .warp;
+    let source = spin(31, 1.0);
+    let r = retime(&source, ValueKind::Rotation, &w, 10_000);
+    assert!(increasing(&r.keys));
+    // The hold is passed at 1.5 s: what the rotation did during it happens at once there.
+    let at = |t: f64| r.keys.sample(t, ValueKind::Rotation);
+    let d = |a: &[f64], b: &[f64]| distance(a, b, ValueKind::Rotation, 0.0);
+    assert!(d(&at(1.499), &source.sample(1.0, ValueKind::Rotation)) < 1e-2);
+    assert!(d(&at(1.501), &source.sample(2.0, ValueKind::Rotation)) < 1e-2);
+}
