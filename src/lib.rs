@@ -64,7 +64,7 @@ pub use gltf::{
 };
 
 // Operations on one asset (`ops/`), each with its options and report.
-pub use ops::bake::{BakeOptions, ChannelReport, Report, Totals, bake};
+pub use ops::bake::{BakeOptions, ChannelReport, Report, Retime, RetimedBy, Totals, bake};
 pub use ops::check::{ChannelCheck, DEFAULT_MAX_CV, Verdict, check};
 pub use ops::compare::{
     COMPARE_ANIMATION, CompareOptions, CompareReport, Compared, ComparedChannel, ComparedRoot,

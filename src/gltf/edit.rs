@@ -43,6 +43,17 @@ impl NewAccessor {
         }
     }
 
+    /// A `FLOAT` accessor of `kind` (`SCALAR`, `VEC2`, `VEC3` or `VEC4`) holding `values` flat,
+    /// `count` elements.
+    pub(crate) fn floats(kind: &'static str, count: usize, values: &[f32]) -> Self {
+        NewAccessor {
+            kind,
+            count,
+            bytes: accessor::encode(values),
+            bounds: None,
+        }
+    }
+
     /// A `VEC3` accessor of `values`.
     pub(crate) fn vec3s(values: impl ExactSizeIterator<Item = glam::Vec3>) -> Self {
         let count = values.len();

@@ -6,6 +6,7 @@ use serde_json::Value;
 
 use super::edit::NewAccessor;
 use super::json;
+use crate::math::retime::Keys;
 use crate::math::track::{Interpolation, Track};
 
 /// The input (times) and output (values; for CUBICSPLINE in-tangent, value and out-tangent per
@@ -18,6 +19,27 @@ pub(crate) fn accessors(track: &Track) -> [NewAccessor; 2] {
         NewAccessor::vec3s(track.values().iter().copied())
     };
     [NewAccessor::times(track.times()), outputs]
+}
+
+/// The input and output accessors of re-timed `keys` whose output accessor was of `kind`
+/// (`SCALAR`, `VEC2`, `VEC3` or `VEC4`; weights are `SCALAR`, several per key).
+pub(crate) fn keys_accessors(keys: &Keys, kind: &str) -> [NewAccessor; 2] {
+    let kind: &'static str = match kind {
+        "VEC2" => "VEC2",
+        "VEC3" => "VEC3",
+        "VEC4" => "VEC4",
+        _ => "SCALAR",
+    };
+    let components = match kind {
+        "VEC2" => 2,
+        "VEC3" => 3,
+        "VEC4" => 4,
+        _ => 1,
+    };
+    [
+        NewAccessor::times(&keys.times),
+        NewAccessor::floats(kind, keys.outputs.len() / components, &keys.outputs),
+    ]
 }
 
 /// Points `sampler` at the accessors `input` and `output`, read with `interpolation`, keeping

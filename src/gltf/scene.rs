@@ -157,6 +157,19 @@ impl Hierarchy {
     }
 }
 
+/// Whether each node is a joint of any skin (`skins[*].joints`; indices out of range ignored).
+pub(crate) fn skin_joints(doc: &Document) -> Vec<bool> {
+    let mut out = vec![false; doc.len("nodes")];
+    for skin in doc.items("skins") {
+        for j in json::array(&skin, "joints") {
+            if let Some(slot) = j.as_u64().and_then(|j| out.get_mut(j as usize)) {
+                *slot = true;
+            }
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

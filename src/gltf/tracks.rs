@@ -11,6 +11,7 @@ use super::animation::{self, ChannelInfo};
 use super::cache::AccessorCache;
 use super::json;
 use crate::error::ErrorKind;
+use crate::math::retime::Keys;
 use crate::math::track::{Interpolation, Track};
 
 /// Reads a translation sampler's keys as a [`Track`].
@@ -50,6 +51,65 @@ pub(crate) fn read_track_from(
         ),
         source,
     })
+}
+
+/// Reads any sampler's keys (rotation, scale, weights, pointers, translation) as [`Keys`],
+/// with the type of its output accessor (`SCALAR`, `VEC2`, `VEC3` or `VEC4`).
+///
+/// # Errors
+///
+/// The input accessor is not `FLOAT`, an accessor cannot be read, or the output count is not
+/// a whole number of elements per key.
+pub(crate) fn read_keys_from(
+    cache: &AccessorCache<'_>,
+    ch: &ChannelInfo,
+) -> Result<(Keys, String), ErrorKind> {
+    let input = cache
+        .doc()
+        .item("accessors", ch.input)
+        .expect("checked by animation::channels");
+    if json::u64_field(&input, "componentType") != Some(FLOAT) {
+        return Err(ErrorKind::Accessor {
+            index: ch.input,
+            problem: "animation input (time) accessors must have FLOAT components".into(),
+        });
+    }
+    let kind = cache
+        .doc()
+        .item("accessors", ch.output)
+        .and_then(|a| a.get("type").and_then(|t| t.as_str()).map(str::to_string))
+        .unwrap_or_default();
+    let times = cache.read(ch.input, &["SCALAR"]).map_err(ErrorKind::from)?;
+    let values = cache
+        .read(ch.output, &["SCALAR", "VEC2", "VEC3", "VEC4"])
+        .map_err(ErrorKind::from)?;
+    let per = if ch.interpolation == Interpolation::CubicSpline {
+        3
+    } else {
+        1
+    };
+    let n = times.data.len();
+    let floats = values.data.len();
+    if n == 0 || floats == 0 || floats % (n * per) != 0 {
+        return Err(ErrorKind::Animation {
+            place: format!(
+                "{} sampler {}",
+                animation::animation_place(ch.animation, ch.animation_name.as_deref()),
+                ch.sampler
+            ),
+            problem: format!(
+                "output accessor {} has {floats} numbers for {n} keys, not a whole number per key",
+                ch.output
+            ),
+        });
+    }
+    let keys = Keys {
+        interpolation: ch.interpolation,
+        times: times.data.clone(),
+        width: floats / (n * per),
+        outputs: values.data.clone(),
+    };
+    Ok((keys, kind))
 }
 
 /// Reads the track of every distinct source among `channels` once (the samplers that read the

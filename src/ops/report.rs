@@ -14,6 +14,8 @@ pub enum Status {
     Baked,
     /// Left exactly as it was; see the reason.
     Skipped,
+    /// Re-timed by the warp of a baked node it moves with (see `retimed_by`).
+    Retimed,
 }
 
 /// Why a channel was left alone, as a stable code (the message says it in words).
@@ -24,6 +26,9 @@ pub enum Reason {
     NotTranslation,
     /// Excluded by `--animation` / `--node`.
     Filtered,
+    /// The translation of a skin joint: part of a skeleton's pose, not reparameterized unless
+    /// `--node` names the joint.
+    SkinJoint,
     /// STEP interpolation.
     Step,
     /// One key only.

@@ -228,6 +228,19 @@ fn print_channels(err: &mut impl Write, report: &Report) -> std::io::Result<()> 
                 c.target,
                 c.message.as_deref().unwrap_or("")
             )?,
+            Status::Retimed => writeln!(
+                err,
+                "  retimed  {anim} / {node} ({}) with {}: {} → {} keys, max deviation {:.1e} {}",
+                c.target,
+                c.retimed_by.as_ref().map_or_else(String::new, |d| short_label(
+                    d.node_name.as_deref(),
+                    d.node
+                )),
+                c.keys_in.unwrap_or(0),
+                c.keys_out.unwrap_or(0),
+                c.max_deviation.unwrap_or(0.0),
+                c.deviation_unit.unwrap_or(""),
+            )?,
         }
     }
     Ok(())
@@ -265,7 +278,7 @@ fn print_movers(
                     )
                 )
             )?,
-            Status::Baked => {}
+            Status::Baked | Status::Retimed => {}
         }
     }
     Ok(())

@@ -10,6 +10,7 @@ mod copies;
 mod data;
 mod report;
 mod resample;
+mod retime;
 mod select;
 mod write;
 
@@ -21,7 +22,8 @@ use crate::ops::estimate::{self, DEFAULT_MAX_OUTPUT};
 use crate::ops::follow::{self, FollowOverrides, FollowSpec};
 
 pub(crate) use copies::baked_name;
-pub use report::{ChannelReport, Report, Totals};
+pub use report::{ChannelReport, Report, RetimedBy, Totals};
+pub use retime::Retime;
 
 /// Options of [`bake`]. Field names follow the command-line flags.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -45,6 +47,8 @@ pub struct BakeOptions {
     /// [`key_bound`](crate::key_bound)) is refused with [`ErrorKind::OutputLimit`] before
     /// anything is resampled. `None`: [`DEFAULT_MAX_OUTPUT`].
     pub max_output: Option<u64>,
+    /// Which channels move with a baked node and are re-timed by its warp (see [`Retime`]).
+    pub retime: Retime,
 }
 
 /// Bakes `asset` in place and reports what happened to every channel.
@@ -70,18 +74,41 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
     let fail = |kind: ErrorKind| Error::new(&file, kind);
     let followed = follow_first(asset, options).map_err(fail)?;
     let channels = animation::channels(&asset.doc).map_err(fail)?;
-    let selected = select::after_bindings(&asset.doc, &channels, options, &followed.generated)
+    let mut selected =
+        select::after_bindings(&asset.doc, &channels, options, &followed.generated)
+            .map_err(fail)?;
+    let named = select::named_nodes(&asset.doc, options);
+    let joints = select::skin_joints(&asset.doc, &channels, &mut selected, &named);
+    let keep_warps = options.retime != Retime::None;
+    let mut groups = resample::resample(asset, &channels, &selected, &options.reparam, keep_warps)
         .map_err(fail)?;
-    let mut groups =
-        resample::resample(asset, &channels, &selected, &options.reparam).map_err(fail)?;
+    let plan = retime::plan(
+        &asset.doc,
+        &channels,
+        &mut selected,
+        &groups,
+        options.retime,
+        &named,
+        &followed.generated,
+    )
+    .map_err(fail)?;
+    retime::apply(asset, &channels, &plan, &mut groups).map_err(fail)?;
+    let writes: Vec<bool> = (0..channels.len())
+        .map(|i| selected[i] || plan.follower_of.contains_key(&i))
+        .collect();
     let written = if options.keep_original {
-        copies::write(asset, &channels, &selected, &mut groups)
+        copies::write(asset, &channels, &writes, &mut groups)
     } else {
-        write::in_place(asset, &channels, &selected, &mut groups)
+        write::in_place(asset, &channels, &writes, &mut groups)
     }
     .map_err(fail)?;
+    let outcome = report::Decisions {
+        selected: &selected,
+        joints: &joints,
+        plan: &plan,
+    };
     Ok(report::build(
-        options, &channels, &selected, &groups, written, followed,
+        options, &channels, outcome, &groups, written, followed,
     ))
 }
 

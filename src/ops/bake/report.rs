@@ -6,6 +6,7 @@ use serde::Serialize;
 
 use super::BakeOptions;
 use super::resample::{Groups, Work};
+use super::retime::Plan;
 use super::write::Written;
 use crate::gltf::animation::{ChannelInfo, Target};
 use crate::ops::follow::{FollowReport, Outcome};
@@ -60,6 +61,27 @@ pub struct ChannelReport {
     pub corner_keys: Option<usize>,
     /// Name of the animation written (with `--keep-original`, the `.baked` copy).
     pub written_to: Option<String>,
+    /// For a re-timed channel: the baked channel whose time warp it follows.
+    pub retimed_by: Option<RetimedBy>,
+    /// For a baked channel: the channels (indices within the animation) re-timed with it.
+    pub retimed: Option<Vec<usize>>,
+    /// For a re-timed channel: the largest deviation from the source at the warped time
+    /// measured, between keys and at them (unit in `deviation_unit`).
+    pub max_deviation: Option<f64>,
+    /// `rad` (rotations, compared as quaternions of either sign) or `range` (a fraction of the
+    /// channel's range).
+    pub deviation_unit: Option<&'static str>,
+}
+
+/// The baked channel a re-timed channel follows.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RetimedBy {
+    /// Its channel index within the animation.
+    pub channel: usize,
+    /// Its node index.
+    pub node: Option<usize>,
+    /// Its node's name, if any.
+    pub node_name: Option<String>,
 }
 
 /// Totals over a report's channels.
@@ -71,6 +93,8 @@ pub struct Totals {
     pub baked: usize,
     /// Channels skipped.
     pub skipped: usize,
+    /// Channels re-timed with a baked node.
+    pub retimed: usize,
     /// Source keys of the baked channels.
     pub keys_in: usize,
     /// Written keys of the baked channels.
@@ -102,12 +126,23 @@ pub struct Report {
     pub follow: Vec<FollowReport>,
 }
 
-/// The report of a bake of `channels` (the `selected` ones resampled in `groups`), written as
-/// `written` says, after the movers along splines (`followed`).
+/// What the bake decided for each channel.
+pub(super) struct Decisions<'a> {
+    /// Baked (resampled by arc length).
+    pub selected: &'a [bool],
+    /// Skin joints' translations left out.
+    pub joints: &'a [bool],
+    /// Who follows whom.
+    pub plan: &'a Plan,
+}
+
+/// The report of a bake of `channels` (the `selected` ones resampled in `groups`, the plan's
+/// followers re-timed), written as `written` says, after the movers along splines
+/// (`followed`).
 pub(super) fn build(
     options: &BakeOptions,
     channels: &[ChannelInfo],
-    selected: &[bool],
+    outcome: Decisions<'_>,
     groups: &Groups,
     written: Written,
     followed: Outcome,
@@ -131,12 +166,46 @@ pub(super) fn build(
         notes,
         follow: followed.reports,
     };
-    for (ch, &sel) in channels.iter().zip(selected) {
+    for (i, ch) in channels.iter().enumerate() {
         if followed.generated.contains(&(ch.animation, ch.channel)) {
             continue;
         }
-        let work = if sel { groups.of(ch) } else { None };
-        let line = channel_report(ch, work, &written.names);
+        let follows = outcome.plan.follower_of.get(&i);
+        let work = if outcome.selected[i] || follows.is_some() {
+            groups.of(ch)
+        } else {
+            None
+        };
+        let mut line = channel_report(ch, work, &written.names);
+        if outcome.joints[i] && follows.is_none() {
+            line.reason = Some(Reason::SkinJoint);
+            line.message = Some(
+                "the translation of a skin joint is part of the skeleton's pose, so it is not \
+                 reparameterized; bake a driver above it to re-time it with that, or name the \
+                 joint with --node to bake it as root motion"
+                    .to_string(),
+            );
+        }
+        if let Some(&d) = follows {
+            let driver = &channels[d];
+            line.status = Status::Retimed;
+            line.retimed_by = Some(RetimedBy {
+                channel: driver.channel,
+                node: driver.node,
+                node_name: driver.node_name.clone(),
+            });
+            let how = work.and_then(|w| w.retimed.as_ref());
+            line.max_deviation = how.map(|r| r.max_deviation);
+            line.deviation_unit = how.map(|r| if r.rotation { "rad" } else { "range" });
+            line.path_length = None;
+            line.speed_cv_before = None;
+            line.speed_cv_after = None;
+            line.arclen_error = None;
+            line.corner_keys = None;
+        }
+        if let Some(f) = outcome.plan.followers.get(&i) {
+            line.retimed = Some(f.iter().map(|&c| channels[c].channel).collect());
+        }
         report.totals.add(&line);
         report.channels.push(line);
     }
@@ -146,13 +215,16 @@ pub(super) fn build(
 impl Totals {
     /// Counts one channel's line.
     fn add(&mut self, line: &ChannelReport) {
-        if line.status == Status::Baked {
-            self.baked += 1;
-            self.keys_in += line.keys_in.unwrap_or(0);
-            self.keys_out += line.keys_out.unwrap_or(0);
-            self.max_arclen_error = self.max_arclen_error.max(line.arclen_error.unwrap_or(0.0));
-        } else {
-            self.skipped += 1;
+        match line.status {
+            Status::Baked => {
+                self.baked += 1;
+                self.keys_in += line.keys_in.unwrap_or(0);
+                self.keys_out += line.keys_out.unwrap_or(0);
+                self.max_arclen_error =
+                    self.max_arclen_error.max(line.arclen_error.unwrap_or(0.0));
+            }
+            Status::Retimed => self.retimed += 1,
+            Status::Skipped => self.skipped += 1,
         }
     }
 }
@@ -188,6 +260,10 @@ fn channel_report(
         arclen_error: None,
         corner_keys: None,
         written_to: None,
+        retimed_by: None,
+        retimed: None,
+        max_deviation: None,
+        deviation_unit: None,
     };
     let Some(group) = group else {
         let (reason, message) = if ch.target == Target::Translation {

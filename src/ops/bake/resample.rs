@@ -7,6 +7,7 @@ use std::collections::{BTreeMap, HashMap};
 use rayon::prelude::*;
 
 use super::data;
+use super::retime::Retimed;
 use crate::error::ErrorKind;
 use crate::gltf::Asset;
 use crate::gltf::animation::ChannelInfo;
@@ -16,6 +17,7 @@ use crate::gltf::sampler;
 use crate::gltf::tracks::read_track_from;
 use crate::math::reparam::{ReparamOptions, Reparameterized, Skip, Timing, reparameterize};
 use crate::math::track::{Interpolation, Track};
+use crate::math::warp::TimeWarp;
 
 /// One resampling of one source.
 pub(super) struct Work {
@@ -25,6 +27,10 @@ pub(super) struct Work {
     pub result: Result<Summary, Skip>,
     /// The new input and output accessors, encoded while resampling.
     pub encoded: Option<[NewAccessor; 2]>,
+    /// The time warp of the bake, kept when channels may follow it.
+    pub warp: Option<TimeWarp>,
+    /// For a re-timed sampler: how.
+    pub retimed: Option<Retimed>,
 }
 
 /// The source sampler, as the report describes it.
@@ -72,6 +78,8 @@ impl Groups {
                         source: None,
                         result: Err(Skip::Step),
                         encoded: None,
+                        warp: None,
+                        retimed: None,
                     });
                     works.len() - 1
                 });
@@ -100,6 +108,7 @@ pub(super) fn resample(
     channels: &[ChannelInfo],
     selected: &[bool],
     options: &ReparamOptions,
+    keep_warps: bool,
 ) -> Result<Groups, ErrorKind> {
     let mut groups = Groups::new(channels, selected);
     let plan = groups
@@ -112,7 +121,7 @@ pub(super) fn resample(
     let outcomes: Vec<Result<(), ErrorKind>> = groups
         .works
         .par_iter_mut()
-        .map(|work| resample_one(&cache, work, options))
+        .map(|work| resample_one(&cache, work, options, keep_warps))
         .collect();
     drop(cache);
     outcomes.into_iter().collect::<Result<(), ErrorKind>>()?;
@@ -126,6 +135,7 @@ fn resample_one(
     cache: &AccessorCache<'_>,
     work: &mut Work,
     options: &ReparamOptions,
+    keep_warp: bool,
 ) -> Result<(), ErrorKind> {
     let track = read_track_from(cache, &work.info)?;
     let result = reparameterize(&track, options);
@@ -139,7 +149,11 @@ fn resample_one(
     work.source = Some(source_summary(&track, &result));
     work.result = result.map(|r| {
         work.encoded = Some(sampler::accessors(&r.track));
-        summary(&r)
+        let summary = summary(&r);
+        if keep_warp {
+            work.warp = Some(r.warp);
+        }
+        summary
     });
     Ok(())
 }

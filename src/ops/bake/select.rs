@@ -8,6 +8,7 @@ use crate::error::ErrorKind;
 use crate::gltf::animation::{ChannelInfo, Target};
 use crate::gltf::document::Document;
 use crate::gltf::names::Names;
+use crate::gltf::scene;
 
 /// Which of `channels` pass the filters and are translation channels. Unless `strict`, a filter
 /// that matches nothing is not an error.
@@ -56,6 +57,40 @@ pub(super) fn after_bindings(
         }
     }
     Ok(selected)
+}
+
+/// The nodes `--node` names (none without the filter).
+pub(super) fn named_nodes(doc: &Document, options: &BakeOptions) -> BTreeSet<usize> {
+    resolve(&Names::nodes(doc), &options.nodes, false)
+        .ok()
+        .flatten()
+        .unwrap_or_default()
+}
+
+/// Takes the translation channels of skin joints out of `selected`, unless `--node` names the
+/// joint (`named`): a joint's translation is part of a skeleton's pose, not a path to move along
+/// at its own speed. Returns which channels were taken out.
+pub(super) fn skin_joints(
+    doc: &Document,
+    channels: &[ChannelInfo],
+    selected: &mut [bool],
+    named: &BTreeSet<usize>,
+) -> Vec<bool> {
+    let joints = scene::skin_joints(doc);
+    channels
+        .iter()
+        .zip(selected.iter_mut())
+        .map(|(ch, sel)| {
+            let joint = ch
+                .node
+                .is_some_and(|n| joints.get(n).copied().unwrap_or(false) && !named.contains(&n));
+            let out = *sel && joint;
+            if out {
+                *sel = false;
+            }
+            out
+        })
+        .collect()
 }
 
 /// The `(animation, sampler)` of every selected channel.

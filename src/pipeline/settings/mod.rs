@@ -20,12 +20,32 @@ use crate::gltf::speed_table::read_speed;
 use crate::math::arclen::{DEFAULT_ACCURACY, Method};
 use crate::math::reparam::{DEFAULT_FPS, OutputInterpolation, ReparamOptions, Timing};
 use crate::math::speed::SpeedCurve;
-use crate::ops::bake::BakeOptions;
+use crate::ops::bake::{BakeOptions, Retime};
 use crate::ops::estimate::DEFAULT_MAX_OUTPUT;
 use crate::ops::follow::{DEFAULT_FOLLOW_START, FollowOverrides, FollowSpec};
 use crate::size::ByteSize;
 
 pub use declare::{Flag, FlagKind};
+
+/// The values of `retime`: the name, what it re-times (for `--help`), and what it asks for.
+const RETIMES: &[(&str, &str, Retime)] = &[
+    (
+        "none",
+        "only translations are baked; nothing else changes",
+        Retime::None,
+    ),
+    (
+        "node",
+        "the baked node's rotation, scale, weights and pointer channels follow its new timing",
+        Retime::Node,
+    ),
+    (
+        "subtree",
+        "so do all its descendants' channels (a descendant's translation is re-timed, not \
+         reparameterized, unless --node names it)",
+        Retime::Subtree,
+    ),
+];
 
 /// The values of `interpolation`: the name, what it writes (for `--help`), and what it asks for.
 const INTERPOLATIONS: &[(&str, &str, OutputInterpolation)] = &[
@@ -89,6 +109,20 @@ declare::settings! {
         shown: Some(interpolation_name(OutputInterpolation::default()).to_string()),
         layer: replace,
         check: |name: &str, v: &String| checks::one_of(name, v, INTERPOLATIONS),
+    }
+
+    /// What moves with a baked node and follows its new timing.
+    ///
+    /// The bake of a translation defines a time warp w(t_new) = t_source; the channels that
+    /// move with the node are re-timed by it, so that their value at every time is the source's
+    /// at w(t) (within 1e-3 rad for rotations, 1e-4 of the range otherwise).
+    retime: String {
+        flag: choice("MODE", RETIMES),
+        heading: "Motion",
+        default: Some(retime_name(Retime::default()).to_string()),
+        shown: Some(retime_name(Retime::default()).to_string()),
+        layer: replace,
+        check: |name: &str, v: &String| checks::one_of(name, v, RETIMES),
     }
 
     /// New duration in seconds, start time kept.
@@ -327,6 +361,10 @@ impl Settings {
             follow,
             follow_overrides,
             max_output: self.max_output.map(|b| b.0),
+            retime: match &self.retime {
+                Some(name) => retime_of(name),
+                None => Retime::default(),
+            },
         };
         let save = SaveOptions {
             embed: self.embed.unwrap_or(false),
@@ -349,6 +387,19 @@ fn interpolation_of(name: &str) -> OutputInterpolation {
         .iter()
         .find(|c| c.0 == name)
         .map_or(OutputInterpolation::default(), |c| c.2)
+}
+
+/// The name of a retime mode.
+fn retime_name(r: Retime) -> &'static str {
+    RETIMES.iter().find(|c| c.2 == r).map_or("subtree", |c| c.0)
+}
+
+/// The retime mode a (checked) name asks for.
+fn retime_of(name: &str) -> Retime {
+    RETIMES
+        .iter()
+        .find(|c| c.0 == name)
+        .map_or(Retime::default(), |c| c.2)
 }
 
 /// A `--speed` spec, reading `table:FILE` (relative to the working folder; a regular file).
