@@ -25,7 +25,11 @@ pub const VALUE_TOLERANCE: f64 = 1e-4;
 const REFINE_FRACTION: f64 = 0.25;
 
 /// Most halvings of one key interval.
-const MAX_DEPTH: u32 = 14;
+const MAX_DEPTH: u32 = 24;
+
+/// Where inside an interval the refinement compares the output with the truth (denser near
+/// the ends, where a warp that stands still, at a cusp of the driver's path, bends most).
+const CHECK_POINTS: [f64; 7] = [1.0 / 16.0, 0.125, 0.25, 0.5, 0.75, 0.875, 15.0 / 16.0];
 
 /// Points measured inside each output interval for the deviation the result reports.
 const MEASURE_POINTS: usize = 16;
@@ -288,7 +292,7 @@ pub fn retime(source: &Keys, kind: ValueKind, warp: &TimeWarp, max_keys: usize) 
     };
     let mut candidates: Vec<Candidate> = (0..source.len())
         .map(|k| Candidate {
-            time: warp.inverse(f64::from(source.times[k])),
+            time: stored_inverse(warp, f64::from(source.times[k])),
             key: Some(k),
         })
         .collect();
@@ -333,6 +337,20 @@ pub fn retime(source: &Keys, kind: ValueKind, warp: &TimeWarp, max_keys: usize) 
         keys,
         max_deviation,
     }
+}
+
+/// The stored (`f32`) new time whose warped time is nearest `source_time`: `w⁻¹` rounded, or
+/// one of its neighbours where the warp is steep (at a cusp of the driver's path it stands
+/// still in source time, so one `f32` step of new time is a large step of source time).
+fn stored_inverse(warp: &TimeWarp, source_time: f64) -> f64 {
+    let t = warp.inverse(source_time) as f32;
+    let off = |x: f32| (warp.eval(f64::from(x)) - source_time).abs();
+    let best = [t.next_down(), t, t.next_up()]
+        .into_iter()
+        .filter(|x| x.is_finite())
+        .min_by(|a, b| off(*a).total_cmp(&off(*b)))
+        .unwrap_or(t);
+    f64::from(best)
 }
 
 /// Keeps one candidate per stored (`f32`) time, the last of each run (a moved source key wins
@@ -436,7 +454,7 @@ impl Refiner<'_> {
             width: a.1.len(),
             outputs: a.1.iter().chain(&b.1).map(|&x| x as f32).collect(),
         };
-        let off = [0.25, 0.5, 0.75].iter().any(|&f| {
+        let off = CHECK_POINTS.iter().any(|&f| {
             let t = ta + f * (tb - ta);
             distance(
                 &two.sample(t, self.kind),
@@ -529,7 +547,7 @@ impl Refiner<'_> {
             return;
         }
         let h = tb - ta;
-        let off = [0.25, 0.5, 0.75].iter().any(|&f| {
+        let off = CHECK_POINTS.iter().any(|&f| {
             let v = hermite(&a.value, &a.out_tangent, &b.value, &b.in_tangent, h, f);
             distance(&v, &(self.truth)(ta + f * h), self.kind, self.range) > self.limit
         });

@@ -20,9 +20,12 @@ use crate::math::speed::SpeedCurve;
 /// `t − t1 + t1_source` after it, so keys of other channels outside the motion keep their
 /// spacing.
 ///
-/// Holds (source stretches of zero length, [`TimeWarp::holds`]) take no new time: `w` jumps over
-/// them. A jump of the source (two keys at one time) is a stretch of new time over which `w`
-/// stands still.
+/// Holds (source stretches of zero length, [`TimeWarp::holds`]) take no new time in the bake:
+/// the exact warp jumps over them. So that what other channels do during a hold (a turn while
+/// standing still) is not lost, the warp crosses each hold over one frame centred on the time
+/// the hold is passed ([`TimeWarp::hold_frames`]): linearly from its value at the frame's start
+/// to its value at the frame's end. A jump of the source (two keys at one time) is a stretch of
+/// new time over which `w` stands still.
 ///
 /// Accuracy: `w` is exact up to the arc-length inversion (half the bake's `accuracy × L`), and
 /// [`TimeWarp::inverse`] up to the speed curve's inverse (a few ulps of `S`).
@@ -36,6 +39,9 @@ pub struct TimeWarp {
     table: ArclenTable,
     /// The source time of every key of the path (the path's integer parameters).
     times: Vec<f64>,
+    /// New-time intervals over which the warp crosses a hold linearly, with the exact warp's
+    /// values at their ends.
+    frames: Vec<(f64, f64, f64, f64)>,
 }
 
 impl PartialEq for TimeWarp {
@@ -53,7 +59,12 @@ impl PartialEq for TimeWarp {
 impl TimeWarp {
     /// The warp of a motion along `path` (arc lengths from `table`, of total `length > 0`) from
     /// `t0` for `duration > 0` seconds under `speed`, whose source reached the path's key `k` at
-    /// `times[k]` (one time per key: segments + 1, never decreasing).
+    /// `times[k]` (one time per key: segments + 1, never decreasing); holds are crossed over
+    /// `frame` seconds.
+    #[allow(
+        clippy::too_many_arguments,
+        reason = "the motion's parameters, each one number or part"
+    )]
     pub(crate) fn new(
         path: Path,
         table: ArclenTable,
@@ -62,9 +73,10 @@ impl TimeWarp {
         duration: f64,
         length: f64,
         times: Vec<f64>,
+        frame: f64,
     ) -> Self {
         debug_assert_eq!(times.len(), path.segment_count() + 1);
-        TimeWarp {
+        let mut warp = TimeWarp {
             t0,
             duration,
             speed,
@@ -72,7 +84,31 @@ impl TimeWarp {
             path,
             table,
             times,
+            frames: Vec::new(),
+        };
+        let t1 = t0 + duration;
+        let half = 0.5 * frame.min(duration);
+        let mut frames: Vec<(f64, f64)> = Vec::new();
+        for (start, _) in warp.holds() {
+            let at = warp.exact_inverse(start);
+            let (a, b) = ((at - half).max(t0), (at + half).min(t1));
+            match frames.last_mut() {
+                Some(last) if a <= last.1 => last.1 = last.1.max(b),
+                _ => frames.push((a, b)),
+            }
         }
+        warp.frames = frames
+            .into_iter()
+            .filter(|(a, b)| b > a)
+            .map(|(a, b)| (a, b, warp.exact(a), warp.exact(b)))
+            .collect();
+        warp
+    }
+
+    /// The new-time intervals `(start, end)` over which the warp crosses a hold of the source
+    /// (one frame each, centred on the time the bake passes it, merged where they overlap).
+    pub fn hold_frames(&self) -> Vec<(f64, f64)> {
+        self.frames.iter().map(|f| (f.0, f.1)).collect()
     }
 
     /// The new motion's start and end times, seconds.
@@ -92,8 +128,17 @@ impl TimeWarp {
         a + x * (b - a)
     }
 
-    /// `w(t)`: the source time at which the source was where the new motion is at time `t`.
+    /// `w(t)`: the source time at which the source was where the new motion is at time `t`
+    /// (across a hold, see [`TimeWarp::hold_frames`], linear over the hold's frame).
     pub fn eval(&self, t: f64) -> f64 {
+        if let Some(&(a, b, wa, wb)) = self.frames.iter().find(|f| f.0 < t && t < f.1) {
+            return wa + (t - a) / (b - a) * (wb - wa);
+        }
+        self.exact(t)
+    }
+
+    /// `w(t)` without the hold frames.
+    fn exact(&self, t: f64) -> f64 {
         let (t1, (s0, s1)) = (self.t0 + self.duration, self.source_span());
         if t <= self.t0 {
             return s0 + (t - self.t0);
@@ -108,8 +153,21 @@ impl TimeWarp {
 
     /// `w⁻¹(t_source)`: the new time at which the new motion is where the source was at
     /// `t_source` (the first such time where the source jumps; a hold's every time maps to the
-    /// one new time the hold is passed at).
+    /// one new time the hold is passed at, but for the hold frames: see
+    /// [`TimeWarp::hold_frames`]).
     pub fn inverse(&self, source_time: f64) -> f64 {
+        if let Some(&(a, b, wa, wb)) = self
+            .frames
+            .iter()
+            .find(|f| f.2 < source_time && source_time < f.3)
+        {
+            return a + (source_time - wa) / (wb - wa) * (b - a);
+        }
+        self.exact_inverse(source_time)
+    }
+
+    /// `w⁻¹` without the hold frames.
+    fn exact_inverse(&self, source_time: f64) -> f64 {
         let (t1, (s0, s1)) = (self.t0 + self.duration, self.source_span());
         if source_time <= s0 {
             return self.t0 + (source_time - s0);
@@ -136,6 +194,13 @@ impl TimeWarp {
         if outside {
             return 1.0;
         }
+        let inside = |f: &&(f64, f64, f64, f64)| match side {
+            Side::Before => f.0 < t && t <= f.1,
+            Side::After => f.0 <= t && t < f.1,
+        };
+        if let Some(&(a, b, wa, wb)) = self.frames.iter().find(inside) {
+            return (wb - wa) / (b - a);
+        }
         let tau = ((t - self.t0) / self.duration).clamp(0.0, 1.0);
         let u = self.table.inv_arclen(self.speed.eval(tau) * self.length);
         let (mut k, mut x) = self.path.locate(u);
@@ -156,16 +221,21 @@ impl TimeWarp {
         }
     }
 
-    /// The new times where `w` bends: the new time of every interior source key (between them
-    /// `w` is smooth; for a LINEAR source at constant speed, linear).
+    /// The new times where `w` bends: the new time of every interior source key, and the ends of
+    /// the hold frames (between them `w` is smooth; for a LINEAR source at constant speed,
+    /// linear).
     pub fn bends(&self) -> Vec<f64> {
         let n = self.times.len();
-        (1..n.saturating_sub(1))
+        let mut out: Vec<f64> = (1..n.saturating_sub(1))
             .map(|k| {
                 let sigma = self.table.arclen_at_key(k) / self.length;
                 self.t0 + self.speed.inverse(sigma) * self.duration
             })
-            .collect()
+            .filter(|&t| !self.frames.iter().any(|f| f.0 < t && t < f.1))
+            .collect();
+        out.extend(self.frames.iter().flat_map(|f| [f.0, f.1]));
+        out.sort_by(f64::total_cmp);
+        out
     }
 
     /// The holds of the source: `(start, end)` source times of every stretch of positive
@@ -270,10 +340,18 @@ mod tests {
         let baked = reparameterize(&track, &ReparamOptions::default()).unwrap();
         let w = &baked.warp;
         assert_eq!(w.holds(), vec![(1.0, 2.0)]);
-        // 2 units over 3 s: the hold is passed at 1.5 s, and the warp jumps over it.
-        assert!((w.inverse(1.0) - 1.5).abs() < 1e-9);
-        assert!((w.inverse(1.5) - 1.5).abs() < 1e-9);
-        assert!((w.inverse(2.0) - 1.5).abs() < 1e-9);
-        assert!(w.eval(1.49) < 1.0 && w.eval(1.51) > 2.0);
+        // 2 units over 3 s: the hold is passed at 1.5 s; the warp crosses it over one frame
+        // (1/30 s) around that time, linearly.
+        let (a, b) = (1.5 - 1.0 / 60.0, 1.5 + 1.0 / 60.0);
+        let frames = w.hold_frames();
+        assert_eq!(frames.len(), 1);
+        assert!((frames[0].0 - a).abs() < 1e-9 && (frames[0].1 - b).abs() < 1e-9);
+        assert!((w.inverse(1.5) - 1.5).abs() < 1e-3);
+        assert!(w.inverse(1.0) > a && w.inverse(2.0) < b);
+        assert!(w.inverse(1.2) < w.inverse(1.8));
+        assert!(w.eval(a - 1e-3) < 1.0 && w.eval(b + 1e-3) > 2.0);
+        assert!((w.eval(1.5) - 1.5).abs() < 1e-3);
+        let slope = w.rate(1.5, Side::After);
+        assert!(slope > 29.0, "{slope}");
     }
 }

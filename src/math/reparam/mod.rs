@@ -362,6 +362,7 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
             span.duration,
             length,
             (0..n).map(source.key_time).collect(),
+            1.0 / options.fps,
         ),
     })
 }

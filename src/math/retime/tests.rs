@@ -176,7 +176,7 @@ fn weights_of_any_width_follow_the_warp() {
 }
 
 #[test]
-fn keys_inside_a_dropped_hold_happen_at_once_and_times_stay_increasing() {
+fn keys_inside_a_dropped_hold_happen_over_one_frame_and_none_is_lost() {
     let track = Track::linear(
         vec![0.0, 1.0, 2.0, 3.0],
         vec![Vec3::ZERO, Vec3::X, Vec3::X, Vec3::X * 2.0],
@@ -188,9 +188,15 @@ fn keys_inside_a_dropped_hold_happen_at_once_and_times_stay_increasing() {
     let source = spin(31, 1.0);
     let r = retime(&source, ValueKind::Rotation, &w, 10_000);
     assert!(increasing(&r.keys));
-    // The hold is passed at 1.5 s: what the rotation did during it happens at once there.
+    // The hold is passed at 1.5 s: what the rotation did during it happens over the frame
+    // around that time, and every source key is still there.
+    assert!(r.keys.len() >= 31, "{}", r.keys.len());
     let at = |t: f64| r.keys.sample(t, ValueKind::Rotation);
     let d = |a: &[f64], b: &[f64]| distance(a, b, ValueKind::Rotation, 0.0);
-    assert!(d(&at(1.499), &source.sample(1.0, ValueKind::Rotation)) < 1e-2);
-    assert!(d(&at(1.501), &source.sample(2.0, ValueKind::Rotation)) < 1e-2);
+    let (a, b) = w.hold_frames()[0];
+    assert!(b - a <= 1.0 / 30.0 + 1e-9);
+    assert!(d(&at(a), &source.sample(w.eval(a), ValueKind::Rotation)) < 1e-3);
+    assert!(w.eval(a) < 1.0 && w.eval(b) > 2.0);
+    assert!(d(&at(b), &source.sample(w.eval(b), ValueKind::Rotation)) < 1e-3);
+    assert!(r.max_deviation < ROTATION_TOLERANCE);
 }

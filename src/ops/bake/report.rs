@@ -205,6 +205,24 @@ pub(super) fn build(
         }
         if let Some(f) = outcome.plan.followers.get(&i) {
             line.retimed = Some(f.iter().map(|&c| channels[c].channel).collect());
+            let frames = work
+                .and_then(|w| w.warp.as_ref())
+                .map_or(0, |w| w.hold_frames().len());
+            if frames > 0 {
+                report.notes.push(format!(
+                    "{} ({}): the bake passes {} in no time (holds are dropped), so the {} \
+                     channels re-timed with it do what they did during each hold over one frame \
+                     around the time it is passed",
+                    ch.place(),
+                    ch.node_name.as_deref().unwrap_or("translation"),
+                    if frames == 1 {
+                        "a hold".to_string()
+                    } else {
+                        format!("{frames} holds")
+                    },
+                    f.len()
+                ));
+            }
         }
         report.totals.add(&line);
         report.channels.push(line);
