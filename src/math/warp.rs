@@ -262,10 +262,23 @@ impl TimeWarp {
 mod tests {
     use glam::Vec3;
 
+    use super::TimeWarp;
+    use crate::math::arclen::{ArclenTable, Method};
     use crate::math::curve::cubic::Side;
-    use crate::math::reparam::{ReparamOptions, Timing, reparameterize};
     use crate::math::speed::SpeedCurve;
     use crate::math::track::Track;
+
+    /// The warp of a bake of `track` under `speed` lasting `duration` (the source's when
+    /// `None`), as the bake builds it (keys at 30 fps for the hold frames).
+    fn warp_of(track: &Track, speed: SpeedCurve, duration: Option<f64>) -> TimeWarp {
+        let path = track.path();
+        let table = ArclenTable::new(&path, Method::Gauss, 1e-9);
+        let length = table.length();
+        let t0 = f64::from(track.start());
+        let duration = duration.unwrap_or(f64::from(track.end()) - t0);
+        let times = track.times().iter().map(|&t| f64::from(t)).collect();
+        TimeWarp::new(path, table, speed, t0, duration, length, times, 1.0 / 30.0)
+    }
 
     /// 1 unit in the first second, 3 units in the next two.
     fn uneven() -> Track {
@@ -278,8 +291,7 @@ mod tests {
 
     #[test]
     fn constant_speed_warp_is_linear_between_source_keys() {
-        let baked = reparameterize(&uneven(), &ReparamOptions::default()).unwrap();
-        let w = &baked.warp;
+        let w = &warp_of(&uneven(), SpeedCurve::Constant, None);
         // 4 units in 3 s: the corner key (1 unit) is reached at 0.75 s.
         assert_eq!(w.span(), (0.0, 3.0));
         assert!((w.inverse(1.0) - 0.75).abs() < 1e-9);
@@ -301,13 +313,7 @@ mod tests {
 
     #[test]
     fn eased_warp_inverts_and_stretches_with_the_duration() {
-        let options = ReparamOptions {
-            speed: SpeedCurve::EaseInOut,
-            timing: Timing::Duration(6.0),
-            ..ReparamOptions::default()
-        };
-        let baked = reparameterize(&uneven(), &options).unwrap();
-        let w = &baked.warp;
+        let w = &warp_of(&uneven(), SpeedCurve::EaseInOut, Some(6.0));
         assert_eq!(w.span(), (0.0, 6.0));
         assert_eq!(w.source_span(), (0.0, 3.0));
         for i in 0..=60 {
@@ -337,8 +343,7 @@ mod tests {
             vec![Vec3::ZERO, Vec3::X, Vec3::X, Vec3::X * 2.0],
         )
         .unwrap();
-        let baked = reparameterize(&track, &ReparamOptions::default()).unwrap();
-        let w = &baked.warp;
+        let w = &warp_of(&track, SpeedCurve::Constant, None);
         assert_eq!(w.holds(), vec![(1.0, 2.0)]);
         // 2 units over 3 s: the hold is passed at 1.5 s; the warp crosses it over one frame
         // (1/30 s) around that time, linearly.

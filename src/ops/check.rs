@@ -62,7 +62,9 @@ pub struct ChannelCheck {
 ///
 /// Ignored, not failed: STEP channels, single keys, paths that do not move (zero length or only
 /// `f32` noise), motions that take no time, and the channels of an animation whose baked copy
-/// `<name>.baked` is in the file (the original kept by `--keep-original`).
+/// `<name>.baked` is in the file (the original kept by `--keep-original`), the translations of
+/// skin joints, and translations of nodes under a node whose translation the same animation
+/// moves (a bake re-times them with it rather than reparameterizing them).
 ///
 /// # Errors
 ///
@@ -94,6 +96,20 @@ pub fn check(asset: &Asset, speed: Option<&SpeedCurve>, max_cv: f64) -> Result<V
         .iter()
         .filter(|c| c.target == Target::Translation)
         .collect();
+    // What a bake leaves to retiming: skin joints' translations, and translations of nodes
+    // under a node whose translation the same animation moves.
+    let joints = crate::gltf::scene::skin_joints(&asset.doc);
+    let hierarchy = crate::gltf::scene::Hierarchy::new(&asset.doc).ok();
+    let under_driver = |ch: &crate::gltf::animation::ChannelInfo| {
+        let (Some(h), Some(node)) = (&hierarchy, ch.node) else {
+            return false;
+        };
+        translation.iter().any(|o| {
+            o.animation == ch.animation
+                && o.node
+                    .is_some_and(|n| n != node && h.is_ancestor_or_self(n, node))
+        })
+    };
     let mut out: Vec<Option<ChannelCheck>> = vec![None; translation.len()];
     // Samplers that read the same data are measured once (per speed curve).
     crate::gltf::tracks::tracks_by_source(asset, &translation, |track, users| {
@@ -115,6 +131,13 @@ pub fn check(asset: &Asset, speed: Option<&SpeedCurve>, max_cv: f64) -> Result<V
                 Some("the motion takes no time")
             } else if kept(ch.animation) {
                 Some("original kept next to its baked copy")
+            } else if ch
+                .node
+                .is_some_and(|n| joints.get(n).copied().unwrap_or(false))
+            {
+                Some("a skin joint's translation (part of the skeleton's pose)")
+            } else if under_driver(ch) {
+                Some("moves with an ancestor's translation (re-timed with it)")
             } else {
                 None
             };

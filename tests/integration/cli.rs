@@ -172,8 +172,10 @@ fn report_describes_every_channel() {
         "-v",
     ]);
     assert!(r.stderr.contains("baked    Patrol / Mover"), "{}", r.stderr);
+    // The mover's facing moves with it: re-timed by its warp (`--retime subtree`, the default).
     assert!(
-        r.stderr.contains("skipped  Patrol / Mover (rotation)"),
+        r.stderr
+            .contains("retimed  Patrol / Mover (rotation) with Mover"),
         "{}",
         r.stderr
     );
@@ -185,7 +187,8 @@ fn report_describes_every_channel() {
     assert_eq!(v["status"], "baked");
     assert_eq!(v["options"]["speed"], "ease-in-out");
     assert_eq!(v["totals"]["baked"], 1);
-    assert_eq!(v["totals"]["skipped"], 1);
+    assert_eq!(v["totals"]["skipped"], 0);
+    assert_eq!(v["totals"]["retimed"], 1);
     let ch = &v["channels"][0];
     assert_eq!(ch["status"], "baked");
     assert_eq!(ch["node_name"], "Mover");
@@ -198,9 +201,14 @@ fn report_describes_every_channel() {
     assert!((ch["path_length"].as_f64().unwrap() - 12.47697).abs() < 1e-4);
     assert!(ch["speed_cv_before"].as_f64().unwrap() > 1.0);
     assert!(ch["arclen_error"].as_f64().unwrap() < 1e-6);
+    assert_eq!(ch["retimed"], serde_json::json!([1]));
     let rot = &v["channels"][1];
-    assert_eq!(rot["status"], "skipped");
-    assert_eq!(rot["reason"], "not-translation");
+    assert_eq!(rot["status"], "retimed");
+    assert_eq!(rot["retimed_by"]["node_name"], "Mover");
+    assert_eq!(rot["deviation_unit"], "rad");
+    assert!(rot["max_deviation"].as_f64().unwrap() < 1e-3, "{rot}");
+    assert_eq!(rot["keys_in"], 6);
+    assert_eq!(rot["t1_out"], 6.0);
     // Quiet prints nothing.
     let q = run_ok([
         "bake",

@@ -516,7 +516,12 @@ fn skinned_corpus_files_compare_with_their_own_skins() {
     let Some(dir) = corpus() else { return };
     let out = out_dir("compare_skinned");
     let mut compared = 0;
-    for file in ["CesiumMan.glb", "Fox.glb"] {
+    // Their translations are on skin joints, which are baked only when named (root motion on
+    // the hips).
+    for (file, joint) in [
+        ("CesiumMan.glb", "Skeleton_torso_joint_1"),
+        ("Fox.glb", "b_Hip_01"),
+    ] {
         let input = dir.join(file);
         if !input.is_file() {
             eprintln!("NOTE: {file} is not in the corpus; skipping it");
@@ -528,6 +533,8 @@ fn skinned_corpus_files_compare_with_their_own_skins() {
             input.to_str().unwrap(),
             "-o",
             output.to_str().unwrap(),
+            "--node",
+            joint,
         ]);
         let (src, doc) = (json_of(&input), json_of(&output));
         let skins = |d: &Value| d["skins"].as_array().map_or(0, Vec::len);

@@ -6,8 +6,8 @@
 use std::path::{Path, PathBuf};
 
 use arcbake::{
-    Asset, ChannelInfo, Interpolation, Keys, ReparamOptions, SpeedCurve, Target, TimeWarp,
-    Timing, ValueKind, reparameterize,
+    Asset, ChannelInfo, Interpolation, Keys, ReparamOptions, SpeedCurve, Target, TimeWarp, Timing,
+    ValueKind, reparameterize,
 };
 use glam::{DQuat, DVec3};
 use serde_json::{Value, json};
@@ -181,7 +181,10 @@ fn angle(a: &[f64], b: &[f64]) -> f64 {
 fn rover_warp(speed: SpeedCurve, timing: Timing) -> TimeWarp {
     let track = arcbake::Track::linear(
         ROVER_TIMES.to_vec(),
-        ROVER_X.iter().map(|&x| glam::Vec3::new(x, 0.0, 0.0)).collect(),
+        ROVER_X
+            .iter()
+            .map(|&x| glam::Vec3::new(x, 0.0, 0.0))
+            .collect(),
     )
     .unwrap();
     let options = ReparamOptions {
@@ -205,9 +208,7 @@ fn deviation(baked: &Keys, source: &Keys, w: &TimeWarp, kind: ValueKind, a: f64,
             };
             let vals: Vec<f64> = (0..source.len())
                 .map(|k| {
-                    let at = k * per * source.width
-                        + usize::from(per == 3) * source.width
-                        + c;
+                    let at = k * per * source.width + usize::from(per == 3) * source.width + c;
                     f64::from(source.outputs[at])
                 })
                 .collect();
@@ -330,7 +331,9 @@ fn a_rover_turns_and_spins_by_distance_after_every_bake() {
             let s = wheel.sample(t, ValueKind::Rotation);
             let qf = quat(DVec3::Y, FACING_PER_UNIT * x).map(f64::from);
             let qs = quat(DVec3::X, WHEEL_PER_UNIT * x).map(f64::from);
-            worst = worst.max(angle(&f, &qf)).max(angle(&s, &qs) / WHEEL_PER_UNIT);
+            worst = worst
+                .max(angle(&f, &qf))
+                .max(angle(&s, &qs) / WHEEL_PER_UNIT);
         }
         assert!(worst < 2e-3, "{stem}: turns off the distance by {worst}");
         let root = report_line(&report, "Rover", "translation");
@@ -360,7 +363,10 @@ fn without_retiming_the_wheel_keeps_the_old_timing_and_slips() {
         assert_eq!(report_line(&report, node, target)["status"], "skipped");
     }
     // With `none` the wheel's bob is baked as a path of its own, as before retiming existed.
-    assert_eq!(report_line(&report, "Wheel", "translation")["status"], "baked");
+    assert_eq!(
+        report_line(&report, "Wheel", "translation")["status"],
+        "baked"
+    );
     let position = keys(&baked, &channel(&baked, "Rover", "translation"));
     let facing = keys(&baked, &channel(&baked, "Rover", "rotation"));
     let slip = (0..=400)
@@ -384,21 +390,36 @@ fn retime_node_moves_the_node_and_leaves_its_children() {
     let (src, baked) = (load(&input), load(&out));
     let w = rover_warp(SpeedCurve::Constant, Timing::Keep);
     for target in ["rotation", "weights"] {
-        let (s, o) = (channel(&src, "Rover", target), channel(&baked, "Rover", target));
+        let (s, o) = (
+            channel(&src, "Rover", target),
+            channel(&baked, "Rover", target),
+        );
         let d = deviation(&keys(&baked, &o), &keys(&src, &s), &w, kind(&s), 0.0, 4.0);
         assert!(d < 1e-4, "Rover {target}: {d}");
         assert_eq!(report_line(&report, "Rover", target)["status"], "retimed");
     }
     for target in ["rotation", "scale"] {
-        let (s, o) = (channel(&src, "Wheel", target), channel(&baked, "Wheel", target));
-        assert_eq!(src.channel_data(&s).unwrap(), baked.channel_data(&o).unwrap());
+        let (s, o) = (
+            channel(&src, "Wheel", target),
+            channel(&baked, "Wheel", target),
+        );
+        assert_eq!(
+            src.channel_data(&s).unwrap(),
+            baked.channel_data(&o).unwrap()
+        );
         assert_eq!(report_line(&report, "Wheel", target)["status"], "skipped");
     }
-    assert_eq!(report_line(&report, "Wheel", "translation")["status"], "skipped");
+    assert_eq!(
+        report_line(&report, "Wheel", "translation")["status"],
+        "skipped"
+    );
     // Without the filter the wheel's own bob is a path of its own under `node`, and the
     // wheel's rotation and scale follow that bake instead.
     let (_, _, report) = bake_rover("retime_node_all", "node", &["--retime", "node"]);
-    assert_eq!(report_line(&report, "Wheel", "translation")["status"], "baked");
+    assert_eq!(
+        report_line(&report, "Wheel", "translation")["status"],
+        "baked"
+    );
     let spin = report_line(&report, "Wheel", "rotation");
     assert_eq!(spin["status"], "retimed");
     assert_eq!(spin["retimed_by"]["node_name"], "Wheel");
@@ -509,8 +530,15 @@ fn a_skinned_rig_bobs_with_its_root_motion_and_the_joint_is_not_reparameterized(
     assert_eq!(code, 0, "{stderr}");
     let (src, baked) = (load(&input), load(&out));
     let w = rover_warp(SpeedCurve::Constant, Timing::Keep);
-    assert_eq!(report_line(&report, "Armature", "translation")["status"], "baked");
-    for (node, target) in [("Hips", "translation"), ("Hips", "rotation"), ("Leg", "rotation")] {
+    assert_eq!(
+        report_line(&report, "Armature", "translation")["status"],
+        "baked"
+    );
+    for (node, target) in [
+        ("Hips", "translation"),
+        ("Hips", "rotation"),
+        ("Leg", "rotation"),
+    ] {
         let (s, o) = (channel(&src, node, target), channel(&baked, node, target));
         let d = deviation(&keys(&baked, &o), &keys(&src, &s), &w, kind(&s), 0.0, 4.0);
         assert!(d < 1e-4, "{node} {target}: {d}");
@@ -529,11 +557,18 @@ fn retime_none_leaves_the_joint_sampler_byte_identical() {
     let (input, out, report, code, stderr) = bake_rig("retime_rig_none", &["--retime", "none"]);
     assert_eq!(code, 0, "{stderr}");
     let (src, baked) = (load(&input), load(&out));
-    for (node, target) in [("Hips", "translation"), ("Hips", "rotation"), ("Leg", "rotation")] {
+    for (node, target) in [
+        ("Hips", "translation"),
+        ("Hips", "rotation"),
+        ("Leg", "rotation"),
+    ] {
         let (s, o) = (channel(&src, node, target), channel(&baked, node, target));
         assert_eq!(s.input, o.input);
         assert_eq!(s.output, o.output);
-        assert_eq!(src.channel_data(&s).unwrap(), baked.channel_data(&o).unwrap());
+        assert_eq!(
+            src.channel_data(&s).unwrap(),
+            baked.channel_data(&o).unwrap()
+        );
     }
     let hips = report_line(&report, "Hips", "translation");
     assert_eq!(hips["status"], "skipped");
@@ -545,8 +580,14 @@ fn retime_none_leaves_the_joint_sampler_byte_identical() {
 fn node_names_a_joint_to_bake_it_as_a_driver() {
     let (_, _, report, code, stderr) = bake_rig("retime_rig_hips", &["--node", "Hips"]);
     assert_eq!(code, 0, "{stderr}");
-    assert_eq!(report_line(&report, "Hips", "translation")["status"], "baked");
-    assert_eq!(report_line(&report, "Hips", "rotation")["status"], "retimed");
+    assert_eq!(
+        report_line(&report, "Hips", "translation")["status"],
+        "baked"
+    );
+    assert_eq!(
+        report_line(&report, "Hips", "rotation")["status"],
+        "retimed"
+    );
     let leg = report_line(&report, "Leg", "rotation");
     assert_eq!(leg["status"], "retimed");
     assert_eq!(leg["retimed_by"]["node_name"], "Hips");
@@ -558,8 +599,14 @@ fn a_sampler_shared_by_two_drivers_is_refused_naming_both() {
     // warp would break the other.
     let mut b = rover();
     let other = b.node(json!({ "name": "Rover2", "translation": [0, 0, 3] }));
-    b.doc["scenes"][0]["nodes"].as_array_mut().unwrap().push(json!(other));
-    let x2: Vec<f32> = [0.0f32, 0.0, 3.0, 2.0, 0.0, 3.0, 6.0, 0.0, 3.0, 7.0, 0.0, 3.0].to_vec();
+    b.doc["scenes"][0]["nodes"]
+        .as_array_mut()
+        .unwrap()
+        .push(json!(other));
+    let x2: Vec<f32> = [
+        0.0f32, 0.0, 3.0, 2.0, 0.0, 3.0, 6.0, 0.0, 3.0, 7.0, 0.0, 3.0,
+    ]
+    .to_vec();
     let t = b.doc["animations"][0]["samplers"][0]["input"].clone();
     let out = b.floats(&x2, "VEC3", false, None);
     let anim = &mut b.doc["animations"][0];
@@ -581,7 +628,11 @@ fn a_sampler_shared_by_two_drivers_is_refused_naming_both() {
         out.to_str().unwrap(),
     ]);
     assert_eq!(r.code, 1, "{}", r.stderr);
-    assert!(r.stderr.contains("\"Rover\"") && r.stderr.contains("\"Rover2\""), "{}", r.stderr);
+    assert!(
+        r.stderr.contains("\"Rover\"") && r.stderr.contains("\"Rover2\""),
+        "{}",
+        r.stderr
+    );
     assert!(r.stderr.contains("sampler 1"), "{}", r.stderr);
     assert!(!out.exists(), "no partial output");
     // With --retime none it bakes as before.

@@ -151,6 +151,8 @@ impl Default for Expect {
 /// Summary of what [`check_bake`] saw.
 #[derive(Debug, Default)]
 pub(crate) struct Checked {
+    /// Channels re-timed with a baked node.
+    pub retimed: usize,
     pub baked: usize,
     pub worst_profile: f64,
     pub worst_path: f64,
@@ -175,7 +177,9 @@ fn translation_tracks(asset: &Asset) -> Vec<(ChannelInfo, Option<Track>)> {
 /// - every top-level part other than animations, accessors, buffer views and buffers is
 ///   value-equal (image URIs may be rewritten when the output is in another folder);
 /// - accessors used by meshes and skins hold the same bytes;
-/// - channels that are not baked read back with the same keys;
+/// - channels that are not baked read back with the same keys, or, when they move with a baked
+///   node (`--retime subtree`, the default), are re-timed: same interpolation and width,
+///   strictly increasing times, the source's first and last values;
 /// - baked channels start and end at the source's times and positions, and their normalized
 ///   distance along the source path follows `S(τ)` within 1e-3 (LINEAR, 30 fps) or 1e-4
 ///   (CUBICSPLINE), while staying on the path.
@@ -222,6 +226,7 @@ pub(crate) fn check_bake(input: &Path, output: &Path, expect: &Expect) -> Checke
     let after = b.channels().expect("output channels");
     let na = before.len();
     let mut checked = Checked::default();
+    let drivers = drivers(&a, &b, &before, &after, expect.keep_original);
     // The channels of the original animations keep their positions in the output.
     for (i, (ca, track)) in before.iter().enumerate() {
         let cb = &after[i];
@@ -241,8 +246,17 @@ pub(crate) fn check_bake(input: &Path, output: &Path, expect: &Expect) -> Checke
             Some(cb)
         };
         let source_data = a.channel_data(ca).expect("source data");
-        let moved = ca.target == Target::Translation
-            && baked_channel.is_some_and(|c| b.channel_data(c).expect("data") != source_data);
+        let changed =
+            baked_channel.is_some_and(|c| b.channel_data(c).expect("data") != source_data);
+        let moved = changed && drivers.contains(&i);
+        if changed && !moved {
+            let data = b
+                .channel_data(baked_channel.expect("changed"))
+                .expect("data");
+            retimed_like(&source_data, &data, &ca.place());
+            checked.retimed += 1;
+            continue;
+        }
         if !moved {
             if !expect.keep_original {
                 assert_eq!(
@@ -302,6 +316,120 @@ pub(crate) fn check_bake(input: &Path, output: &Path, expect: &Expect) -> Checke
         checked.worst_path = checked.worst_path.max(d.path);
     }
     checked
+}
+
+/// The indices (into `before`) of the translation channels baked as drivers: those that changed
+/// and have no ancestor whose translation changed in the same animation, and are not skin
+/// joints (whose translations move with a driver above them, or not at all).
+fn drivers(
+    a: &Asset,
+    b: &Asset,
+    before: &[(ChannelInfo, Option<Track>)],
+    after: &[ChannelInfo],
+    keep_original: bool,
+) -> std::collections::BTreeSet<usize> {
+    let json = a.json();
+    let nodes = json["nodes"].as_array().map_or(0, Vec::len);
+    let mut parent = vec![None; nodes];
+    for (i, n) in json["nodes"].as_array().into_iter().flatten().enumerate() {
+        for c in n["children"].as_array().into_iter().flatten() {
+            if let Some(c) = c.as_u64() {
+                parent[c as usize] = Some(i);
+            }
+        }
+    }
+    let mut joint = vec![false; nodes];
+    for skin in json["skins"].as_array().into_iter().flatten() {
+        for j in skin["joints"].as_array().into_iter().flatten() {
+            if let Some(j) = j.as_u64() {
+                joint[j as usize] = true;
+            }
+        }
+    }
+    let na = before.len();
+    let changed: Vec<bool> = before
+        .iter()
+        .enumerate()
+        .map(|(i, (ca, _))| {
+            if ca.target != Target::Translation {
+                return false;
+            }
+            let out = if keep_original {
+                let copy = match &ca.animation_name {
+                    Some(n) => format!("{n}.baked"),
+                    None => format!("animation_{}.baked", ca.animation),
+                };
+                after[na..].iter().find(|c| {
+                    c.animation_name.as_deref() == Some(copy.as_str()) && c.channel == ca.channel
+                })
+            } else {
+                Some(&after[i])
+            };
+            out.is_some_and(|c| {
+                b.channel_data(c).expect("data") != a.channel_data(ca).expect("data")
+            })
+        })
+        .collect();
+    (0..na)
+        .filter(|&i| {
+            let ca = &before[i].0;
+            let Some(node) = ca.node else { return false };
+            if !changed[i] || joint[node] {
+                return false;
+            }
+            let mut up = parent[node];
+            while let Some(p) = up {
+                let above = (0..na).any(|j| {
+                    changed[j]
+                        && before[j].0.animation == ca.animation
+                        && before[j].0.node == Some(p)
+                });
+                if above {
+                    return false;
+                }
+                up = parent[p];
+            }
+            true
+        })
+        .collect()
+}
+
+/// A re-timed channel: same interpolation and width, strictly increasing times, and the
+/// source's first and last values.
+fn retimed_like(source: &arcbake::ChannelData, out: &arcbake::ChannelData, place: &str) {
+    assert_eq!(
+        source.interpolation, out.interpolation,
+        "{place}: interpolation"
+    );
+    assert_eq!(source.components, out.components, "{place}: components");
+    assert!(
+        out.times.windows(2).all(|p| p[0] < p[1]),
+        "{place}: re-timed times not strictly increasing"
+    );
+    let per = |d: &arcbake::ChannelData| {
+        let k = if d.interpolation == arcbake::Interpolation::CubicSpline {
+            3
+        } else {
+            1
+        };
+        d.values.len() / (d.times.len() * k)
+    };
+    let width = per(source);
+    assert_eq!(width, per(out), "{place}: values per key");
+    let value = |d: &arcbake::ChannelData, k: usize| {
+        let cubic = usize::from(d.interpolation == arcbake::Interpolation::CubicSpline);
+        let start = (k * (1 + 2 * cubic) + cubic) * width;
+        d.values[start..start + width].to_vec()
+    };
+    // Source keys the warp sends to one stored time (the last of them stays) may change which
+    // value comes first or last only when they share a time; the ends are kept otherwise.
+    assert_eq!(value(source, 0), value(out, 0), "{place}: first value");
+    let (ns, no) = (source.times.len(), out.times.len());
+    assert_eq!(
+        value(source, ns - 1),
+        value(out, no - 1),
+        "{place}: last value"
+    );
 }
 
 /// Accessors that meshes and skins use must hold the same bytes and JSON (but the buffer view

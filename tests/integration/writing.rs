@@ -141,6 +141,7 @@ fn replaced_data_is_dropped_and_slots_reused() {
     src.write_glb(&input);
     let out = out_dir("writing_gc").join("orbit.glb");
     let report = out.with_extension("json");
+    // Only the translation's data is replaced (its rotation is not re-timed with it here).
     run_ok([
         "bake",
         input.to_str().unwrap(),
@@ -148,6 +149,8 @@ fn replaced_data_is_dropped_and_slots_reused() {
         out.to_str().unwrap(),
         "--report",
         report.to_str().unwrap(),
+        "--retime",
+        "none",
     ]);
     let (a, b) = (json_of(&input), json_of(&out));
     // Input and output accessors of the orbit were used by nothing else: both slots reused.
@@ -237,12 +240,13 @@ fn keep_original_adds_a_baked_copy() {
     assert_eq!(anims.len(), 2);
     assert_eq!(anims[0], a["animations"][0], "the original is untouched");
     assert_eq!(anims[1]["name"], "Patrol.baked");
-    // The copy plays the rotation too, from the same data.
+    // The copy plays the rotation too, re-timed with the mover (new data; the original's
+    // sampler is untouched above).
     assert_eq!(anims[1]["channels"].as_array().unwrap().len(), 2);
     let rot_sampler = anims[1]["channels"][1]["sampler"].as_u64().unwrap() as usize;
-    assert_eq!(
-        anims[1]["samplers"][rot_sampler],
-        a["animations"][0]["samplers"][1]
+    assert_ne!(
+        anims[1]["samplers"][rot_sampler]["input"],
+        a["animations"][0]["samplers"][1]["input"]
     );
     check_bake(
         &input,

@@ -232,10 +232,9 @@ fn print_channels(err: &mut impl Write, report: &Report) -> std::io::Result<()> 
                 err,
                 "  retimed  {anim} / {node} ({}) with {}: {} → {} keys, max deviation {:.1e} {}",
                 c.target,
-                c.retimed_by.as_ref().map_or_else(String::new, |d| short_label(
-                    d.node_name.as_deref(),
-                    d.node
-                )),
+                c.retimed_by
+                    .as_ref()
+                    .map_or_else(String::new, |d| short_label(d.node_name.as_deref(), d.node)),
                 c.keys_in.unwrap_or(0),
                 c.keys_out.unwrap_or(0),
                 c.max_deviation.unwrap_or(0.0),

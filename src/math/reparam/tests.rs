@@ -247,3 +247,43 @@ fn baking_twice_changes_nothing_beyond_f32_noise() {
         );
     }
 }
+
+#[test]
+fn the_warp_is_the_schedule_the_keys_were_placed_with() {
+    // Where the baked motion is at time t, the source was at w(t): the warp is built from the
+    // same arc-length schedule as the keys, under any curve and duration.
+    let source = Track::linear(
+        vec![0.0, 1.0, 3.0, 3.5],
+        vec![
+            Vec3::ZERO,
+            Vec3::X,
+            Vec3::new(1.0, 3.0, 0.0),
+            Vec3::new(2.0, 3.0, 0.0),
+        ],
+    )
+    .unwrap();
+    for (speed, timing) in [
+        (SpeedCurve::Constant, Timing::Keep),
+        (SpeedCurve::EaseInOut, Timing::Duration(5.0)),
+        (SpeedCurve::Smoothstep, Timing::Velocity(2.0)),
+    ] {
+        let options = ReparamOptions {
+            speed,
+            timing,
+            ..ReparamOptions::default()
+        };
+        let baked = reparameterize(&source, &options).unwrap();
+        let (t0, t1) = baked.warp.span();
+        assert_eq!(t1 as f32, baked.track.end());
+        for i in 0..=1000 {
+            let t = t0 + (t1 - t0) * f64::from(i) / 1000.0;
+            let at = baked.track.sample(t as f32);
+            let there = source.sample(baked.warp.eval(t) as f32);
+            // Between keys LINEAR output follows chords: within its tolerance of the length.
+            assert!(
+                (at - there).length() < 2.0 * LINEAR_TOLERANCE as f32 * baked.length as f32,
+                "{options:?} at {t}: {at} vs {there}"
+            );
+        }
+    }
+}

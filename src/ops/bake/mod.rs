@@ -74,9 +74,8 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
     let fail = |kind: ErrorKind| Error::new(&file, kind);
     let followed = follow_first(asset, options).map_err(fail)?;
     let channels = animation::channels(&asset.doc).map_err(fail)?;
-    let mut selected =
-        select::after_bindings(&asset.doc, &channels, options, &followed.generated)
-            .map_err(fail)?;
+    let mut selected = select::after_bindings(&asset.doc, &channels, options, &followed.generated)
+        .map_err(fail)?;
     let named = select::named_nodes(&asset.doc, options);
     let joints = select::skin_joints(&asset.doc, &channels, &mut selected, &named);
     let keep_warps = options.retime != Retime::None;

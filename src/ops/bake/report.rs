@@ -238,8 +238,7 @@ impl Totals {
                 self.baked += 1;
                 self.keys_in += line.keys_in.unwrap_or(0);
                 self.keys_out += line.keys_out.unwrap_or(0);
-                self.max_arclen_error =
-                    self.max_arclen_error.max(line.arclen_error.unwrap_or(0.0));
+                self.max_arclen_error = self.max_arclen_error.max(line.arclen_error.unwrap_or(0.0));
             }
             Status::Retimed => self.retimed += 1,
             Status::Skipped => self.skipped += 1,

@@ -7,7 +7,6 @@ use std::collections::{BTreeMap, HashMap};
 use rayon::prelude::*;
 
 use super::data;
-use super::retime::Retimed;
 use crate::error::ErrorKind;
 use crate::gltf::Asset;
 use crate::gltf::animation::ChannelInfo;
@@ -31,6 +30,15 @@ pub(super) struct Work {
     pub warp: Option<TimeWarp>,
     /// For a re-timed sampler: how.
     pub retimed: Option<Retimed>,
+}
+
+/// How a re-timed channel was re-timed, for the report.
+#[derive(Clone, Debug)]
+pub(super) struct Retimed {
+    /// Largest deviation measured from `source(w(t))`.
+    pub max_deviation: f64,
+    /// Radians for rotations, else a fraction of the channel's range.
+    pub rotation: bool,
 }
 
 /// The source sampler, as the report describes it.

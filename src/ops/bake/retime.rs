@@ -15,7 +15,7 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use rayon::prelude::*;
 
-use super::resample::{Groups, SourceSummary, Summary, Work};
+use super::resample::{Groups, Retimed, SourceSummary, Summary, Work};
 use crate::error::ErrorKind;
 use crate::gltf::Asset;
 use crate::gltf::animation::{ChannelInfo, Target};
@@ -42,15 +42,6 @@ pub enum Retime {
 
 /// Keys a re-timed sampler may gain beyond its own (four times its keys, plus this).
 const EXTRA_KEYS: usize = 4096;
-
-/// How a re-timed channel was re-timed, for the report.
-#[derive(Clone, Debug)]
-pub(super) struct Retimed {
-    /// Largest deviation measured from `source(w(t))`.
-    pub max_deviation: f64,
-    /// Radians for rotations, else a fraction of the channel's range.
-    pub rotation: bool,
-}
 
 /// Who follows whom.
 pub(super) struct Plan {
@@ -178,7 +169,11 @@ pub(super) fn plan(
 
 /// Refuses a sampler shared by channels that follow two drivers, or by a driver (or another
 /// baked channel) and a follower.
-fn refuse_shared(channels: &[ChannelInfo], selected: &[bool], plan: &Plan) -> Result<(), ErrorKind> {
+fn refuse_shared(
+    channels: &[ChannelInfo],
+    selected: &[bool],
+    plan: &Plan,
+) -> Result<(), ErrorKind> {
     let mut users: BTreeMap<(usize, usize), Vec<usize>> = BTreeMap::new();
     for (i, ch) in channels.iter().enumerate() {
         users.entry((ch.animation, ch.sampler)).or_default().push(i);
