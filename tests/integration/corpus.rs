@@ -34,10 +34,12 @@ fn bake_all(tag: &str, ext: &str, flags: &[&str], expect: &Expect) -> usize {
 #[test]
 fn corpus_constant_speed_linear_glb() {
     let n = bake_all("constant_linear", "glb", &[], &Expect::default());
-    // 13 translation channels of the corpus move; the others are STEP, still, or only f32
-    // rounding noise (motion-capture bones), which are skipped.
+    // 5 translation channels of the corpus move as paths of their own; the others are STEP,
+    // still, only f32 rounding noise (motion-capture bones), or skin joints (CesiumMan, Fox,
+    // FoxRootMotion, the rigged figures), which are skipped: a joint's translation is part of
+    // its skeleton's pose.
     assert!(
-        n == 0 || n >= 13,
+        n == 0 || n >= 5,
         "expected the corpus's moving translation channels to bake, got {n}"
     );
 }
@@ -152,7 +154,7 @@ fn the_corpus_bakes_as_one_batch_and_passes_the_gate() {
     );
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
-    assert!(v["totals"]["channels_baked"].as_u64().unwrap() >= 13);
+    assert!(v["totals"]["channels_baked"].as_u64().unwrap() >= 5);
     // The baked tree's images are the corpus's: reading them from there is allowed on purpose.
     let gate = run_ok([
         "check",

@@ -68,6 +68,9 @@ fn shared_samplers_and_accessors_are_never_modified_for_others() {
         "A",
         "--report",
         report.to_str().unwrap(),
+        // What is tested is the sharing of translation samplers: A's rotation stays as it is.
+        "--retime",
+        "none",
     ]);
     let (a, b) = (json_of(&src), json_of(&out));
     // The sampler shared with B stays as it was; A gets a new one.
@@ -107,6 +110,8 @@ fn shared_samplers_and_accessors_are_never_modified_for_others() {
         all.to_str().unwrap(),
         "--report",
         report.to_str().unwrap(),
+        "--retime",
+        "none",
     ]);
     let b = json_of(&all);
     assert_eq!(
