@@ -345,12 +345,22 @@ pub fn retime(source: &Keys, kind: ValueKind, warp: &TimeWarp, max_keys: usize) 
 fn stored_inverse(warp: &TimeWarp, source_time: f64) -> f64 {
     let t = warp.inverse(source_time) as f32;
     let off = |x: f32| (warp.eval(f64::from(x)) - source_time).abs();
-    let best = [t.next_down(), t, t.next_up()]
+    let best = [f32_step(t, false), t, f32_step(t, true)]
         .into_iter()
         .filter(|x| x.is_finite())
         .min_by(|a, b| off(*a).total_cmp(&off(*b)))
         .unwrap_or(t);
     f64::from(best)
+}
+
+/// The `f32` next to `x` (finite) upwards or downwards.
+fn f32_step(x: f32, up: bool) -> f32 {
+    if x == 0.0 {
+        let tiny = f32::from_bits(1);
+        return if up { tiny } else { -tiny };
+    }
+    let bits = x.to_bits();
+    f32::from_bits(if (x > 0.0) == up { bits + 1 } else { bits - 1 })
 }
 
 /// Keeps one candidate per stored (`f32`) time, the last of each run (a moved source key wins
