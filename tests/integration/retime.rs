@@ -243,7 +243,8 @@ fn deviation(baked: &Keys, source: &Keys, w: &TimeWarp, kind: ValueKind, a: f64,
 /// The rover baked with `args` into `out/<stem>.gltf`.
 fn bake_rover(test: &str, stem: &str, args: &[&str]) -> (PathBuf, PathBuf, Value) {
     let input = write_rover(test);
-    let out = out_dir(test).join(format!("{stem}.gltf"));
+    // A folder per bake, so that every output stays for the validator.
+    let out = out_dir(&format!("{test}_{stem}")).join(format!("{stem}.gltf"));
     let report = out.with_extension("json");
     let mut all = vec![
         "bake".to_string(),
