@@ -31,6 +31,8 @@ pub struct BatchTotals {
     pub cancelled: usize,
     /// Translation channels baked, over all files.
     pub channels_baked: usize,
+    /// Channels re-timed with a baked node, over all files.
+    pub channels_retimed: usize,
     /// Movers baked along spline paths, over all files.
     pub movers_followed: usize,
     /// Wall time of the batch, seconds.
@@ -142,6 +144,7 @@ impl BatchTotals {
         }
         if let Some(r) = &outcome.report {
             self.channels_baked += r.totals.baked;
+            self.channels_retimed += r.totals.retimed;
             self.movers_followed += r
                 .follow
                 .iter()

@@ -646,3 +646,78 @@ fn a_sampler_shared_by_two_drivers_is_refused_naming_both() {
         "none",
     ]);
 }
+
+#[test]
+fn a_pointer_channel_to_a_node_in_the_subtree_follows_too() {
+    // A flag on the rover, turned by KHR_animation_pointer to its rotation, by distance.
+    let mut b = rover();
+    let flag = b.node(json!({ "name": "Flag", "translation": [0, 1, 0] }));
+    let root = 1;
+    assert_eq!(b.doc["nodes"][root]["name"], "Rover");
+    b.doc["nodes"][root]["children"]
+        .as_array_mut()
+        .unwrap()
+        .push(json!(flag));
+    let t = b.doc["animations"][0]["samplers"][1]["input"].clone();
+    let turns: Vec<[f32; 4]> = quarter_times()
+        .iter()
+        .map(|&t| quat(DVec3::Z, 0.5 * rover_x(f64::from(t))))
+        .collect();
+    let out = b.quats(&turns);
+    let pointer = format!("/nodes/{flag}/rotation");
+    let anim = &mut b.doc["animations"][0];
+    anim["samplers"]
+        .as_array_mut()
+        .unwrap()
+        .push(json!({ "input": t, "output": out }));
+    let s = anim["samplers"].as_array().unwrap().len() - 1;
+    anim["channels"].as_array_mut().unwrap().push(json!({
+        "sampler": s,
+        "target": { "path": "pointer", "extensions": { "KHR_animation_pointer": { "pointer": pointer } } }
+    }));
+    b.doc["extensionsUsed"] = json!(["KHR_animation_pointer"]);
+    let dir = scratch("retime_pointer");
+    b.write_gltf(&dir, "flag");
+    let input = dir.join("flag.gltf");
+    let out = out_dir("retime_pointer").join("flag.gltf");
+    let report = out.with_extension("json");
+    run_ok([
+        "bake",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--speed",
+        "ease-in-out",
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    let report: Value = serde_json::from_slice(&std::fs::read(&report).unwrap()).unwrap();
+    let line = report["files"][0]["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["target"] == pointer.as_str())
+        .expect("the pointer channel's line")
+        .clone();
+    assert_eq!(line["status"], "retimed", "{line}");
+    assert_eq!(line["retimed_by"]["node_name"], "Rover");
+    assert_eq!(line["deviation_unit"], "rad");
+    let (src, baked) = (load(&input), load(&out));
+    let find = |a: &Asset| {
+        a.channels()
+            .unwrap()
+            .into_iter()
+            .find(|c| c.target.name() == pointer)
+            .unwrap()
+    };
+    let w = rover_warp(SpeedCurve::EaseInOut, Timing::Keep);
+    let d = deviation(
+        &keys(&baked, &find(&baked)),
+        &keys(&src, &find(&src)),
+        &w,
+        ValueKind::Rotation,
+        0.0,
+        4.0,
+    );
+    assert!(d < 1e-3, "{d} rad");
+}
