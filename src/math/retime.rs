@@ -162,7 +162,8 @@ impl Keys {
             return zero;
         }
         // A key at exactly t: its tangent on that side.
-        let exact = self.times.iter().position(|&tk| f64::from(tk) == t);
+        let first = self.times.partition_point(|&tk| f64::from(tk) < t);
+        let exact = (first < n && f64::from(self.times[first]) == t).then_some(first);
         if let Some(mut k) = exact {
             if side == Side::After {
                 // The last of equal times starts the interval after.

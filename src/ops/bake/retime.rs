@@ -83,7 +83,7 @@ fn kind_of(ch: &ChannelInfo) -> ValueKind {
 /// # Errors
 ///
 /// [`ErrorKind::Animation`] when a sampler is shared by channels of two drivers (or by a driver
-/// and a channel of another), naming both; the hierarchy's error.
+/// and a channel of another), naming both.
 pub(super) fn plan(
     doc: &Document,
     channels: &[ChannelInfo],
@@ -108,7 +108,12 @@ pub(super) fn plan(
     if mode == Retime::None || drivers.is_empty() {
         return Ok(plan);
     }
-    let hierarchy = Hierarchy::new(doc)?;
+    // A hierarchy that cannot be read (a node its own ancestor, a malformed transform) has no
+    // subtrees to follow: only the baked nodes' own channels are re-timed then.
+    let (hierarchy, mode) = match Hierarchy::new(doc) {
+        Ok(h) => (Some(h), mode),
+        Err(_) => (None, Retime::Node),
+    };
     let node_count = doc.len("nodes");
     let animations: BTreeSet<usize> = drivers.keys().map(|k| k.0).collect();
     // Per animation: for every node, the driver it follows.
@@ -119,7 +124,7 @@ pub(super) fn plan(
             debug_assert_eq!(da, a);
             marked[n] = true;
         }
-        if mode == Retime::Subtree {
+        if let (Retime::Subtree, Some(hierarchy)) = (mode, &hierarchy) {
             // A driver under another stays one only when named.
             let nearest_above: Vec<Option<usize>> = hierarchy.nearest_marked(&marked);
             let mut keep = marked.clone();
