@@ -721,3 +721,41 @@ fn a_pointer_channel_to_a_node_in_the_subtree_follows_too() {
     );
     assert!(d < 1e-3, "{d} rad");
 }
+
+#[test]
+fn retime_is_an_arcbake_toml_key_and_the_flag_wins() {
+    let dir = scratch("retime_toml");
+    rover().write_gltf(&dir, "rover");
+    std::fs::write(dir.join("arcbake.toml"), "retime = \"none\"\n").unwrap();
+    let status = |args: &[&str], test: &str| {
+        let out = out_dir(test);
+        let report = out.join("report.json");
+        let mut all = vec![
+            "bake".to_string(),
+            dir.display().to_string(),
+            "--out-dir".into(),
+            out.display().to_string(),
+            "--report".into(),
+            report.display().to_string(),
+        ];
+        all.extend(args.iter().map(|a| a.to_string()));
+        run_ok(&all);
+        let report: Value = serde_json::from_slice(&std::fs::read(&report).unwrap()).unwrap();
+        report_line(&report, "Rover", "rotation")["status"].clone()
+    };
+    assert_eq!(status(&[], "retime_toml_none"), "skipped");
+    assert_eq!(
+        status(&["--retime", "subtree"], "retime_toml_flag"),
+        "retimed"
+    );
+    let bad = run([
+        "bake",
+        dir.join("rover.gltf").to_str().unwrap(),
+        "-o",
+        out_dir("retime_toml_bad").join("x.gltf").to_str().unwrap(),
+        "--retime",
+        "all",
+    ]);
+    assert_eq!(bad.code, 2, "{}", bad.stderr);
+    assert!(bad.stderr.contains("retime"), "{}", bad.stderr);
+}
