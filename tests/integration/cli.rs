@@ -179,6 +179,17 @@ fn report_describes_every_channel() {
         "{}",
         r.stderr
     );
+    // The patrol stops (a hold the bake passes in no time) and turns meanwhile: the turn is
+    // made over one frame, and a warning says so.
+    assert!(
+        r.stderr.contains("warning: ")
+            && r.stderr
+                .contains("passes a hold in no time (holds are dropped)")
+            && r.stderr
+                .contains("the channel re-timed with it does what it did during each hold"),
+        "{}",
+        r.stderr
+    );
     let whole: Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
     assert_eq!(whole["tool"], "arcbake");
     assert_eq!(whole["version"], env!("CARGO_PKG_VERSION"));

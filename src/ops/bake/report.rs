@@ -210,9 +210,9 @@ pub(super) fn build(
                 .map_or(0, |w| w.hold_frames().len());
             if frames > 0 {
                 report.notes.push(format!(
-                    "{} ({}): the bake passes {} in no time (holds are dropped), so the {} \
-                     channels re-timed with it do what they did during each hold over one frame \
-                     around the time it is passed",
+                    "{} ({}): the bake passes {} in no time (holds are dropped), so {} \
+                     re-timed with it {} what {} during each hold over one frame around the time \
+                     it is passed",
                     ch.place(),
                     ch.node_name.as_deref().unwrap_or("translation"),
                     if frames == 1 {
@@ -220,7 +220,13 @@ pub(super) fn build(
                     } else {
                         format!("{frames} holds")
                     },
-                    f.len()
+                    if f.len() == 1 {
+                        "the channel".to_string()
+                    } else {
+                        format!("the {} channels", f.len())
+                    },
+                    if f.len() == 1 { "does" } else { "do" },
+                    if f.len() == 1 { "it did" } else { "they did" },
                 ));
             }
         }
