@@ -212,7 +212,7 @@ fn reads_of_file(input: &Path) -> Reads {
 
 /// The sidecar a `.gltf` output at `output` writes (`<stem>.bin` next to it), `None` for a
 /// `.glb`.
-fn sidecar_of(output: &Path) -> Option<PathBuf> {
+pub(crate) fn sidecar_of(output: &Path) -> Option<PathBuf> {
     let is_gltf = output
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("gltf"));

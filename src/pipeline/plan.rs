@@ -42,6 +42,10 @@ pub struct BatchOptions {
     pub shard: Option<Shard>,
     /// Folder for before/after pictures, one per file.
     pub plot: Option<PathBuf>,
+    /// The JSON report the caller will write after the run (`--report`): planned with the
+    /// run's other writes, so it is refused when it would replace a file the run reads or
+    /// writes.
+    pub report: Option<PathBuf>,
 }
 
 /// One file to bake.
@@ -169,7 +173,7 @@ fn refuse_overwrites(options: &BatchOptions, jobs: &[Job]) -> Result<(), Error> 
                 .collect(),
         })
         .collect();
-    let manifest: Vec<overwrite::Write> = options
+    let mut extra: Vec<overwrite::Write> = options
         .cache
         .iter()
         .map(|d| overwrite::Write {
@@ -177,8 +181,47 @@ fn refuse_overwrites(options: &BatchOptions, jobs: &[Job]) -> Result<(), Error> 
             label: "cache manifest",
         })
         .collect();
-    overwrite::check_run(&files, &manifest)
+    if let Some(report) = &options.report {
+        refuse_report_over_writes(report, &files, &extra)?;
+        extra.push(overwrite::Write {
+            path: report.clone(),
+            label: "report",
+        });
+    }
+    overwrite::check_run(&files, &extra)
         .map_err(|(path, message)| Error::new(path, ErrorKind::Overwrite(message)))
+}
+
+/// Refuses a report that would be written over a file the run writes (an output, its
+/// sidecar, a picture, the cache manifest): the report would replace it after the run.
+fn refuse_report_over_writes(
+    report: &Path,
+    files: &[overwrite::JobFiles],
+    extra: &[overwrite::Write],
+) -> Result<(), Error> {
+    let id = overwrite::entry(report);
+    let outputs = files.iter().flat_map(|f| {
+        let side = (f.embed != Some(true))
+            .then(|| overwrite::sidecar_of(&f.output))
+            .flatten();
+        std::iter::once((f.output.clone(), "output"))
+            .chain(side.map(|s| (s, "sidecar")))
+            .chain(f.also.iter().map(|w| (w.path.clone(), w.label)))
+    });
+    let others = extra.iter().map(|w| (w.path.clone(), w.label));
+    for (path, label) in outputs.chain(others) {
+        if overwrite::entry(&path) == id {
+            return Err(Error::new(
+                report,
+                ErrorKind::Usage(format!(
+                    "the report would be written over the run's {label} '{}'; name another file \
+                     for --report",
+                    path.display()
+                )),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The picture file for a job: `<plot dir>/<relative path>.png`.

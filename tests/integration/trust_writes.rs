@@ -259,6 +259,69 @@ fn an_output_onto_another_input_or_its_buffer_is_refused() {
     assert!(temporary_files(&dir).is_empty());
 }
 
+/// `--report` naming an input, a buffer of one, or a file the run writes replaced it with JSON
+/// after the bake (the input was lost); now the run is refused before anything is written.
+#[test]
+fn a_report_over_an_input_or_an_output_is_refused() {
+    let dir = scratch("trust_report_over_input");
+    write_gltf_with_buffer(&scene(), &dir, "a.gltf", "a.bin");
+    let files = |d: &Path| ["a.gltf", "a.bin"].map(|f| std::fs::read(d.join(f)).unwrap());
+    let before = files(&dir);
+    let input = dir.join("a.gltf");
+    let out = dir.join("out.gltf");
+    for (report, says) in [
+        (dir.join("a.gltf"), "the report"),
+        (dir.join("a.bin"), "the report"),
+        (dir.join("./a.gltf"), "the report"),
+        (
+            out.clone(),
+            "the report would be written over the run's output",
+        ),
+        (
+            dir.join("out.bin"),
+            "the report would be written over the run's sidecar",
+        ),
+    ] {
+        let r = run([
+            "bake",
+            input.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--report",
+            report.to_str().unwrap(),
+        ]);
+        assert_ne!(r.code, 0, "--report {}: {}", report.display(), r.stderr);
+        assert!(
+            r.stderr.starts_with("error: ") && r.stderr.contains(says),
+            "--report {}: {}",
+            report.display(),
+            r.stderr
+        );
+        assert_eq!(files(&dir), before, "--report {}", report.display());
+        assert!(
+            !out.exists(),
+            "--report {}: an output was written",
+            report.display()
+        );
+        assert_eq!(
+            tree(&dir),
+            [PathBuf::from("a.bin"), PathBuf::from("a.gltf")]
+        );
+    }
+    // A report elsewhere is written as before.
+    run_ok([
+        "bake",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--report",
+        dir.join("report.json").to_str().unwrap(),
+    ]);
+    let report: Value =
+        serde_json::from_slice(&std::fs::read(dir.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["totals"]["baked"], 1, "{report}");
+}
+
 /// What stays allowed: `-o` naming the input, and `--in-place`, replace the input (and its own
 /// sidecar) by an atomic rename.
 #[test]

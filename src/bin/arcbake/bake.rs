@@ -33,6 +33,7 @@ pub(crate) fn run(args: &BakeArgs) -> Result<ExitCode, Failure> {
         cache: args.cache.clone(),
         shard: args.shard,
         plot: args.plot.clone(),
+        report: args.report.clone(),
     };
     let bar = progress_bar(args.quiet);
     let on_progress = |p: Progress<'_>| {
