@@ -44,6 +44,10 @@ pub use glam;
 pub use math::arclen::{ArclenTable, ChordTable, DEFAULT_ACCURACY, GaussTable, Method};
 pub use math::curve::cubic::{Cubic, Hodograph, Side};
 pub use math::curve::path::Path;
+pub use math::frame::bank::{GRAVITY, roll as bank_roll};
+pub use math::frame::rmf::frames as rmf_frames;
+pub use math::frame::up::{BLEND_ANGLE, frames as up_frames};
+pub use math::frame::{Axis, Frame, rotations, tangents};
 pub use math::measure::{Deviation, deviation, deviation_along};
 pub use math::reparam::{
     CUBIC_TOLERANCE, DEFAULT_FPS, LINEAR_TOLERANCE, MAX_KEYS, OutputInterpolation, PRECISION_ULPS,
