@@ -44,6 +44,7 @@ pub use glam;
 pub use math::arclen::{ArclenTable, ChordTable, DEFAULT_ACCURACY, GaussTable, Method};
 pub use math::curve::cubic::{Cubic, Hodograph, Side};
 pub use math::curve::path::Path;
+pub use math::fit::{Fitted, Played, VERIFY_POINTS, fit, hermite};
 pub use math::frame::bank::{GRAVITY, roll as bank_roll};
 pub use math::frame::rmf::frames as rmf_frames;
 pub use math::frame::up::{BLEND_ANGLE, frames as up_frames};

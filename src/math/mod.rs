@@ -4,6 +4,7 @@
 
 pub(crate) mod arclen;
 pub(crate) mod curve;
+pub(crate) mod fit;
 pub(crate) mod frame;
 pub(crate) mod measure;
 pub(crate) mod quadrature;

@@ -141,11 +141,7 @@ mod tests {
         }
         for i in 0..=157 {
             let a = i as f64 * 0.01;
-            p.push(DVec3::new(
-                -(10.0 * (1.0 - a.cos())),
-                0.0,
-                10.0 * a.sin(),
-            ));
+            p.push(DVec3::new(-(10.0 * (1.0 - a.cos())), 0.0, 10.0 * a.sin()));
             t.push(1.0 + i as f64 * 0.01);
         }
         let up = vec![DVec3::Y; p.len()];

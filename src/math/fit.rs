@@ -1,0 +1,362 @@
+//! The fewest keys for a motion at a stated error: key times chosen so that the motion a glTF
+//! viewer plays between them (straight LINEAR interpolation, or CUBICSPLINE Hermite curves
+//! with the motion's own velocity as tangents) stays within a distance of the exact motion at
+//! every time, not only at key midpoints.
+//!
+//! The fitter is greedy: from each key it reaches as far as the error allows (a doubling
+//! search, then bisection), which is optimal for a feasibility test that holds on every
+//! sub-interval of a feasible one. Times where the motion is not smooth (a polyline's corners,
+//! the instants a source key is reached) are always keys. Every interval is then verified at
+//! [`VERIFY_POINTS`] instants and halved where it fails, so the stated bound holds at those.
+
+use glam::DVec3;
+
+use crate::math::curve::cubic::Side;
+
+/// Instants inside an interval at which a candidate is tested during the search.
+const SEARCH_POINTS: usize = 16;
+
+/// Instants inside every final interval at which the error is verified.
+pub const VERIFY_POINTS: usize = 64;
+
+/// Bisection steps of the search for the farthest reach of one key.
+const BISECTIONS: usize = 24;
+
+/// How a fitted motion is played between its keys.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Played {
+    /// Straight lines between key positions.
+    Linear,
+    /// Cubic Hermite curves with the motion's velocity at the keys as tangents.
+    Cubic,
+}
+
+/// The result of a fit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fitted {
+    /// Key times, seconds, strictly increasing, each an `f32` (as a sampler stores it), from
+    /// the start to the end of the motion.
+    pub times: Vec<f64>,
+    /// Largest distance between the played and the exact motion, over [`VERIFY_POINTS`]
+    /// instants in every key interval.
+    pub max_error: f64,
+}
+
+/// Fits keys to `motion` (position and velocity at a time, seconds; the velocity taken on the
+/// given side, which matters only at `breaks`) over `[t0, t1]` so that it
+/// is played within `tolerance` (scene units) of it, with a key at every time of `breaks`
+/// inside the range. Times are rounded to `f32`; two that round to one `f32` are one key.
+///
+/// `tolerance` must be positive and `t0 < t1`; otherwise (or when `t0` and `t1` round to one
+/// `f32`) the result has the keys at `t0` and `t1` alone.
+pub fn fit(
+    motion: &impl Fn(f64, Side) -> (DVec3, DVec3),
+    breaks: &[f64],
+    t0: f64,
+    t1: f64,
+    tolerance: f64,
+    played: Played,
+) -> Fitted {
+    let (t0, t1) = (f32_time(t0), f32_time(t1));
+    let mut stops: Vec<f64> = breaks
+        .iter()
+        .map(|&t| f32_time(t))
+        .filter(|&t| t > t0 && t < t1)
+        .collect();
+    stops.sort_by(f64::total_cmp);
+    stops.dedup();
+    stops.insert(0, t0);
+    stops.push(t1);
+    let mut times = vec![t0];
+    if !(tolerance > 0.0) || t1 <= t0 {
+        if t1 > t0 {
+            times.push(t1);
+        }
+        return Fitted {
+            times,
+            max_error: 0.0,
+        };
+    }
+    // Search to a little less than the tolerance, so the verification rarely has to split.
+    let target = tolerance * 0.9;
+    for w in stops.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let mut from = a;
+        while from < b {
+            let to = reach(motion, from, b, target, played);
+            times.push(to);
+            from = to;
+        }
+    }
+    verify(motion, &times, tolerance, played)
+}
+
+/// The farthest `f32` time in `(from, end]` whose interval from `from` is within `target`.
+fn reach(
+    motion: &impl Fn(f64, Side) -> (DVec3, DVec3),
+    from: f64,
+    end: f64,
+    target: f64,
+    played: Played,
+) -> f64 {
+    let ok = |to: f64| interval_error(motion, from, to, SEARCH_POINTS, played) <= target;
+    if ok(end) {
+        return end;
+    }
+    // Doubling from a small first step, then bisection between the last success and failure.
+    let mut step = (end - from) / 1024.0;
+    let mut good = from;
+    let mut bad = end;
+    loop {
+        let t = f32_time(from + step);
+        if t >= end {
+            break;
+        }
+        if ok(t) {
+            good = t;
+            step *= 2.0;
+        } else {
+            bad = t;
+            break;
+        }
+    }
+    for _ in 0..BISECTIONS {
+        let mid = f32_time((good + bad) / 2.0);
+        if mid <= good || mid >= bad {
+            break;
+        }
+        if ok(mid) {
+            good = mid;
+        } else {
+            bad = mid;
+        }
+    }
+    if good > from {
+        good
+    } else {
+        // Not even the next f32 time is within the target: take it anyway (the interval
+        // cannot be split further) and let the verification report the error.
+        next_f32_time(from).min(end)
+    }
+}
+
+/// Checks every interval at [`VERIFY_POINTS`] instants, halving those that exceed
+/// `tolerance` (while they can be halved in `f32`), and returns the largest error left.
+fn verify(
+    motion: &impl Fn(f64, Side) -> (DVec3, DVec3),
+    times: &[f64],
+    tolerance: f64,
+    played: Played,
+) -> Fitted {
+    let mut out = Vec::with_capacity(times.len());
+    let mut max_error: f64 = 0.0;
+    let mut stack: Vec<(f64, f64)> = Vec::new();
+    out.push(times[0]);
+    for w in times.windows(2) {
+        stack.push((w[0], w[1]));
+        while let Some((a, b)) = stack.pop() {
+            let e = interval_error(motion, a, b, VERIFY_POINTS, played);
+            let mid = f32_time((a + b) / 2.0);
+            if e > tolerance && mid > a && mid < b {
+                stack.push((mid, b));
+                stack.push((a, mid));
+            } else {
+                max_error = max_error.max(e);
+                out.push(b);
+            }
+        }
+    }
+    Fitted {
+        times: out,
+        max_error,
+    }
+}
+
+/// The largest distance between the played and the exact motion at `points` evenly spaced
+/// instants strictly inside `[a, b]`.
+fn interval_error(
+    motion: &impl Fn(f64, Side) -> (DVec3, DVec3),
+    a: f64,
+    b: f64,
+    points: usize,
+    played: Played,
+) -> f64 {
+    let (pa, va) = motion(a, Side::After);
+    let (pb, vb) = motion(b, Side::Before);
+    let h = b - a;
+    (1..=points)
+        .map(|i| {
+            let s = i as f64 / (points + 1) as f64;
+            let shown = match played {
+                Played::Linear => pa.lerp(pb, s),
+                Played::Cubic => hermite(pa, va * h, pb, vb * h, s),
+            };
+            shown.distance(motion(a + s * h, Side::After).0)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The cubic Hermite curve at `s ∈ [0, 1]` with end points `p0`, `p1` and end derivatives (with
+/// respect to `s`) `m0`, `m1`, as glTF's CUBICSPLINE plays it.
+pub fn hermite(p0: DVec3, m0: DVec3, p1: DVec3, m1: DVec3, s: f64) -> DVec3 {
+    let (s2, s3) = (s * s, s * s * s);
+    p0 * (2.0 * s3 - 3.0 * s2 + 1.0)
+        + m0 * (s3 - 2.0 * s2 + s)
+        + p1 * (-2.0 * s3 + 3.0 * s2)
+        + m1 * (s3 - s2)
+}
+
+/// `t` rounded to the nearest `f32`, as a sampler stores it.
+fn f32_time(t: f64) -> f64 {
+    f64::from(t as f32)
+}
+
+/// The next `f32` after `t` (a positive or negative finite `f32` value).
+fn next_f32_time(t: f64) -> f64 {
+    let x = t as f32;
+    let next = if x == 0.0 {
+        f32::from_bits(1)
+    } else if x > 0.0 {
+        f32::from_bits(x.to_bits() + 1)
+    } else {
+        f32::from_bits(x.to_bits() - 1)
+    };
+    f64::from(next)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::{PI, TAU};
+
+    /// A circle of radius `r` once round in `period` seconds, at constant speed.
+    fn circle(r: f64, period: f64) -> impl Fn(f64, Side) -> (DVec3, DVec3) {
+        move |t, _| {
+            let w = TAU / period;
+            let a = w * t;
+            (
+                DVec3::new(r * a.cos(), 0.0, r * a.sin()),
+                DVec3::new(-r * w * a.sin(), 0.0, r * w * a.cos()),
+            )
+        }
+    }
+
+    /// The error of a fit measured independently, 1000 instants per key interval.
+    fn dense_error(
+        motion: &impl Fn(f64, Side) -> (DVec3, DVec3),
+        f: &Fitted,
+        played: Played,
+    ) -> f64 {
+        f.times
+            .windows(2)
+            .map(|w| interval_error(motion, w[0], w[1], 1000, played))
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn a_constant_speed_polyline_needs_only_its_corners() {
+        // (0,0,0) → (3,0,0) → (3,4,0) at 1 unit/s: corner at 3 s, end at 7 s.
+        let motion = |t: f64, side: Side| {
+            if t < 3.0 || (t == 3.0 && side == Side::Before) {
+                (DVec3::new(t, 0.0, 0.0), DVec3::X)
+            } else {
+                (DVec3::new(3.0, t - 3.0, 0.0), DVec3::Y)
+            }
+        };
+        for played in [Played::Linear, Played::Cubic] {
+            let f = fit(&motion, &[3.0], 0.0, 7.0, 1e-6, played);
+            assert_eq!(f.times, [0.0, 3.0, 7.0], "{played:?}");
+            assert!(f.max_error < 1e-12);
+        }
+    }
+
+    #[test]
+    fn a_circle_gets_near_the_fewest_chords() {
+        let (r, tol) = (10.0, 1e-3);
+        let motion = circle(r, 8.0);
+        let f = fit(&motion, &[], 0.0, 8.0, tol, Played::Linear);
+        // The sagitta of a chord over angle θ is r(1 − cos(θ/2)): at least this many chords.
+        let fewest = (TAU / (2.0 * (1.0 - tol / r).acos())).ceil() as usize;
+        let chords = f.times.len() - 1;
+        assert!(chords >= fewest, "{chords} < {fewest}");
+        assert!(
+            chords as f64 <= fewest as f64 * 1.15 + 1.0,
+            "{chords} chords, the fewest is {fewest}"
+        );
+        let dense = dense_error(&motion, &f, Played::Linear);
+        assert!(dense <= tol * 1.001, "{dense}");
+        assert!((f.max_error - dense).abs() < 0.01 * tol);
+    }
+
+    #[test]
+    fn cubic_keys_are_far_fewer_than_linear_ones() {
+        let motion = circle(10.0, 8.0);
+        let linear = fit(&motion, &[], 0.0, 8.0, 1e-4, Played::Linear);
+        let cubic = fit(&motion, &[], 0.0, 8.0, 1e-4, Played::Cubic);
+        assert!(
+            cubic.times.len() * 5 < linear.times.len(),
+            "{} vs {}",
+            cubic.times.len(),
+            linear.times.len()
+        );
+        assert!(dense_error(&motion, &cubic, Played::Cubic) <= 1e-4 * 1.001);
+    }
+
+    #[test]
+    fn an_eased_line_is_within_the_tolerance_everywhere() {
+        // Ease in and out along X over 10 units in 2 s: x = 10 (1 − cos(πt/2))/2.
+        let motion = |t: f64, _| {
+            (
+                DVec3::new(5.0 * (1.0 - (PI * t / 2.0).cos()), 0.0, 0.0),
+                DVec3::new(5.0 * PI / 2.0 * (PI * t / 2.0).sin(), 0.0, 0.0),
+            )
+        };
+        for tol in [1e-2, 1e-3, 1e-5] {
+            let f = fit(&motion, &[], 0.0, 2.0, tol, Played::Linear);
+            let dense = dense_error(&motion, &f, Played::Linear);
+            assert!(dense <= tol * 1.001, "{tol}: {dense}");
+            // Chords of length h stray by h²|x''|/8, so at least ∫ √(|x''| / 8 tol) dt of them.
+            let fewest: f64 = (0..2000)
+                .map(|i| {
+                    let t = (i as f64 + 0.5) / 1000.0;
+                    let x2 = 5.0 * (PI / 2.0).powi(2) * (PI * t / 2.0).cos();
+                    (x2.abs() / (8.0 * tol)).sqrt() / 1000.0
+                })
+                .sum();
+            let chords = (f.times.len() - 1) as f64;
+            assert!(
+                chords <= fewest * 1.15 + 2.0,
+                "{tol}: {chords} chords, about {fewest} needed"
+            );
+            for w in f.times.windows(2) {
+                assert!(w[0] < w[1]);
+                assert_eq!(w[1], f64::from(w[1] as f32));
+            }
+        }
+    }
+
+    #[test]
+    fn degenerate_ranges_give_their_ends() {
+        let motion = circle(1.0, 1.0);
+        assert_eq!(
+            fit(&motion, &[], 0.0, 1.0, 0.0, Played::Linear).times,
+            [0.0, 1.0]
+        );
+        assert_eq!(
+            fit(&motion, &[], 1.0, 1.0, 1e-3, Played::Linear).times,
+            [1.0]
+        );
+        assert_eq!(
+            fit(
+                &motion,
+                &[0.5, 2.0, -1.0],
+                0.0,
+                1.0,
+                f64::NAN,
+                Played::Linear
+            )
+            .times,
+            [0.0, 1.0]
+        );
+    }
+}
