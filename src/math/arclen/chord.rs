@@ -62,7 +62,9 @@ impl ChordTable {
     /// flat stretches get few entries and tight bends many.
     ///
     /// Every segment is first split into four intervals, so that an S-bend whose midpoint
-    /// happens to lie on the chord is not mistaken for a straight line.
+    /// happens to lie on the chord is not mistaken for a straight line. The table grows to at
+    /// most [`chord_budget`] entries; past it, intervals are kept with their estimate, which
+    /// [`ChordTable::error`] then shows.
     pub fn adaptive(path: &Path, tolerance: f64) -> Self {
         let n = path.segment_count();
         let per_unit = tolerance.max(0.0) / n as f64;
@@ -70,7 +72,7 @@ impl ChordTable {
             u: vec![0.0],
             s: vec![0.0],
             error: 0.0,
-            budget: n.saturating_mul(64).saturating_add(4096),
+            budget: chord_budget(n, tolerance / super::rough_length(path)),
         };
         for (k, seg) in path.segments().iter().enumerate() {
             let k = k as f64;
@@ -103,7 +105,6 @@ impl ChordTable {
         let chord = (pb - pa).length();
         let halves = (pm - pa).length() + (pb - pm).length();
         let estimate = (halves - chord) / 3.0;
-        // The table is budgeted at 64 entries a segment (plus 4096), bounding its memory.
         let full = self.u.len() >= self.budget;
         if estimate <= per_unit * (b - a) || depth >= 30 || full {
             let base = *self.s.last().expect("table starts with an entry");
@@ -142,6 +143,30 @@ impl ChordTable {
     pub fn inv_arclen(&self, s: f64) -> f64 {
         interpolate(&self.s, &self.u, s)
     }
+}
+
+/// Chord entries a segment may have at a relative tolerance of 1e-4 and coarser.
+const ENTRIES_PER_SEGMENT: usize = 64;
+
+/// Most entries an adaptive table may have whatever the tolerance (256 MiB of `(u, s)` pairs),
+/// unless the path's segments alone need more.
+const MAX_ENTRIES: usize = 1 << 24;
+
+/// The most entries an adaptive chord table over `segments` may grow to at the tolerance
+/// `relative` to the path's length: chords converge as `h²`, so [`ENTRIES_PER_SEGMENT`] times
+/// `√(1e-4 / relative)` a segment (and no fewer than at 1e-4), plus 4096, capped at
+/// [`MAX_ENTRIES`] (but never below the 1e-4 budget).
+fn chord_budget(segments: usize, relative: f64) -> usize {
+    let base = segments
+        .saturating_mul(ENTRIES_PER_SEGMENT)
+        .saturating_add(4096);
+    let scale = if relative > 0.0 {
+        (1e-4 / relative).sqrt().max(1.0)
+    } else {
+        f64::INFINITY
+    };
+    let scaled = (base as f64 * scale).min(MAX_ENTRIES as f64) as usize;
+    scaled.max(base)
 }
 
 /// Piecewise-linear interpolation of `ys` over the non-decreasing `xs`, clamped at the ends.

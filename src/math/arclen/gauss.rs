@@ -55,12 +55,30 @@ pub struct GaussTable {
     budget: usize,
 }
 
-/// Panels are budgeted at this many per segment (plus [`PANELS_EXTRA`]): far more than hard
-/// paths use (smooth segments take one or two, a near-stop a few dozen), and a bound on the
-/// memory a pathological path can claim. Past it, panels are accepted with their estimate,
-/// which the reported error then shows.
+/// Panels are budgeted at this many per segment (plus [`PANELS_EXTRA`]) for accuracies down to
+/// 1e-6, and as many again for each decade finer ([`panel_budget`]): far more than hard paths
+/// use (smooth segments take one or two, a near-stop a few dozen, a few more per decade), and
+/// a bound on the memory a pathological path can claim. Past it, panels are accepted with
+/// their estimate, which the reported error then shows.
 const PANELS_PER_SEGMENT: usize = 16;
 const PANELS_EXTRA: usize = 4096;
+
+/// Decades of accuracy beyond which the budget grows no more (1e-6 · 1e-14 = 1e-20).
+const MAX_BUDGET_DECADES: usize = 15;
+
+/// The most panels a table of `segments` may grow to at `accuracy`: [`PANELS_PER_SEGMENT`]
+/// per segment and decade of accuracy at or below 1e-6, plus [`PANELS_EXTRA`].
+fn panel_budget(segments: usize, accuracy: f64) -> usize {
+    let decades = if accuracy > 0.0 {
+        ((1e-6 / accuracy).log10().ceil().max(0.0) as usize + 1).min(MAX_BUDGET_DECADES)
+    } else {
+        MAX_BUDGET_DECADES
+    };
+    segments
+        .saturating_mul(PANELS_PER_SEGMENT)
+        .saturating_mul(decades)
+        .saturating_add(PANELS_EXTRA)
+}
 
 impl GaussTable {
     /// Builds the table for `accuracy` relative to the path length: each segment may err by
@@ -79,9 +97,7 @@ impl GaussTable {
             length: 0.0,
             error: 0.0,
             tolerance: 0.0,
-            budget: n
-                .saturating_mul(PANELS_PER_SEGMENT)
-                .saturating_add(PANELS_EXTRA),
+            budget: panel_budget(n, accuracy),
         };
         for k in 0..n {
             table.first.push(table.panels.len() as u32);

@@ -147,7 +147,7 @@ impl ArclenTable {
 
 /// A quick length estimate that bounds the arc length from above: the length of each
 /// segment's Bézier control polygon (exact for straight segments traversed uniformly).
-fn rough_length(path: &Path) -> f64 {
+pub(super) fn rough_length(path: &Path) -> f64 {
     path.segments()
         .iter()
         .map(|c| {

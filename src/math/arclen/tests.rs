@@ -313,3 +313,79 @@ fn sorted_and_unsorted_inversion_agree() {
         assert_eq!(a[i], t.inv_arclen(s));
     }
 }
+
+/// A wandering path of 200 segments with a near-stop in every 17th (as in the arc-length
+/// bench): at fine accuracies its near-stops need many panels.
+fn wandering(segments: usize) -> Path {
+    let mut state = 0x2545_F491_4F6C_DD1Du64;
+    let mut rnd = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    let (mut p, mut m) = (DVec3::ZERO, DVec3::X);
+    let mut out = Vec::with_capacity(segments);
+    for i in 0..segments {
+        let q = p + DVec3::new(1.0 + rnd(), rnd(), 0.5 * rnd());
+        let mut n = DVec3::new(1.0 + 0.5 * rnd(), rnd(), rnd());
+        if i % 17 == 5 {
+            n *= 1e-4;
+        }
+        out.push(Cubic::hermite(p, m, q, n));
+        (p, m) = (q, n);
+    }
+    Path::new(out)
+}
+
+/// The panel budget was fixed per segment, so at 1e-13 it ran out on a path with near-stops:
+/// the table was off by 3.3e-7 of its length (worse than at 1e-7) and the arc-length bench's
+/// reference with it.
+#[test]
+fn finer_accuracy_is_never_less_accurate() {
+    let path = wandering(200);
+    let reference: f64 = (0..path.segment_count())
+        .map(|k| composite(&path.segments()[k], 1.0))
+        .sum();
+    let mut previous = f64::INFINITY;
+    for accuracy in [1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13] {
+        let table = GaussTable::new(&path, accuracy);
+        let l = table.length();
+        let off = (l - reference).abs() / reference;
+        assert!(
+            off <= accuracy,
+            "{accuracy:e}: length off by {off:e} of itself ({} panels)",
+            table.panels()
+        );
+        assert!(
+            table.error() / l <= accuracy,
+            "{accuracy:e}: {:e}",
+            table.error() / l
+        );
+        assert!(
+            off <= previous.max(1e-14),
+            "{accuracy:e}: {off:e}, coarser {previous:e}"
+        );
+        previous = off;
+    }
+}
+
+/// The adaptive chord table had a fixed budget of 64 entries a segment: past it every later
+/// segment kept four chords, so at 1e-5 and 1e-6 it was worse than at 1e-4 (9e-4 of the
+/// length against 6e-5 on the bench's wandering path).
+#[test]
+fn finer_adaptive_chords_are_never_less_accurate() {
+    let path = wandering(200);
+    let reference = GaussTable::new(&path, 1e-12).length();
+    let mut previous = f64::INFINITY;
+    for accuracy in [1e-3, 1e-4, 1e-5, 1e-6] {
+        let table = ArclenTable::new(&path, Method::Adaptive, accuracy);
+        let off = (table.length() - reference).abs() / reference;
+        assert!(off <= accuracy, "{accuracy:e}: length off by {off:e}");
+        assert!(
+            off <= previous,
+            "{accuracy:e}: {off:e}, coarser {previous:e}"
+        );
+        previous = off;
+    }
+}
