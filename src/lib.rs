@@ -57,8 +57,8 @@ pub use math::track::{Interpolation, SpeedStats, Track, TrackError};
 // The glTF document (`gltf/`): loading and saving losslessly, the file-system policy, channels.
 pub use gltf::animation::{ChannelInfo, Target};
 pub use gltf::{
-    Access, Asset, ChannelData, SaveOptions, load, load_bytes, load_bytes_with, load_with,
-    write_bytes as write_file,
+    Access, Asset, ChannelData, Resources, SaveOptions, load, load_bytes, load_bytes_with,
+    load_with, write_bytes as write_file,
 };
 
 // Operations on one asset (`ops/`), each with its options and report.

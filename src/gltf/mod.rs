@@ -28,6 +28,7 @@ mod load;
 pub(crate) mod names;
 pub(crate) mod overwrite;
 pub(crate) mod refs;
+pub(crate) mod resources;
 pub(crate) mod sampler;
 pub(crate) mod save;
 pub(crate) mod scene;
@@ -49,6 +50,7 @@ pub use access::Access;
 pub use atomic::write_bytes;
 use document::{Document, Layout};
 pub use load::{load, load_bytes, load_bytes_with, load_with};
+pub use resources::Resources;
 pub use save::SaveOptions;
 
 use buffer::{Buffer, Bytes};

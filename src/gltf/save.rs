@@ -2,9 +2,10 @@
 //! atomically.
 //!
 //! Buffer 0 is the asset's main buffer: it becomes the GLB BIN chunk, the `<stem>.bin` sidecar,
-//! or a `data:` URI. Other buffers keep their storage. Relative URIs of images and other
-//! buffers are rewritten relative to the output's folder when it differs from the input's, so
-//! they still resolve; nothing is copied.
+//! or a `data:` URI. Images and other buffers that live in files are written as
+//! [`Resources`] says: embedded (the default for `.glb`), copied next to the output (the
+//! default for a `.gltf` in another folder), or referenced by rewritten relative URIs; a
+//! `.gltf` in the input's own folder keeps its URIs as they are.
 //!
 //! Each file is written to a temporary file in the output's folder and renamed over the target,
 //! so a failure leaves neither a partial output nor a temporary file, and the input is never
@@ -18,6 +19,7 @@ use serde_json::Value;
 use super::atomic::{Staged, prepare};
 use super::buffer::Buffer;
 use super::document::{Document, Layout};
+use super::resources::{Copied, Resources};
 use super::uri::{self, Uri};
 use super::{Asset, glb, json, overwrite, refs};
 use crate::error::{Error, ErrorKind, Result};
@@ -27,6 +29,9 @@ use crate::error::{Error, ErrorKind, Result};
 pub struct SaveOptions {
     /// With `.gltf`: put buffer 0 in a `data:` URI instead of a `<stem>.bin` sidecar.
     pub embed: bool,
+    /// How images and buffers other than 0 that live in files are written; `None` for the
+    /// output's default ([`Resources::default_for`]).
+    pub resources: Option<Resources>,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -62,7 +67,28 @@ impl Asset {
     ///
     /// As [`Asset::save`], but for putting the files in place.
     pub(crate) fn stage(&self, path: impl AsRef<Path>, options: &SaveOptions) -> Result<Staged> {
-        let path = path.as_ref();
+        let (copies, rest) = self.stage_parts(path.as_ref(), options, None)?;
+        let mut staged = Staged::default();
+        for c in copies {
+            staged.push(c.pending);
+        }
+        staged.append(rest);
+        Ok(staged)
+    }
+
+    /// [`Asset::stage`] with the copies of [`Resources::Copy`] apart (to be put in place first),
+    /// made under the folder `root` (lexically normal; the output's folder when `None`), which
+    /// no copy leaves.
+    ///
+    /// # Errors
+    ///
+    /// As [`Asset::save`].
+    pub(crate) fn stage_parts(
+        &self,
+        path: &Path,
+        options: &SaveOptions,
+        root: Option<&Path>,
+    ) -> Result<(Vec<Copied>, Staged)> {
         let fail = |kind: ErrorKind| Error::new(path, kind);
         let output = |m: String| fail(ErrorKind::Output(m));
         let format = match path
@@ -92,7 +118,20 @@ impl Asset {
         // Only the parts writing changes are copied; the rest is written from the document.
         let mut doc = self.doc.part(EDITED);
         let moved = out_dir != self.base;
-        if moved {
+        let resources = options
+            .resources
+            .unwrap_or(Resources::default_for(format == Format::Glb, moved));
+        let mut copies = Vec::new();
+        match resources {
+            Resources::Embed if format == Format::Glb => self.embed_buffer_files(&mut doc)?,
+            Resources::Embed => self.embed_as_data(&mut doc)?,
+            Resources::Copy if moved => {
+                let root = root.map_or_else(|| out_dir.clone(), uri::normalize);
+                copies = self.stage_copies(&mut doc, &out_dir, &root)?;
+            }
+            Resources::Copy | Resources::Reference => {}
+        }
+        if moved && resources == Resources::Reference {
             rewrite_uris(&mut doc, &self.base, &out_dir);
         }
         self.encode_changed_data_uris(&mut doc);
@@ -100,7 +139,14 @@ impl Asset {
         let merged;
         let mut main = self.buffers.first().and_then(Option::as_ref);
         if format == Format::Glb {
-            if let Some(m) = merge_data_buffers(&mut doc, &self.doc, &self.buffers) {
+            let mut m = merge_data_buffers(&mut doc, &self.doc, &self.buffers);
+            if resources == Resources::Embed {
+                if let Some(mut all) = m.take().or_else(|| self.main_for_images(&mut doc)) {
+                    self.embed_in_glb(&mut doc, &mut all)?;
+                    m = Some(all);
+                }
+            }
+            if let Some(m) = m {
                 merged = m;
                 main = Some(&merged);
             }
@@ -152,11 +198,25 @@ impl Asset {
                 );
             }
         }
-        Ok(staged)
+        Ok((copies, staged))
+    }
+
+    /// Buffer 0 to embed images in when the asset has no main buffer to append to: a new,
+    /// empty buffer 0 when the document has no buffers and some image has a URI.
+    fn main_for_images(&self, doc: &mut Document) -> Option<Buffer> {
+        if let Some(main) = self.buffers.first() {
+            return main.clone();
+        }
+        let any = doc.items("images").any(|i| i.get("uri").is_some());
+        if !any {
+            return None;
+        }
+        doc.push("buffers", json::object([("byteLength", Value::from(0u64))]));
+        Some(Buffer::default())
     }
 
     /// The asset as the bytes of a `.glb` file, as [`Asset::save`] writes it to a `.glb` in the
-    /// input's own folder.
+    /// input's own folder with [`Resources::Reference`]: image and buffer URIs kept.
     ///
     /// # Errors
     ///

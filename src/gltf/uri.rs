@@ -92,6 +92,13 @@ pub(crate) fn data_uri(bytes: &[u8]) -> String {
     s
 }
 
+/// Base64 `data:` URI of bytes of the media type `mime` (an image).
+pub(crate) fn data_uri_of(mime: &str, bytes: &[u8]) -> String {
+    let mut s = format!("data:{mime};base64,");
+    base64::engine::general_purpose::STANDARD.encode_string(bytes, &mut s);
+    s
+}
+
 /// A relative path as a percent-encoded URI reference with `/` separators.
 pub(crate) fn encode_path(path: &Path) -> String {
     let parts: Vec<String> = path

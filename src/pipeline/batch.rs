@@ -12,6 +12,7 @@ use serde::Serialize;
 use crate::error::Error;
 use crate::ops::report::{Status, VERSION};
 use crate::pipeline::cache::{CacheEntry, Manifest};
+use crate::pipeline::copies::Copies;
 use crate::pipeline::one_file::{FileOutcome, FileStatus, bake_one};
 use crate::pipeline::plan::{BatchOptions, plan_files};
 use crate::pipeline::pool::pool;
@@ -97,11 +98,12 @@ pub fn bake_files_cancellable(
     };
     progress(Progress::Start(jobs.len()));
     let pool = pool(options.jobs, jobs.len())?;
+    let copies = Copies::default();
     let results: Vec<(FileOutcome, Option<CacheEntry>)> = pool.install(|| {
         jobs.par_iter()
             .map(|job| {
                 progress(Progress::Begin(&job.found.input));
-                let r = bake_one(job, options, &manifest, cancel);
+                let r = bake_one(job, options, &manifest, &copies, cancel);
                 progress(Progress::Done(&job.found.input, r.0.status));
                 r
             })

@@ -27,6 +27,9 @@ pub(crate) struct Manifest {
 pub(crate) struct CacheEntry {
     pub key: String,
     pub output: String,
+    /// The files copied next to the output (`--resources copy`), which must still be there.
+    #[serde(default)]
+    pub resources: Vec<String>,
 }
 
 impl Manifest {
@@ -77,7 +80,8 @@ fn key_of(input: &Path) -> String {
 }
 
 /// A hash of everything a bake depends on: the tool's version, the effective settings (and a
-/// speed table's content), the output and picture paths, and the asset's document and buffers.
+/// speed table's content), the output and picture paths, and the asset's document, buffers and
+/// image files (which the output may embed or copy).
 pub(crate) fn cache_key(
     asset: &Asset,
     settings: &Settings,
@@ -109,5 +113,6 @@ pub(crate) fn cache_key(
     }
     h.update(&[0]);
     asset.hash_into(&mut h);
+    asset.hash_images_into(&mut h);
     h.finalize().to_hex().to_string()
 }

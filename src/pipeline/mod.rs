@@ -6,6 +6,7 @@ pub(crate) mod batch;
 pub(crate) mod cache;
 pub(crate) mod check;
 pub(crate) mod config;
+pub(crate) mod copies;
 pub(crate) mod discover;
 pub(crate) mod one_file;
 pub(crate) mod plan;

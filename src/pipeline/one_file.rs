@@ -11,12 +11,14 @@ use serde::Serialize;
 use crate::error::{Error, ErrorKind};
 use crate::gltf::atomic::Staged;
 use crate::gltf::load_with;
+use crate::gltf::resources::Copied;
 use crate::gltf::{Asset, SaveOptions};
 use crate::math::speed::SpeedCurve;
 use crate::ops::bake::{Report, bake};
 #[cfg(feature = "plot")]
 use crate::ops::plot;
 use crate::pipeline::cache::{CacheEntry, Manifest, cache_key};
+use crate::pipeline::copies::Copies;
 use crate::pipeline::plan::{BatchOptions, Job, Output, plot_file};
 use crate::pipeline::settings::Settings;
 
@@ -58,11 +60,13 @@ pub struct FileOutcome {
 
 /// Bakes one planned file (see [`plan_files`](crate::plan_files)) unless `cancel` is set or
 /// `manifest` says it is unchanged, and returns what happened to it, with its new cache entry
-/// when it was baked (or skipped) with a cache.
+/// when it was baked (or skipped) with a cache. Files copied next to the output go through
+/// `copies`, once per run.
 pub(crate) fn bake_one(
     job: &Job,
     options: &BatchOptions,
     manifest: &Manifest,
+    copies: &Copies,
     cancel: &AtomicBool,
 ) -> (FileOutcome, Option<CacheEntry>) {
     let started = Instant::now();
@@ -80,7 +84,7 @@ pub(crate) fn bake_one(
         outcome.status = FileStatus::Cancelled;
         return (outcome, None);
     }
-    let result = File::new(job, options, cancel).bake(manifest, &mut outcome);
+    let result = File::new(job, options, cancel).bake(manifest, copies, &mut outcome);
     outcome.seconds = started.elapsed().as_secs_f64();
     match result {
         Ok(entry) => (outcome, entry),
@@ -126,6 +130,7 @@ impl<'a> File<'a> {
     fn bake(
         &self,
         manifest: &Manifest,
+        copies: &Copies,
         outcome: &mut FileOutcome,
     ) -> Result<Option<CacheEntry>, Failure> {
         let input = &self.job.found.input;
@@ -141,7 +146,10 @@ impl<'a> File<'a> {
         let key = self.options.cache.as_ref().map(|_| self.key(&asset));
         if let Some(k) = &key {
             let entry = manifest.entry(input);
-            if entry.is_some_and(|e| &e.key == k) && self.job.output.exists() {
+            let on_disk = |e: &CacheEntry| {
+                self.job.output.exists() && e.resources.iter().all(|r| Path::new(r).exists())
+            };
+            if entry.is_some_and(|e| &e.key == k && on_disk(e)) {
                 outcome.status = FileStatus::Skipped;
                 return Ok(entry.cloned());
             }
@@ -150,12 +158,14 @@ impl<'a> File<'a> {
         let mut report = bake(&mut asset, &bake_options)?;
         // What loading noticed comes first among the notes.
         report.notes.splice(0..0, asset.notes().iter().cloned());
-        let mut staged = self.stage(&asset, &save)?;
+        let (copied, mut staged) = self.stage(&asset, &save)?;
         let speed = &bake_options.reparam.speed;
         self.stage_picture(before.as_ref(), &asset, speed, &mut staged, outcome)?;
         if self.cancel.load(Ordering::SeqCst) {
             return Err(Failure::Cancelled);
         }
+        // The copies first, so that the output never names a file not yet there.
+        let resources = copies.place(copied)?;
         staged
             .commit()
             .map_err(|(at, e)| Error::new(at, ErrorKind::Write(e)))?;
@@ -169,6 +179,7 @@ impl<'a> File<'a> {
         Ok(key.map(|key| CacheEntry {
             key,
             output: self.job.output.display().to_string(),
+            resources: resources.iter().map(|r| r.display().to_string()).collect(),
         }))
     }
 
@@ -206,12 +217,18 @@ impl<'a> File<'a> {
     }
 
     /// The baked asset written in full, not yet in place (so that a failure leaves nothing and
-    /// the outcome says what is on disk), its folder created in a mirrored tree.
-    fn stage(&self, asset: &Asset, save: &SaveOptions) -> Result<Staged, Error> {
-        if matches!(self.options.output, Output::Dir(_)) {
-            create_folder_of(&self.job.output)?;
-        }
-        asset.stage(&self.job.output, save)
+    /// the outcome says what is on disk), its folder created in a mirrored tree; apart, the
+    /// files copied next to it, which stay inside the output folder (`--out-dir`, or the
+    /// output's own folder).
+    fn stage(&self, asset: &Asset, save: &SaveOptions) -> Result<(Vec<Copied>, Staged), Error> {
+        let root = match &self.options.output {
+            Output::Dir(d) => {
+                create_folder_of(&self.job.output)?;
+                Some(d.as_path())
+            }
+            Output::File(_) | Output::InPlace => None,
+        };
+        asset.stage_parts(&self.job.output, save, root)
     }
 }
 

@@ -72,33 +72,52 @@ fn corpus_keep_original_embedded() {
     );
 }
 
+/// A `.gltf` baked into another folder used to point back at the corpus's images by rewritten
+/// relative URIs; by default its images are now copied next to it (same relative path), and
+/// `--resources reference` still writes the rewritten URIs.
 #[test]
 fn external_images_still_resolve_from_another_folder() {
     let Some(dir) = corpus() else { return };
     let input = dir.join("AnimatedCube/AnimatedCube.gltf");
     let out = out_dir("corpus_moved").join("deeper/still");
     std::fs::create_dir_all(&out).unwrap();
-    let output = out.join("cube.gltf");
-    run_ok([
-        "bake",
-        input.to_str().unwrap(),
-        "-o",
-        output.to_str().unwrap(),
-        "-q",
-    ]);
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&output).unwrap()).unwrap();
-    for img in v["images"].as_array().unwrap() {
-        let uri = img["uri"].as_str().unwrap();
-        assert!(uri.starts_with("../"), "rewritten relative URI: {uri}");
-        assert!(
-            out.join(uri).exists(),
-            "{uri} does not resolve from {}",
-            out.display()
-        );
+    for (name, flags) in [
+        ("cube", &[][..]),
+        ("referenced", &["--resources", "reference"][..]),
+    ] {
+        let output = out.join(format!("{name}.gltf"));
+        let mut args = vec![
+            "bake",
+            input.to_str().unwrap(),
+            "-o",
+            output.to_str().unwrap(),
+            "-q",
+        ];
+        args.extend(flags);
+        run_ok(&args);
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&output).unwrap()).unwrap();
+        for img in v["images"].as_array().unwrap() {
+            let uri = img["uri"].as_str().unwrap();
+            if name == "cube" {
+                assert!(uri.starts_with("AnimatedCube_"), "the same URI: {uri}");
+                assert_eq!(
+                    std::fs::read(out.join(uri)).unwrap(),
+                    std::fs::read(input.parent().unwrap().join(uri)).unwrap(),
+                    "{uri} is copied as it is"
+                );
+            } else {
+                assert!(uri.starts_with("../"), "rewritten relative URI: {uri}");
+            }
+            assert!(
+                out.join(uri).exists(),
+                "{uri} does not resolve from {}",
+                out.display()
+            );
+        }
+        assert_eq!(v["buffers"][0]["uri"], format!("{name}.bin"));
+        check_bake(&input, &output, &Expect::default());
     }
-    assert_eq!(v["buffers"][0]["uri"], "cube.bin");
-    check_bake(&input, &output, &Expect::default());
 }
 
 /// The CI job of the README: the corpus as one folder among broken files, baked with
@@ -153,13 +172,8 @@ fn the_corpus_bakes_as_one_batch_and_passes_the_gate() {
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
     assert!(v["totals"]["channels_baked"].as_u64().unwrap() >= 13);
-    // The baked tree's images are the corpus's: reading them from there is allowed on purpose.
-    let gate = run_ok([
-        "check",
-        out.to_str().unwrap(),
-        "--allow-outside",
-        dir.to_str().unwrap(),
-    ]);
+    // The baked tree holds its own images: it is checked on its own.
+    let gate = run_ok(["check", out.to_str().unwrap()]);
     assert!(
         gate.stdout.contains(&format!("checked {models} files")),
         "{}",

@@ -12,6 +12,7 @@
 //! - `invalid`: the validator's own negative cases never crash arcbake nor get worse.
 //! - `mutation`: thousands of damaged files end in a value or a clean error, deterministically.
 //! - `regressions`: one test per bug found, named after what broke.
+//! - `resources`: images and buffers embedded, copied or referenced; outputs that move anywhere.
 //! - `trust_reads`: a file reads only what it may reach: URIs in its root, regular files, bounded.
 //! - `trust_writes`: writing only what the user asked for: never over what the run reads, devices
 //!   and FIFOs written through, modes, concurrent runs, signals, pictures and outputs agreeing.
@@ -40,6 +41,7 @@ mod mutation;
 mod plots;
 mod properties;
 mod regressions;
+mod resources;
 mod roundtrip;
 mod samples;
 mod splines;

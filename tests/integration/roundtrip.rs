@@ -19,6 +19,17 @@ fn roundtrip(input: &std::path::Path, out: &std::path::Path) {
         if k == "bufferViews" && a["buffers"].as_array().is_some_and(|b| b.len() > 1) {
             continue;
         }
+        // GLB output embeds images that live in files as new buffer views, after the others.
+        if k == "bufferViews" {
+            let (va, vb) = (v.as_array().unwrap(), b[k].as_array().unwrap());
+            assert_eq!(
+                &vb[..va.len()],
+                &va[..],
+                "{}: a buffer view changed",
+                input.display()
+            );
+            continue;
+        }
         assert_eq!(
             Some(v),
             b.get(k),
@@ -29,6 +40,8 @@ fn roundtrip(input: &std::path::Path, out: &std::path::Path) {
     let a0 = asset.buffer_bytes(0);
     let b0 = back.buffer_bytes(0);
     if a["buffers"].as_array().map_or(0, Vec::len) <= 1 {
+        // Embedded images come after buffer 0's bytes.
+        let b0 = b0.map(|b| b[..a0.as_ref().map_or(0, Vec::len).min(b.len())].to_vec());
         assert_eq!(a0, b0, "{}: buffer 0 changed", input.display());
     }
 }

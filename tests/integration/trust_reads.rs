@@ -219,7 +219,8 @@ fn symlink_out_of_the_input_folder_was_followed() {
 
 /// An image URI that led outside the input folder was accepted (and rewritten into the
 /// output), though images are not read. Now it is refused at load whether the image exists
-/// or not, while a missing image inside the folder is still no error.
+/// or not, while a missing image inside the folder is still no error when it is referenced
+/// (`--resources reference`); embedded into a GLB (the default), it is refused by name.
 #[test]
 fn image_uri_outside_the_input_folder_was_accepted() {
     let dir = scratch("trust_image");
@@ -242,6 +243,20 @@ fn image_uri_outside_the_input_folder_was_accepted() {
     b.push("images", json!({ "uri": "textures/missing.png" }));
     b.write_glb(&root.join("near.glb"));
     let r = cli(&["bake", s(&root), "--out-dir", s(&out), "-q"], None);
+    assert_refused(&r, "near.glb", &["image 0", "missing.png", "cannot read"]);
+    assert!(!out.join("near.glb").exists());
+    let r = cli(
+        &[
+            "bake",
+            s(&root),
+            "--out-dir",
+            s(&out),
+            "--resources",
+            "reference",
+            "-q",
+        ],
+        None,
+    );
     assert_eq!(
         r.code, 0,
         "a missing image inside is no error: {}",

@@ -196,19 +196,35 @@ pub(crate) fn check_bake(input: &Path, output: &Path, expect: &Expect) -> Checke
         ) {
             continue;
         }
-        if k == "images" && !same_dir {
-            let strip = |v: &Value| -> Vec<Value> {
+        let gltf_output = output.extension().is_some_and(|e| e == "gltf");
+        if k == "images" && !(same_dir && gltf_output) {
+            // Images may be rewritten, copied, or embedded into a GLB (a buffer view, with the
+            // mimeType the bytes show): nothing else of them changes.
+            let strip = |v: &Value, source: &Value| -> Vec<Value> {
                 v.as_array()
                     .into_iter()
                     .flatten()
-                    .map(|i| {
+                    .zip(source.as_array().into_iter().flatten())
+                    .map(|(i, s)| {
                         let mut i = i.clone();
-                        i.as_object_mut().map(|m| m.shift_remove("uri"));
+                        if let Some(m) = i.as_object_mut() {
+                            m.shift_remove("uri");
+                            if s.get("bufferView").is_none() {
+                                m.shift_remove("bufferView");
+                            }
+                            if s.get("mimeType").is_none() {
+                                m.shift_remove("mimeType");
+                            }
+                        }
                         i
                     })
                     .collect()
             };
-            assert_eq!(strip(v), strip(&jb[k]), "images changed beyond their URIs");
+            assert_eq!(
+                strip(v, v),
+                strip(&jb[k], v),
+                "images changed beyond their URIs"
+            );
             continue;
         }
         assert_eq!(Some(v), jb.get(k), "top-level '{k}' changed");

@@ -292,6 +292,7 @@ impl Compared {
         // A `.gltf` keeps its buffer embedded when the input's buffers all were.
         let options = SaveOptions {
             embed: self.asset.is_embedded(),
+            ..SaveOptions::default()
         };
         let sidecar = sidecar_of(output).filter(|_| !options.embed);
         let mut written: Vec<(&Path, &str)> = vec![(output, "output")];

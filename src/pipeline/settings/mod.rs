@@ -14,9 +14,9 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::error::ErrorKind;
-use crate::gltf::SaveOptions;
 use crate::gltf::access::Access;
 use crate::gltf::speed_table::read_speed;
+use crate::gltf::{Resources, SaveOptions};
 use crate::math::arclen::{DEFAULT_ACCURACY, Method};
 use crate::math::reparam::{DEFAULT_FPS, OutputInterpolation, ReparamOptions, Timing};
 use crate::math::speed::SpeedCurve;
@@ -40,7 +40,9 @@ const INTERPOLATIONS: &[(&str, &str, OutputInterpolation)] = &[
 declare::settings! {
     $
 
-    /// With .gltf: embed the buffer as a data URI, no sidecar.
+    /// With .gltf: embed the buffer as a data URI, no sidecar, and images too.
+    ///
+    /// Implies --resources embed unless that is given.
     embed: bool {
         flag: switch,
         heading: "Output",
@@ -48,6 +50,23 @@ declare::settings! {
         shown: None,
         layer: replace,
         check: checks::any,
+    }
+
+    /// How images and buffers in other files are written: embed, copy or reference.
+    ///
+    /// embed: into the .glb's BIN chunk (images as buffer views, mimeType from the bytes when
+    /// missing) or data: URIs in a .gltf. copy: each file copied next to the output under the
+    /// same relative path, never outside the output folder (once per run when files share it).
+    /// reference: left where they are, URIs rewritten to reach them. A .gltf in its input's
+    /// folder (and --in-place) keeps its URIs as they are. Files outside the input root are
+    /// neither copied nor embedded unless --allow-outside allows them.
+    resources: String {
+        flag: choice("MODE", Resources::ALL),
+        heading: "Output",
+        default: None,
+        shown: Some("embed for .glb, copy for .gltf in another folder".to_string()),
+        layer: replace,
+        check: |name: &str, v: &String| checks::one_of(name, v, Resources::ALL),
     }
 
     /// Speed curve S(τ).
@@ -328,8 +347,13 @@ impl Settings {
             follow_overrides,
             max_output: self.max_output.map(|b| b.0),
         };
+        let resources = match self.resources.as_deref() {
+            Some(r) => Some(r.parse::<Resources>().map_err(setting("resources"))?),
+            None => self.embed.filter(|e| *e).map(|_| Resources::Embed),
+        };
         let save = SaveOptions {
             embed: self.embed.unwrap_or(false),
+            resources,
         };
         Ok((bake, save))
     }
