@@ -493,3 +493,104 @@ fn an_image_whose_type_cannot_be_told_is_not_embedded_silently() {
     );
     assert!(!tree.join("x.glb").exists());
 }
+
+/// `--cache` skips a file only while the files copied for it are still there, and bakes it
+/// again when an image it copies changed (the document and buffers being the same).
+#[test]
+fn the_cache_knows_the_copies() {
+    let tree = scratch("resources_cache");
+    let assets = shippable_tree(&tree);
+    let args = [
+        "bake",
+        "assets",
+        "--out-dir",
+        "baked",
+        "--cache",
+        "cache",
+        "-j",
+        "1",
+    ];
+    let summary = |r: &Run| r.stderr.lines().last().unwrap_or_default().to_string();
+    let first = ok(&tree, &args);
+    assert!(
+        summary(&first).contains("2 baked, 0 skipped"),
+        "{}",
+        first.stderr
+    );
+    let again = ok(&tree, &args);
+    assert!(
+        summary(&again).contains("0 baked, 2 skipped"),
+        "{}",
+        again.stderr
+    );
+    std::fs::remove_file(tree.join("baked/buffers/uv set.bin")).unwrap();
+    let r = ok(&tree, &args);
+    assert!(summary(&r).contains("1 baked, 1 skipped"), "{}", r.stderr);
+    assert!(
+        tree.join("baked/buffers/uv set.bin").is_file(),
+        "copied again"
+    );
+    // Both files use this image.
+    png(&assets.join("textures/rough.png"), 7);
+    let r = ok(&tree, &args);
+    assert!(summary(&r).contains("2 baked, 0 skipped"), "{}", r.stderr);
+    assert_eq!(
+        std::fs::read(tree.join("baked/textures/rough.png")).unwrap(),
+        std::fs::read(assets.join("textures/rough.png")).unwrap(),
+        "the new image is shipped"
+    );
+}
+
+/// Two different files of one run that would be copied to one place: the second input is
+/// refused, naming both, and the first one's copy stays.
+#[test]
+fn two_files_copied_to_one_place_are_refused() {
+    let tree = scratch("resources_collide");
+    let assets = shippable_tree(&tree);
+    std::fs::create_dir_all(assets.join("models/second/elsewhere")).unwrap();
+    std::fs::create_dir_all(tree.join("elsewhere")).unwrap();
+    png(&assets.join("models/second/elsewhere/rough.png"), 1);
+    png(&tree.join("elsewhere/rough.png"), 2);
+    let edit = |rel: &str, from: &str, to: &str| {
+        let path = assets.join(rel);
+        let text = std::fs::read_to_string(&path).unwrap().replace(from, to);
+        std::fs::write(&path, text).unwrap();
+    };
+    // Kept where it is: baked/models/second/elsewhere/rough.png.
+    edit(
+        "models/Scene One.gltf",
+        "../textures/rough.png",
+        "second/elsewhere/rough.png",
+    );
+    // Outside the output folder, so without its `..` steps: the same place.
+    edit(
+        "models/second/other.gltf",
+        "../../textures/rough.png",
+        "../../../elsewhere/rough.png",
+    );
+    let r = arcbake_in(
+        &tree,
+        &[
+            "bake",
+            "assets",
+            "--out-dir",
+            "baked",
+            "-j",
+            "1",
+            "--allow-outside",
+            "elsewhere",
+        ],
+    );
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("other.gltf") && r.stderr.contains("would both be copied here"),
+        "{}",
+        r.stderr
+    );
+    assert!(!tree.join("baked/models/second/other.gltf").exists());
+    assert!(tree.join("baked/models/Scene One.gltf").is_file());
+    assert_eq!(
+        std::fs::read(tree.join("baked/models/second/elsewhere/rough.png")).unwrap(),
+        std::fs::read(assets.join("models/second/elsewhere/rough.png")).unwrap()
+    );
+}
