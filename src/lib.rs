@@ -75,7 +75,8 @@ pub use ops::follow::{
 };
 pub use ops::inspect::{Inspection, PathInfo, SplineInfo, inspect};
 #[cfg(feature = "plot")]
-pub use ops::plot::{PLOT_SIZE, plot};
+pub use ops::plot::{PLOT_SIZE, TargetCurve, plot};
+pub use ops::record::Record;
 pub use ops::report::{Reason, Status, VERSION};
 pub use ops::series::{AFTER_COLOR, BEFORE_COLOR};
 

@@ -4,6 +4,7 @@
 
 use serde_json::Value;
 
+use super::document::Document;
 use super::edit::NewAccessor;
 use super::json;
 use crate::math::track::{Interpolation, Track};
@@ -48,6 +49,49 @@ pub(crate) fn new(input: usize, output: usize, interpolation: Interpolation) -> 
     let mut sampler = json::object([]);
     point(&mut sampler, input, output, interpolation);
     sampler
+}
+
+/// The key of a sampler's `extras` that holds the record of the bake that wrote it.
+pub(crate) const RECORD: &str = "arcbake";
+
+/// Sets the record of the bake on `sampler` (`extras.arcbake`), replacing one that is there and
+/// keeping the rest of its `extras`; `None` removes a record (keys baked without one are not
+/// described by the old one), and `extras` with it when nothing else is in it. `extras` that
+/// is not an object is left as it is, without a record.
+pub(crate) fn set_record(sampler: &mut Value, record: Option<Value>) {
+    match record {
+        Some(r) => {
+            if sampler.get("extras").is_none() {
+                json::set(sampler, "extras", json::object([]));
+            }
+            if let Some(extras) = sampler.get_mut("extras").filter(|e| e.is_object()) {
+                json::set(extras, RECORD, r);
+            }
+        }
+        None => {
+            let Some(extras) = sampler.get_mut("extras") else {
+                return;
+            };
+            if extras.get(RECORD).is_none() {
+                return;
+            }
+            json::remove(extras, RECORD);
+            if extras.as_object().is_some_and(serde_json::Map::is_empty) {
+                json::remove(sampler, "extras");
+            }
+        }
+    }
+}
+
+/// The record of the bake on sampler `sampler` of animation `animation` (`extras.arcbake`),
+/// if it has one.
+pub(crate) fn record(doc: &Document, animation: usize, sampler: usize) -> Option<Value> {
+    let anim = doc.item("animations", animation)?;
+    anim.get("samplers")?
+        .get(sampler)?
+        .get("extras")?
+        .get(RECORD)
+        .cloned()
 }
 
 /// A new channel that moves `node`'s translation with the animation's sampler `sampler`.
@@ -119,6 +163,25 @@ mod tests {
             channel_json(),
             json!({ "sampler": 1, "target": { "node": 2, "path": "translation" } })
         );
+    }
+
+    #[test]
+    fn a_record_joins_the_extras_and_replaces_an_old_one() {
+        let mut s = json!({ "input": 0, "output": 1, "extras": { "author": "x", "arcbake": 1 } });
+        set_record(&mut s, Some(json!({ "speed": "constant" })));
+        assert_eq!(
+            s["extras"],
+            json!({ "author": "x", "arcbake": { "speed": "constant" } })
+        );
+        set_record(&mut s, None);
+        assert_eq!(s["extras"], json!({ "author": "x" }));
+        let mut s = json!({ "input": 0, "output": 1 });
+        set_record(&mut s, Some(json!(2)));
+        set_record(&mut s, None);
+        assert_eq!(s, json!({ "input": 0, "output": 1 }), "nothing left behind");
+        let mut s = json!({ "input": 0, "output": 1, "extras": "note" });
+        set_record(&mut s, Some(json!(2)));
+        assert_eq!(s["extras"], "note", "extras that is not an object is kept");
     }
 
     fn channel_json() -> Value {

@@ -10,6 +10,7 @@ use crate::gltf::tracks::tracks_by_source;
 use crate::math::arclen::{ArclenTable, DEFAULT_ACCURACY, Method};
 use crate::math::track::SpeedStats;
 use crate::ops::follow::{self, BindingInfo};
+use crate::ops::record::Record;
 
 /// One motion path (a translation channel) as `arcbake inspect` shows it.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -36,6 +37,8 @@ pub struct PathInfo {
     pub length: f64,
     /// Speed over time, scene units per second (all zero for STEP, which never moves smoothly).
     pub speed: SpeedStats,
+    /// The record of the bake that wrote its sampler (`extras.arcbake`), if it has one.
+    pub record: Option<Record>,
 }
 
 /// A spline node, as `arcbake inspect` lists it.
@@ -140,6 +143,7 @@ fn motion_paths(asset: &Asset) -> Result<Vec<PathInfo>> {
                 t1: track.end(),
                 length,
                 speed,
+                record: Record::of(asset, ch),
             });
         }
         Ok(())

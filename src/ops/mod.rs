@@ -9,5 +9,6 @@ pub(crate) mod follow;
 pub(crate) mod inspect;
 #[cfg(feature = "plot")]
 pub(crate) mod plot;
+pub(crate) mod record;
 pub(crate) mod report;
 pub(crate) mod series;

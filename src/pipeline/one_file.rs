@@ -196,7 +196,9 @@ impl<'a> File<'a> {
         #[cfg(feature = "plot")]
         if let (Some(file), Some(before)) = (&self.plot, before) {
             create_folder_of(file)?;
-            let (pages, pictures) = plot::stage(before, after, speed, file)?;
+            // Each channel against the curve it was baked with (a mover's, its binding's).
+            let target = plot::TargetCurve::Recorded(speed);
+            let (pages, pictures) = plot::stage(before, after, target, file)?;
             staged.append(pictures);
             outcome.plots = pages.iter().map(|p| p.display().to_string()).collect();
         }

@@ -320,8 +320,11 @@ fn arcbake_toml_sets_defaults_and_rules_and_flags_win() {
     assert_eq!(orbit["options"]["fps"], 30.0);
     assert_eq!(orbit["options"]["duration"], 4.0);
     assert_eq!(orbit["channels"][0]["t1_out"], 4.0);
-    // The eased files pass the gate against their own config, not against constant speed.
-    let eased = run(["check", out.to_str().unwrap()]);
+    // The baked files pass the gate with no flags: each sampler records its curve.
+    let recorded = run(["check", out.to_str().unwrap()]);
+    assert_eq!(recorded.code, 0, "{}", recorded.stdout);
+    // The eased files pass against their own config, not against constant speed.
+    let eased = run(["check", out.to_str().unwrap(), "--speed", "constant"]);
     assert_eq!(eased.code, 1, "{}", eased.stdout);
     assert!(
         eased.stdout.contains("FAIL") && eased.stdout.contains("orbit.glb"),

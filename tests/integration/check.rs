@@ -102,7 +102,12 @@ fn eased_bakes_pass_against_their_curve() {
             "-q",
         ]);
         let b = baked.to_str().unwrap();
-        let r = run(["check", b]);
+        // With no flags, each channel is compared with the curve its record names.
+        let r = run_ok(["check", b, "--json"]);
+        let v: Value = serde_json::from_str(&r.stdout).unwrap();
+        assert_eq!(v["files"][0]["channels"][0]["speed"], "ease-in-out");
+        // An explicit flag wins over the record.
+        let r = run(["check", b, "--speed", "constant"]);
         assert_eq!(
             r.code, 1,
             "an eased motion is not constant speed: {}",

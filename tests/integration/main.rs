@@ -21,6 +21,7 @@
 //! - `writing`: what the writer does with shared data, filters, copies, folders and buffers.
 //! - `splines`: movers bound to every kind of spline node, checked in world space; three.js.
 //! - `properties`: invariants over generated tracks (proptest).
+//! - `record`: the record of a bake on its samplers, and `check`, `plot`, `inspect` reading it.
 //! - `trust_limits`: bounded work and memory, collapsed outputs and messages on hostile files.
 
 #[path = "../support/builder.rs"]
@@ -40,6 +41,7 @@ mod invalid;
 mod mutation;
 mod plots;
 mod properties;
+mod record;
 mod regressions;
 mod resources;
 mod roundtrip;

@@ -205,10 +205,11 @@ fn unknown_extensions_keep_old_data_and_say_so() {
         a["animations"][0]["channels"],
         b["animations"][0]["channels"]
     );
-    assert_eq!(
-        a["animations"][0]["samplers"][0]["extras"],
-        b["animations"][0]["samplers"][0]["extras"]
-    );
+    // The sampler's extras are kept, with the record of the bake added.
+    let mut extras = b["animations"][0]["samplers"][0]["extras"].clone();
+    assert_eq!(extras["arcbake"]["speed"], "constant");
+    extras.as_object_mut().unwrap().shift_remove("arcbake");
+    assert_eq!(a["animations"][0]["samplers"][0]["extras"], extras);
     // Key order of a rewritten sampler is kept (output, input, extras) and no
     // interpolation is added where LINEAR was the default.
     let keys: Vec<&String> = b["animations"][0]["samplers"][0]

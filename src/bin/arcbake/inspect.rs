@@ -40,9 +40,49 @@ pub(crate) fn run(args: &InspectArgs) -> Result<ExitCode, Failure> {
     } else {
         print_table(&mut out, paths)?;
     }
+    print_records(&mut out, paths)?;
     print_splines(&mut out, &inspection)?;
     print_bindings(&mut out, &inspection)?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// How the baked paths were baked, from their samplers' records.
+fn print_records(out: &mut impl Write, paths: &[arcbake::PathInfo]) -> std::io::Result<()> {
+    let recorded: Vec<_> = paths
+        .iter()
+        .filter_map(|p| p.record.as_ref().map(|r| (p, r)))
+        .collect();
+    if recorded.is_empty() {
+        return Ok(());
+    }
+    writeln!(
+        out,
+        "
+baked with:"
+    )?;
+    for (p, r) in recorded {
+        let speed = match &r.table {
+            Some(keys) => format!("table ({} keys)", keys.len()),
+            None => r.speed.clone(),
+        };
+        writeln!(
+            out,
+            "  {} / {}: speed {speed}, {} fps, {}, keys {}, holds {}, retime {}, t0 {}, t1 {}, \
+             length {}, arcbake {}",
+            label(p.animation_name.as_deref(), Some(p.animation)),
+            label(p.node_name.as_deref(), p.node),
+            arcbake::short_number(r.fps),
+            r.interpolation,
+            r.keys,
+            r.holds,
+            r.retime,
+            fixed(r.t0, 3),
+            fixed(r.t1, 3),
+            fixed(r.length, 4),
+            r.version
+        )?;
+    }
+    Ok(())
 }
 
 /// The spline nodes: kind, source, points, open or closed, length.

@@ -16,7 +16,14 @@ pub(crate) fn run(args: &PlotArgs) -> Result<ExitCode, Failure> {
         args.config.as_deref(),
         &args.settings.settings,
     )?;
-    let pages = arcbake::plot(&before, &after, &options.reparam.speed, &args.output)?;
+    // Two files: a --speed given names the target; else each channel's record does.
+    let speed = &options.reparam.speed;
+    let target = if args.baked.is_some() && args.settings.settings.speed.is_some() {
+        arcbake::TargetCurve::Given(speed)
+    } else {
+        arcbake::TargetCurve::Recorded(speed)
+    };
+    let pages = arcbake::plot(&before, &after, target, &args.output)?;
     let mut err = std::io::stderr().lock();
     for p in pages {
         writeln!(err, "picture → {}", p.display())?;

@@ -45,6 +45,9 @@ pub struct BakeOptions {
     /// [`key_bound`](crate::key_bound)) is refused with [`ErrorKind::OutputLimit`] before
     /// anything is resampled. `None`: [`DEFAULT_MAX_OUTPUT`].
     pub max_output: Option<u64>,
+    /// Write no record of the bake (`extras.arcbake`, see [`Record`](crate::Record)) on the
+    /// samplers baked, and remove the record a baked sampler had.
+    pub no_record: bool,
 }
 
 /// Bakes `asset` in place and reports what happened to every channel.
@@ -72,8 +75,14 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
     let channels = animation::channels(&asset.doc).map_err(fail)?;
     let selected = select::after_bindings(&asset.doc, &channels, options, &followed.generated)
         .map_err(fail)?;
-    let mut groups =
-        resample::resample(asset, &channels, &selected, &options.reparam).map_err(fail)?;
+    let mut groups = resample::resample(
+        asset,
+        &channels,
+        &selected,
+        &options.reparam,
+        !options.no_record,
+    )
+    .map_err(fail)?;
     let written = if options.keep_original {
         copies::write(asset, &channels, &selected, &mut groups)
     } else {
@@ -99,5 +108,5 @@ fn follow_first(asset: &mut Asset, options: &BakeOptions) -> Result<follow::Outc
     let selected = select::select(&asset.doc, &before, options, false)?;
     let limit = options.max_output.unwrap_or(DEFAULT_MAX_OUTPUT);
     estimate::check(asset, &before, &selected, &planned, &options.reparam, limit)?;
-    follow::apply(asset, planned)
+    follow::apply(asset, planned, !options.no_record)
 }

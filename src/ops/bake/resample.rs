@@ -16,6 +16,7 @@ use crate::gltf::sampler;
 use crate::gltf::tracks::read_track_from;
 use crate::math::reparam::{ReparamOptions, Reparameterized, Skip, Timing, reparameterize};
 use crate::math::track::{Interpolation, Track};
+use crate::ops::record::Record;
 
 /// One resampling of one source.
 pub(super) struct Work {
@@ -25,6 +26,8 @@ pub(super) struct Work {
     pub result: Result<Summary, Skip>,
     /// The new input and output accessors, encoded while resampling.
     pub encoded: Option<[NewAccessor; 2]>,
+    /// The record of the bake to write on its samplers (`None`: none, and an old one removed).
+    pub record: Option<serde_json::Value>,
 }
 
 /// The source sampler, as the report describes it.
@@ -72,6 +75,7 @@ impl Groups {
                         source: None,
                         result: Err(Skip::Step),
                         encoded: None,
+                        record: None,
                     });
                     works.len() - 1
                 });
@@ -88,7 +92,7 @@ impl Groups {
 }
 
 /// Checks the data of `channels` (see [`data::check`]), then reads and resamples the source of
-/// every `selected` channel once, on all cores, decoding each accessor once however many
+/// every `selected` channel once (with the record of its bake when `record`), on all cores, decoding each accessor once however many
 /// samplers read it. The first error in file order is reported, whatever the threads' timing.
 ///
 /// # Errors
@@ -100,6 +104,7 @@ pub(super) fn resample(
     channels: &[ChannelInfo],
     selected: &[bool],
     options: &ReparamOptions,
+    record: bool,
 ) -> Result<Groups, ErrorKind> {
     let mut groups = Groups::new(channels, selected);
     let plan = groups
@@ -112,7 +117,7 @@ pub(super) fn resample(
     let outcomes: Vec<Result<(), ErrorKind>> = groups
         .works
         .par_iter_mut()
-        .map(|work| resample_one(&cache, work, options))
+        .map(|work| resample_one(&cache, work, options, record))
         .collect();
     drop(cache);
     outcomes.into_iter().collect::<Result<(), ErrorKind>>()?;
@@ -126,6 +131,7 @@ fn resample_one(
     cache: &AccessorCache<'_>,
     work: &mut Work,
     options: &ReparamOptions,
+    record: bool,
 ) -> Result<(), ErrorKind> {
     let track = read_track_from(cache, &work.info)?;
     let result = reparameterize(&track, options);
@@ -139,6 +145,9 @@ fn resample_one(
     work.source = Some(source_summary(&track, &result));
     work.result = result.map(|r| {
         work.encoded = Some(sampler::accessors(&r.track));
+        if record {
+            work.record = Some(Record::of_bake(options, &r).to_value());
+        }
         summary(&r)
     });
     Ok(())

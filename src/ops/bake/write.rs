@@ -50,12 +50,16 @@ pub(super) fn in_place(
         let (input, output) = (placed.indices[2 * n], placed.indices[2 * n + 1]);
         let interpolation = baked_interpolation(&groups.works[w]);
         let anim = asset.doc.item_mut("animations", key.0).expect("exists");
+        let record = groups.works[w].record.clone();
         if in_place.contains(key) {
             let s = json::item_mut(anim, "samplers", key.1).expect("exists");
             sampler::point(s, input, output, interpolation);
+            sampler::set_record(s, record);
         } else {
             let samplers = json::array_mut(anim, "samplers");
-            samplers.push(sampler::new(input, output, interpolation));
+            let mut new = sampler::new(input, output, interpolation);
+            sampler::set_record(&mut new, record);
+            samplers.push(new);
             let new_index = samplers.len() - 1;
             let chans = json::array_mut(anim, "channels");
             for &u in &new_for[key] {

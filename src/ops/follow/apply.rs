@@ -14,6 +14,7 @@ use crate::gltf::document::Document;
 use crate::gltf::names::node_place;
 use crate::gltf::sampler;
 use crate::math::reparam::{Reparameterized, Skip, reparameterize_path};
+use crate::ops::record::Record;
 use crate::ops::report::{Reason, Status};
 
 /// What [`apply`] did.
@@ -32,14 +33,20 @@ pub(crate) struct Outcome {
 ///
 /// [`ErrorKind::Output`] when the duration or velocity the caller asked for would collapse a
 /// motion to one key; otherwise as [`write()`].
-pub(crate) fn apply(asset: &mut Asset, planned: Vec<Planned>) -> Result<Outcome, ErrorKind> {
+pub(crate) fn apply(
+    asset: &mut Asset,
+    planned: Vec<Planned>,
+    record: bool,
+) -> Result<Outcome, ErrorKind> {
     let mut outcome = Outcome::default();
     if planned.is_empty() {
         return Ok(outcome);
     }
     let doc = &asset.doc;
-    let results: Vec<Result<(FollowReport, Option<Baked>), ErrorKind>> =
-        planned.into_par_iter().map(|p| bake_one(doc, p)).collect();
+    let results: Vec<Result<(FollowReport, Option<Baked>), ErrorKind>> = planned
+        .into_par_iter()
+        .map(|p| bake_one(doc, p, record))
+        .collect();
     let mut baked = Vec::new();
     for r in results {
         let (report, b) = r?;
@@ -53,7 +60,11 @@ pub(crate) fn apply(asset: &mut Asset, planned: Vec<Planned>) -> Result<Outcome,
 }
 
 /// One binding resampled: its report, and its keys unless it was skipped.
-fn bake_one(doc: &Document, p: Planned) -> Result<(FollowReport, Option<Baked>), ErrorKind> {
+fn bake_one(
+    doc: &Document,
+    p: Planned,
+    record: bool,
+) -> Result<(FollowReport, Option<Baked>), ErrorKind> {
     let mut report = FollowReport {
         binding: p.info.clone(),
         kind: p.kind,
@@ -91,6 +102,7 @@ fn bake_one(doc: &Document, p: Planned) -> Result<(FollowReport, Option<Baked>),
                 info: p.info,
                 interpolation: r.track.interpolation(),
                 encoded: sampler::accessors(&r.track),
+                record: record.then(|| Record::of_bake(&p.reparam, &r).to_value()),
             };
             Ok((report, Some(baked)))
         }

@@ -18,6 +18,8 @@ pub(super) struct Baked {
     pub info: BindingInfo,
     pub interpolation: Interpolation,
     pub encoded: [edit::NewAccessor; 2],
+    /// The record of the bake for its sampler (`None`: none, and an old one removed).
+    pub record: Option<Value>,
 }
 
 /// What writing did.
@@ -37,6 +39,7 @@ struct Slot {
     in_place: bool,
     mover: usize,
     interpolation: Interpolation,
+    record: Option<Value>,
 }
 
 /// Writes the baked bindings' channels: into the named animation (created if missing), replacing
@@ -132,6 +135,7 @@ fn prepare(asset: &mut Asset, channels: &[ChannelInfo], baked: Vec<Baked>) -> Pr
             in_place: in_place.is_some(),
             mover: info.mover,
             interpolation: b.interpolation,
+            record: b.record,
         });
         requests.extend(b.encoded);
     }
@@ -154,11 +158,14 @@ fn point_channel(asset: &mut Asset, slot: &Slot, input: usize, output: usize) ->
         Some((c, s)) if slot.in_place => {
             let old = json::item_mut(animation, "samplers", s).expect("exists");
             sampler::point(old, input, output, slot.interpolation);
+            sampler::set_record(old, slot.record.clone());
             c
         }
         Some((c, _)) => {
             let samplers = json::array_mut(animation, "samplers");
-            samplers.push(sampler::new(input, output, slot.interpolation));
+            let mut new = sampler::new(input, output, slot.interpolation);
+            sampler::set_record(&mut new, slot.record.clone());
+            samplers.push(new);
             let s = samplers.len() - 1;
             let channels = json::array_mut(animation, "channels");
             json::set(&mut channels[c], "sampler", Value::from(s as u64));
@@ -166,7 +173,9 @@ fn point_channel(asset: &mut Asset, slot: &Slot, input: usize, output: usize) ->
         }
         None => {
             let samplers = json::array_mut(animation, "samplers");
-            samplers.push(sampler::new(input, output, slot.interpolation));
+            let mut new = sampler::new(input, output, slot.interpolation);
+            sampler::set_record(&mut new, slot.record.clone());
+            samplers.push(new);
             let s = samplers.len() - 1;
             let channels = json::array_mut(animation, "channels");
             channels.push(sampler::translation_channel(s, slot.mover));

@@ -12,15 +12,29 @@ use crate::gltf::animation::Target;
 use crate::gltf::atomic::Staged;
 use crate::math::speed::SpeedCurve;
 use crate::math::track::Track;
+use crate::ops::record::Record;
 
 /// Page size in pixels: width and height.
 pub const PLOT_SIZE: (u32, u32) = (render::WIDTH, render::HEIGHT);
 use crate::ops::series;
 
+/// Which curve each channel is drawn against.
+#[derive(Clone, Copy, Debug)]
+pub enum TargetCurve<'a> {
+    /// This curve, for every channel (a curve the user named).
+    Given(&'a SpeedCurve),
+    /// The curve the record of the channel's bake names (`extras.arcbake` on its sampler in the
+    /// baked file), or this one for a channel without a record.
+    Recorded(&'a SpeedCurve),
+}
+
+/// A changed channel: its title, its tracks before (none for a mover along a spline) and after,
+/// and the curve its record names.
+type Changed = (String, Option<Track>, Track, Option<SpeedCurve>);
+
 /// The translation channels of `after` that differ from their counterpart in `before`
-/// (same animation — or its `.baked` copy — and channel), or have none (movers along splines):
-/// `(title, before track, after track)`.
-fn changed_channels(before: &Asset, after: &Asset) -> Result<Vec<(String, Option<Track>, Track)>> {
+/// (same animation — or its `.baked` copy — and channel), or have none (movers along splines).
+fn changed_channels(before: &Asset, after: &Asset) -> Result<Vec<Changed>> {
     let b_channels = before.channels()?;
     let a_channels = after.channels()?;
     let b_names = crate::gltf::names::animation_names(&before.doc);
@@ -65,13 +79,19 @@ fn changed_channels(before: &Asset, after: &Asset) -> Result<Vec<(String, Option
             .clone()
             .or(ch.node.map(|n| format!("node {n}")))
             .unwrap_or_default();
-        out.push((format!("{anim} / {node}"), before_track, after_track));
+        let recorded = Record::of(after, ch).and_then(|r| r.curve().ok());
+        out.push((
+            format!("{anim} / {node}"),
+            before_track,
+            after_track,
+            recorded,
+        ));
     }
     Ok(out)
 }
 
 /// Draws every channel that `after` changed relative to `before` into `file` (`.png` or
-/// `.svg`; more pages as `FILE-2.png`, …) against the target `speed`, and returns the files
+/// `.svg`; more pages as `FILE-2.png`, …) against its `target` curve, and returns the files
 /// written.
 ///
 /// # Errors
@@ -81,10 +101,10 @@ fn changed_channels(before: &Asset, after: &Asset) -> Result<Vec<(String, Option
 pub fn plot(
     before: &Asset,
     after: &Asset,
-    speed: &SpeedCurve,
+    target: TargetCurve<'_>,
     file: &Path,
 ) -> Result<Vec<PathBuf>> {
-    let (pages, staged) = stage(before, after, speed, file)?;
+    let (pages, staged) = stage(before, after, target, file)?;
     staged
         .commit()
         .map_err(|(at, e)| Error::new(at, ErrorKind::Write(e)))?;
@@ -100,7 +120,7 @@ pub fn plot(
 pub(crate) fn stage(
     before: &Asset,
     after: &Asset,
-    speed: &SpeedCurve,
+    target: TargetCurve<'_>,
     file: &Path,
 ) -> Result<(Vec<PathBuf>, Staged)> {
     let ext = file
@@ -113,11 +133,27 @@ pub(crate) fn stage(
             ErrorKind::Output("a picture must end in .png or .svg".into()),
         ));
     }
-    let pictures: Vec<render::ChannelPicture> = changed_channels(before, after)?
+    let mut curves: Vec<String> = Vec::new();
+    let changed = changed_channels(before, after)?;
+    let many = changed.len() > 1;
+    let pictures: Vec<render::ChannelPicture> = changed
         .into_iter()
-        .map(|(title, b, a)| {
+        .map(|(title, b, a, recorded)| {
             let after = series::track_series(&a);
             let before = b.as_ref().map(series::track_series);
+            let speed = match (target, &recorded) {
+                (TargetCurve::Given(s), _) | (TargetCurve::Recorded(s), None) => s,
+                (TargetCurve::Recorded(_), Some(r)) => r,
+            };
+            let name = speed.to_string();
+            if !curves.contains(&name) {
+                curves.push(name.clone());
+            }
+            let title = if many {
+                format!("{title} ({name})")
+            } else {
+                title
+            };
             let target = series::target(speed, f64::from(a.start()), f64::from(a.end()));
             let mut points = after.path.clone();
             if let Some(b) = &before {
@@ -132,8 +168,13 @@ pub(crate) fn stage(
             }
         })
         .collect();
+    let speed = match (curves.as_slice(), target) {
+        ([one], _) => format!("target speed curve {one}"),
+        ([], TargetCurve::Given(s) | TargetCurve::Recorded(s)) => format!("target speed curve {s}"),
+        _ => "target speed curve per channel".to_string(),
+    };
     let heading = format!(
-        "{}: {}, target speed curve {speed}",
+        "{}: {}, {speed}",
         before.path().display(),
         match pictures.len() {
             0 => "no channel changed".to_string(),

@@ -153,6 +153,20 @@ declare::settings! {
         check: checks::any,
     }
 
+    /// Write no record of the bake on the baked samplers.
+    ///
+    /// Otherwise each baked sampler gets extras.arcbake (arcbake's version, the speed curve,
+    /// fps, interpolation, keys, holds and retime modes, t0, t1, path length), which check,
+    /// plot and inspect read; other extras are kept, and a record there is replaced.
+    no_record: bool {
+        flag: switch,
+        heading: "Output",
+        default: Some(false),
+        shown: None,
+        layer: replace,
+        check: checks::any,
+    }
+
     /// Keep the originals; add baked copies named '<name>.baked'.
     keep_original: bool {
         flag: switch,
@@ -346,6 +360,7 @@ impl Settings {
             follow,
             follow_overrides,
             max_output: self.max_output.map(|b| b.0),
+            no_record: self.no_record.unwrap_or(false),
         };
         let resources = match self.resources.as_deref() {
             Some(r) => Some(r.parse::<Resources>().map_err(setting("resources"))?),
