@@ -3,8 +3,9 @@
 //! The document is a [`document::Document`]: the file's JSON text with edits on top, so that
 //! everything a command does not change is written back token for token (unknown extensions,
 //! extras, key order and the text of every number) and costs about its own size in memory.
-//! Only animations, accessors, buffer views, buffers and image URIs are ever edited. Buffers are
-//! shared bytes, read once under the file-system policy ([`access`]).
+//! Only animations, accessors, buffer views, buffers and images (their URIs, or a buffer view
+//! when embedded) are ever edited. Buffers are shared bytes, read once under the file-system
+//! policy ([`access`]).
 //!
 //! Besides loading and saving, this layer reads what the operations act on: animation channels
 //! and their tracks, the scene hierarchy, spline nodes and the movers bound to them, elements

@@ -41,13 +41,18 @@ enum Format {
 }
 
 impl Asset {
-    /// Writes the asset to `path` (`.glb` or `.gltf`, by extension).
+    /// Writes the asset to `path` (`.glb` or `.gltf`, by extension), with its images and other
+    /// buffers in files embedded, copied next to it (under the output's folder) or referenced,
+    /// as [`SaveOptions::resources`] says; copies are put in place first.
     ///
     /// # Errors
     ///
     /// An [`Error`] naming `path` when the extension is neither, the folder does not exist or the
     /// path is a folder, a sidecar would overwrite a file the output still references, a GLB
-    /// would reach 4 GiB, or writing fails. Nothing is left behind on error.
+    /// would reach 4 GiB, or writing fails; naming the asset when an image or buffer file to
+    /// embed or copy is refused by the access rules, cannot be read, or (to embed in a GLB) is
+    /// of a type its bytes do not tell and it has no `mimeType`. Nothing is left behind on
+    /// error, but copies already in place when a later file fails.
     ///
     /// A symlink is replaced, not the file it points at; a target that is not a regular file (a
     /// device, a FIFO) is written as it is, not atomically. A new file gets mode 0666 less the
@@ -317,8 +322,8 @@ impl<'a> GlbWriter<'a> {
     }
 }
 
-/// The top-level members a save may edit (buffers and image URIs; buffer views too when
-/// `data:` buffers are merged into a GLB's BIN chunk).
+/// The top-level members a save may edit (buffers and images; buffer views too when buffers or
+/// images are merged into a GLB's BIN chunk).
 const EDITED: &[&str] = &["buffers", "images"];
 
 /// A writer that only counts the bytes written to it.

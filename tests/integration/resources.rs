@@ -206,6 +206,19 @@ fn moved(from: &Path, to: &Path) -> PathBuf {
 fn a_glb_from_a_gltf_with_external_files_holds_them_all() {
     let tree = scratch("resources_glb");
     let assets = shippable_tree(&tree);
+    // A third image names the albedo file again (by another spelling): stored once.
+    let scene = assets.join("models/Scene One.gltf");
+    let mut doc = json_of(&scene);
+    doc["images"]
+        .as_array_mut()
+        .unwrap()
+        .push(json!({ "uri": "./../textures/albedo map.png" }));
+    doc["textures"]
+        .as_array_mut()
+        .unwrap()
+        .push(json!({ "source": 2 }));
+    doc["materials"][1]["emissiveTexture"] = json!({ "index": 2 });
+    std::fs::write(&scene, serde_json::to_string(&doc).unwrap()).unwrap();
     let made = tree.join("made");
     std::fs::create_dir_all(&made).unwrap();
     ok(
@@ -235,7 +248,15 @@ fn a_glb_from_a_gltf_with_external_files_holds_them_all() {
         "one buffer: BIN"
     );
     let images = doc["images"].as_array().unwrap();
-    assert_eq!(images.len(), 2);
+    assert_eq!(images.len(), 3);
+    let view_of =
+        |i: usize| &doc["bufferViews"][images[i]["bufferView"].as_u64().unwrap() as usize];
+    assert_eq!(
+        view_of(2)["byteOffset"],
+        view_of(0)["byteOffset"],
+        "one copy of the bytes"
+    );
+    assert_eq!(images[2]["mimeType"], "image/png");
     for (i, seed) in [(0, 10u8), (1, 99)] {
         let img = &images[i];
         assert_eq!(
