@@ -62,8 +62,8 @@ pub use math::track::{Interpolation, SpeedStats, Track, TrackError};
 // The glTF document (`gltf/`): loading and saving losslessly, the file-system policy, channels.
 pub use gltf::animation::{ChannelInfo, Target};
 pub use gltf::{
-    Access, Asset, ChannelData, SaveOptions, load, load_bytes, load_bytes_with, load_with,
-    write_bytes as write_file,
+    Access, Asset, ChannelData, Resources, SaveOptions, load, load_bytes, load_bytes_with,
+    load_with, write_bytes as write_file,
 };
 
 // Operations on one asset (`ops/`), each with its options and report.
@@ -80,7 +80,8 @@ pub use ops::follow::{
 };
 pub use ops::inspect::{Inspection, PathInfo, SplineInfo, inspect};
 #[cfg(feature = "plot")]
-pub use ops::plot::{PLOT_SIZE, plot};
+pub use ops::plot::{PLOT_SIZE, TargetCurve, plot};
+pub use ops::record::Record;
 pub use ops::report::{Reason, Status, VERSION};
 pub use ops::series::{AFTER_COLOR, BEFORE_COLOR};
 

@@ -12,6 +12,7 @@
 //! - `invalid`: the validator's own negative cases never crash arcbake nor get worse.
 //! - `mutation`: thousands of damaged files end in a value or a clean error, deterministically.
 //! - `regressions`: one test per bug found, named after what broke.
+//! - `resources`: images and buffers embedded, copied or referenced; outputs that move anywhere.
 //! - `trust_reads`: a file reads only what it may reach: URIs in its root, regular files, bounded.
 //! - `trust_writes`: writing only what the user asked for: never over what the run reads, devices
 //!   and FIFOs written through, modes, concurrent runs, signals, pictures and outputs agreeing.
@@ -20,6 +21,7 @@
 //! - `writing`: what the writer does with shared data, filters, copies, folders and buffers.
 //! - `splines`: movers bound to every kind of spline node, checked in world space; three.js.
 //! - `properties`: invariants over generated tracks (proptest).
+//! - `record`: the record of a bake on its samplers, and `check`, `plot`, `inspect` reading it.
 //! - `trust_limits`: bounded work and memory, collapsed outputs and messages on hostile files.
 
 #[path = "../support/builder.rs"]
@@ -39,7 +41,9 @@ mod invalid;
 mod mutation;
 mod plots;
 mod properties;
+mod record;
 mod regressions;
+mod resources;
 mod roundtrip;
 mod samples;
 mod splines;
