@@ -44,6 +44,10 @@ pub use glam;
 pub use math::arclen::{ArclenTable, ChordTable, DEFAULT_ACCURACY, GaussTable, Method};
 pub use math::curve::cubic::{Cubic, Hodograph, Side};
 pub use math::curve::path::Path;
+pub use math::frame::along::{
+    BANK_SMOOTHING, BETWEEN_TOLERANCE, MAX_ADDED, MotionKey, MotionPoint, Orient, OrientOptions,
+    Oriented, orient,
+};
 pub use math::frame::bank::{GRAVITY, roll as bank_roll};
 pub use math::frame::rmf::frames as rmf_frames;
 pub use math::frame::up::{BLEND_ANGLE, frames as up_frames};

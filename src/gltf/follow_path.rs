@@ -3,7 +3,8 @@
 //!
 //! ```json
 //! "extras": { "follow_path": { "path": "Rail", "duration": 8.0, "start": 0.0,
-//!                               "speed": "ease-in-out", "animation": "RailMove" } }
+//!                               "speed": "ease-in-out", "animation": "RailMove",
+//!                               "orient": "up" } }
 //! ```
 //!
 //! Only what the file says is read here; what a binding does without it (its defaults, and the
@@ -16,6 +17,7 @@ use super::json;
 use super::names::{Names, node_place};
 use super::speed_table::read_speed;
 use crate::error::ErrorKind;
+use crate::math::frame::along::Orient;
 use crate::math::speed::SpeedCurve;
 
 /// The keys `extras.follow_path` may have.
@@ -26,6 +28,7 @@ const FOLLOW_KEYS: &[&str] = &[
     "start",
     "speed",
     "animation",
+    "orient",
 ];
 
 /// A mover's `extras.follow_path`, read: what the file says, nothing more.
@@ -45,6 +48,8 @@ pub(crate) struct FollowPath {
     pub speed: Option<(String, SpeedCurve)>,
     /// `animation`: the name of the animation to write into.
     pub animation: Option<String>,
+    /// `orient`: `none`, `up` or `rmf`.
+    pub orient: Option<Orient>,
 }
 
 /// Every mover's `extras.follow_path`, in node order, with node names resolved through `names`
@@ -111,7 +116,15 @@ fn read_one(
         Some(Value::String(s)) => Some(s.clone()),
         Some(v) => return Err(format!("animation {v} is not a name")),
     };
+    let orient = match spec.get("orient") {
+        None => None,
+        Some(Value::String(s)) => {
+            Some(Orient::parse(s).ok_or_else(|| format!("orient {s:?} is not none, up or rmf"))?)
+        }
+        Some(v) => return Err(format!("orient {v} is not none, up or rmf")),
+    };
     Ok(FollowPath {
+        orient,
         mover,
         path,
         duration: num("duration")?,

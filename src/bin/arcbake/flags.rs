@@ -119,9 +119,11 @@ fn arg(flag: &Flag) -> Arg {
     };
     match flag.kind {
         FlagKind::Switch => arg.action(ArgAction::SetTrue),
+        // A value may start with '-' (`--forward -Z`, `--up-vector -1,0,0`, `--start -2`).
         FlagKind::Value { value_name } => arg
             .value_name(value_name)
             .action(ArgAction::Set)
+            .allow_hyphen_values(true)
             .value_parser(check),
         FlagKind::List { value_name } => arg
             .value_name(value_name)

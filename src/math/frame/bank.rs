@@ -59,30 +59,39 @@ fn signed_curvature(a: DVec3, b: DVec3, c: DVec3, up: DVec3) -> f64 {
     2.0 * cross.length() / denom * cross.dot(up).signum()
 }
 
-/// The mean of `values` over `[t − width/2, t + width/2]` at each sample time `t`, weighting
-/// each value by the time it stands for (trapezoids), so uneven samples average correctly.
+/// The mean of `values` over `[t − width/2, t + width/2]` at each sample time `t` (increasing),
+/// weighting each value by the time it stands for (trapezoids), so uneven samples average
+/// correctly. Linear in the number of samples (prefix sums over a sliding window).
 fn moving_average(values: &[f64], times: &[f64], width: f64) -> Vec<f64> {
     let n = values.len();
+    let weight = |j: usize| {
+        let left = if j > 0 { times[j] - times[j - 1] } else { 0.0 };
+        let right = if j + 1 < n {
+            times[j + 1] - times[j]
+        } else {
+            0.0
+        };
+        (left + right) / 2.0
+    };
+    // sums[j]: the weights and weighted values of samples before j.
+    let mut sums = Vec::with_capacity(n + 1);
+    sums.push((0.0, 0.0));
+    for j in 0..n {
+        let (w, wv) = sums[j];
+        sums.push((w + weight(j), wv + weight(j) * values[j]));
+    }
+    let (mut lo, mut hi) = (0, 0);
     (0..n)
         .map(|i| {
-            let (lo, hi) = (times[i] - width / 2.0, times[i] + width / 2.0);
-            let (mut sum, mut weight) = (0.0, 0.0);
-            for j in 0..n {
-                if times[j] < lo || times[j] > hi {
-                    continue;
-                }
-                let left = if j > 0 { times[j] - times[j - 1] } else { 0.0 };
-                let right = if j + 1 < n {
-                    times[j + 1] - times[j]
-                } else {
-                    0.0
-                };
-                let w = (left + right) / 2.0;
-                sum += w * values[j];
-                weight += w;
+            while times[lo] < times[i] - width / 2.0 {
+                lo += 1;
             }
-            if weight > 0.0 {
-                sum / weight
+            while hi < n && times[hi] <= times[i] + width / 2.0 {
+                hi += 1;
+            }
+            let w = sums[hi].0 - sums[lo].0;
+            if w > 0.0 {
+                (sums[hi].1 - sums[lo].1) / w
             } else {
                 values[i]
             }
@@ -141,11 +150,7 @@ mod tests {
         }
         for i in 0..=157 {
             let a = i as f64 * 0.01;
-            p.push(DVec3::new(
-                -(10.0 * (1.0 - a.cos())),
-                0.0,
-                10.0 * a.sin(),
-            ));
+            p.push(DVec3::new(-(10.0 * (1.0 - a.cos())), 0.0, 10.0 * a.sin()));
             t.push(1.0 + i as f64 * 0.01);
         }
         let up = vec![DVec3::Y; p.len()];

@@ -6,6 +6,7 @@
 //! as possible (rotation-minimizing frames), [`bank::roll`](crate::bank_roll) adds a roll into turns. The
 //! [`Frame`]s become rotations with [`rotations`], normalized and sign-continuous.
 
+pub(crate) mod along;
 pub(crate) mod bank;
 pub(crate) mod rmf;
 pub(crate) mod up;

@@ -42,13 +42,16 @@ pub fn frames(points: &[DVec3], tangents: &[DVec3], up: DVec3, closed: bool) -> 
 fn reflect_twice(x0: DVec3, x1: DVec3, t0: DVec3, t1: DVec3, r: DVec3) -> DVec3 {
     let v1 = x1 - x0;
     let c1 = v1.dot(v1);
-    let (r_l, t_l) = if c1 > 0.0 {
+    if c1 == 0.0 {
+        // No chord (a corner passed in place): one reflection would mirror the frame, so the
+        // normal turns with the tangent by the smallest rotation instead.
+        return perpendicular(DQuat::from_rotation_arc(t0, t1) * r, t1);
+    }
+    let (r_l, t_l) = {
         (
             r - (2.0 / c1) * v1.dot(r) * v1,
             t0 - (2.0 / c1) * v1.dot(t0) * v1,
         )
-    } else {
-        (r, t0)
     };
     let v2 = t1 - t_l;
     let c2 = v2.dot(v2);

@@ -16,6 +16,7 @@ mod write;
 use crate::error::{Error, ErrorKind, Result};
 use crate::gltf::Asset;
 use crate::gltf::animation;
+use crate::math::frame::along::OrientOptions;
 use crate::math::reparam::ReparamOptions;
 use crate::ops::estimate::{self, DEFAULT_MAX_OUTPUT};
 use crate::ops::follow::{self, FollowOverrides, FollowSpec};
@@ -28,6 +29,9 @@ pub use report::{ChannelReport, Report, Totals};
 pub struct BakeOptions {
     /// How each channel is resampled.
     pub reparam: ReparamOptions,
+    /// How movers along splines (unless their binding says otherwise) and baked translation
+    /// channels are turned to face along their motion.
+    pub orient: OrientOptions,
     /// Bake only animations with these names (or indices); empty means all.
     pub animations: Vec<String>,
     /// Bake only channels targeting nodes with these names (or indices); empty means all.

@@ -12,6 +12,7 @@ use crate::gltf::Asset;
 use crate::gltf::document::Document;
 use crate::gltf::follow_path::{FollowPath, follow_paths};
 use crate::gltf::names::Names;
+use crate::math::frame::along::Orient;
 use crate::math::speed::SpeedCurve;
 
 /// A binding with everything resolved.
@@ -73,6 +74,7 @@ fn from_document(doc: &Document, f: FollowPath) -> Binding {
                 .animation
                 .unwrap_or_else(|| DEFAULT_FOLLOW_ANIMATION.to_string()),
             from: "extras",
+            orient: f.orient.unwrap_or_default().name(),
         },
         speed,
         timing_asked: false,
@@ -94,7 +96,7 @@ fn from_command_line(
     mover: usize,
     previous: Option<Binding>,
 ) -> Binding {
-    let (duration, velocity, start, speed, speed_text, animation) = match previous {
+    let (duration, velocity, start, speed, speed_text, animation, orient) = match previous {
         Some(b) => (
             b.info.duration,
             b.info.velocity,
@@ -102,6 +104,7 @@ fn from_command_line(
             b.speed,
             b.info.speed,
             b.info.animation,
+            b.info.orient,
         ),
         None => (
             None,
@@ -110,6 +113,7 @@ fn from_command_line(
             SpeedCurve::default(),
             SpeedCurve::default().to_string(),
             DEFAULT_FOLLOW_ANIMATION.into(),
+            Orient::None.name(),
         ),
     };
     Binding {
@@ -124,6 +128,7 @@ fn from_command_line(
             speed: speed_text,
             animation,
             from: "command-line",
+            orient,
         },
         speed,
         timing_asked: false,
@@ -146,6 +151,9 @@ fn overridden(mut b: Binding, overrides: &FollowOverrides) -> Binding {
     }
     if let Some(a) = &overrides.animation {
         b.info.animation = a.clone();
+    }
+    if let Some(o) = overrides.orient {
+        b.info.orient = o.name();
     }
     b
 }

@@ -17,6 +17,7 @@ use std::str::FromStr;
 
 use serde::Serialize;
 
+use crate::math::frame::along::Orient;
 use crate::math::speed::SpeedCurve;
 use crate::ops::report::{Reason, Status};
 
@@ -70,6 +71,8 @@ pub struct FollowOverrides {
     pub speed: Option<SpeedCurve>,
     /// Animation to write into.
     pub animation: Option<String>,
+    /// How movers turn along their paths (the rest of the orientation settings are the bake's).
+    pub orient: Option<Orient>,
 }
 
 /// A binding, as `arcbake inspect` lists it.
@@ -95,6 +98,8 @@ pub struct BindingInfo {
     pub animation: String,
     /// `extras` or `command-line`.
     pub from: &'static str,
+    /// How the mover turns along the path: `none`, `up` or `rmf`.
+    pub orient: &'static str,
 }
 
 /// What happened to one binding in a bake.

@@ -3,6 +3,9 @@
 
 use std::path::Path;
 
+use glam::DVec3;
+
+use crate::math::frame::Axis;
 use crate::math::speed::SpeedCurve;
 use crate::ops::follow::FollowSpec;
 use crate::text::short_number as short;
@@ -40,6 +43,43 @@ pub(super) fn finite(name: &str, v: &f64) -> Result<(), String> {
     } else {
         Err(format!("{name} must be a number, found {}", short(*v)))
     }
+}
+
+/// An angle in degrees in `[0, 90]`.
+pub(super) fn degrees(name: &str, v: &f64) -> Result<(), String> {
+    if v.is_finite() && (0.0..=90.0).contains(v) {
+        Ok(())
+    } else {
+        Err(format!(
+            "{name} must be between 0 and 90 degrees, found {}",
+            short(*v)
+        ))
+    }
+}
+
+/// One of a node's axes: `+X`, `-X`, `+Y`, `-Y`, `+Z`, `-Z`.
+pub(super) fn axis(name: &str, v: &str) -> Result<(), String> {
+    Axis::parse(v)
+        .map(|_| ())
+        .ok_or_else(|| format!("{name} must be +X, -X, +Y, -Y, +Z or -Z, found {v:?}"))
+}
+
+/// `X,Y,Z`: three finite numbers, not all zero.
+pub(super) fn parse_vector(text: &str) -> Option<DVec3> {
+    let parts: Vec<f64> = text
+        .split(',')
+        .map(|p| p.trim().parse::<f64>().ok().filter(|x| x.is_finite()))
+        .collect::<Option<_>>()?;
+    let [x, y, z] = parts[..] else { return None };
+    let v = DVec3::new(x, y, z);
+    (v.length() > 0.0 && v.length().is_finite()).then_some(v)
+}
+
+/// A direction `X,Y,Z` (see [`parse_vector`]).
+pub(super) fn direction(name: &str, v: &str) -> Result<(), String> {
+    parse_vector(v)
+        .map(|_| ())
+        .ok_or_else(|| format!("{name} must be three numbers X,Y,Z, not all zero, found {v:?}"))
 }
 
 /// One of the names of `choices` (`a or b`, `a, b or c`).

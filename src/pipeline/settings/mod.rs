@@ -18,6 +18,8 @@ use crate::gltf::SaveOptions;
 use crate::gltf::access::Access;
 use crate::gltf::speed_table::read_speed;
 use crate::math::arclen::{DEFAULT_ACCURACY, Method};
+use crate::math::frame::Axis;
+use crate::math::frame::along::{Orient, OrientOptions};
 use crate::math::reparam::{DEFAULT_FPS, OutputInterpolation, ReparamOptions, Timing};
 use crate::math::speed::SpeedCurve;
 use crate::ops::bake::BakeOptions;
@@ -26,6 +28,21 @@ use crate::ops::follow::{DEFAULT_FOLLOW_START, FollowOverrides, FollowSpec};
 use crate::size::ByteSize;
 
 pub use declare::{Flag, FlagKind};
+
+/// The values of `orient`: the name, what it does (for `--help`), and the mode.
+const ORIENTS: &[(&str, &str, Orient)] = &[
+    ("none", "leave the rotation as it is", Orient::None),
+    (
+        "up",
+        "forward along the motion, up in the vertical plane through it (no roll)",
+        Orient::Up,
+    ),
+    (
+        "rmf",
+        "forward along the motion, up turned as little as possible (rotation-minimizing)",
+        Orient::Rmf,
+    ),
+];
 
 /// The values of `interpolation`: the name, what it writes (for `--help`), and what it asks for.
 const INTERPOLATIONS: &[(&str, &str, OutputInterpolation)] = &[
@@ -168,6 +185,70 @@ declare::settings! {
         check: checks::finite,
     }
 
+    /// Turn movers to face along their motion: none, up or rmf.
+    ///
+    /// Applies to movers along splines and to baked translation channels: a rotation channel
+    /// is written beside the translation (replacing the node's rotation channel in that
+    /// animation). A mover's extras.follow_path "orient" is used when this is not given.
+    orient: String {
+        flag: choice("MODE", ORIENTS),
+        heading: "Orientation",
+        default: Some(Orient::None.name().to_string()),
+        shown: Some(Orient::None.name().to_string()),
+        layer: replace,
+        check: |name: &str, v: &String| checks::one_of(name, v, ORIENTS),
+    }
+
+    /// The world's up for --orient, as X,Y,Z.
+    up_vector: String {
+        flag: value("X,Y,Z"),
+        heading: "Orientation",
+        default: Some("0,1,0".to_string()),
+        shown: Some("0,1,0".to_string()),
+        layer: replace,
+        check: checks::direction,
+    }
+
+    /// The node's own axis that faces forward: +Z, -Z, +X, -X, +Y or -Y.
+    forward: String {
+        flag: value("AXIS"),
+        heading: "Orientation",
+        default: None,
+        shown: Some("+Z; -Z for a node with a camera".to_string()),
+        layer: replace,
+        check: checks::axis,
+    }
+
+    /// The node's own axis that points up: +Z, -Z, +X, -X, +Y or -Y.
+    up_axis: String {
+        flag: value("AXIS"),
+        heading: "Orientation",
+        default: Some("+Y".to_string()),
+        shown: Some("+Y".to_string()),
+        layer: replace,
+        check: checks::axis,
+    }
+
+    /// Roll into turns by atan(FACTOR · v² · κ / 9.81); 0 does not bank.
+    bank: f64 {
+        flag: value("FACTOR"),
+        heading: "Orientation",
+        default: Some(0.0),
+        shown: Some("0".to_string()),
+        layer: replace,
+        check: checks::finite,
+    }
+
+    /// The largest bank angle, degrees.
+    bank_limit: f64 {
+        flag: value("DEGREES"),
+        heading: "Orientation",
+        default: Some(45.0),
+        shown: Some("45".to_string()),
+        layer: replace,
+        check: checks::degrees,
+    }
+
     /// Arc-length accuracy relative to the path length.
     accuracy: f64 {
         flag: value("A"),
@@ -308,7 +389,9 @@ impl Settings {
             .collect::<Result<_, _>>()
             .map_err(setting("follow"))?;
         let animations = self.animation.clone().unwrap_or_default();
+        let orient = self.orient_options()?;
         let follow_overrides = FollowOverrides {
+            orient: self.orient.is_some().then_some(orient.mode),
             duration: self.duration,
             velocity: self.velocity,
             start: self.start,
@@ -320,6 +403,7 @@ impl Settings {
             },
         };
         let bake = BakeOptions {
+            orient,
             reparam,
             animations,
             nodes: self.node.clone().unwrap_or_default(),
@@ -332,6 +416,48 @@ impl Settings {
             embed: self.embed.unwrap_or(false),
         };
         Ok((bake, save))
+    }
+}
+
+impl Settings {
+    /// The orientation these settings ask for (checked), library defaults where unset.
+    ///
+    /// # Errors
+    ///
+    /// [`ErrorKind::Setting`] when the forward and up axes are one line.
+    fn orient_options(&self) -> Result<OrientOptions, ErrorKind> {
+        let defaults = OrientOptions::default();
+        let axis = |v: &Option<String>| v.as_deref().and_then(Axis::parse);
+        let options = OrientOptions {
+            mode: self
+                .orient
+                .as_deref()
+                .and_then(Orient::parse)
+                .unwrap_or(defaults.mode),
+            world_up: self
+                .up_vector
+                .as_deref()
+                .and_then(checks::parse_vector)
+                .unwrap_or(defaults.world_up),
+            forward: axis(&self.forward),
+            up_axis: axis(&self.up_axis).unwrap_or(defaults.up_axis),
+            bank: self.bank.unwrap_or(defaults.bank),
+            bank_limit: self.bank_limit.map_or(defaults.bank_limit, f64::to_radians),
+        };
+        let forward = [options.forward_of(false), options.forward_of(true)];
+        if let Some(f) = forward.into_iter().find(|f| f.parallel(options.up_axis)) {
+            return Err(ErrorKind::Setting {
+                name: "up-axis".into(),
+                problem: format!(
+                    "up-axis {} is on one line with the forward axis {}",
+                    self.up_axis.as_deref().unwrap_or("+Y"),
+                    self.forward
+                        .as_deref()
+                        .unwrap_or(if f == Axis::PosZ { "+Z" } else { "-Z" })
+                ),
+            });
+        }
+        Ok(options)
     }
 }
 
