@@ -21,7 +21,7 @@ use crate::error::ErrorKind;
 /// A new `FLOAT` accessor to add, already encoded.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct NewAccessor {
-    /// `"SCALAR"` or `"VEC3"`.
+    /// `"SCALAR"`, `"VEC3"` or `"VEC4"`.
     pub kind: &'static str,
     /// Number of elements.
     pub count: usize,
@@ -54,6 +54,25 @@ impl NewAccessor {
         }
         NewAccessor {
             kind: "VEC3",
+            count,
+            bytes,
+            bounds: None,
+        }
+    }
+}
+
+impl NewAccessor {
+    /// A `VEC4` accessor of `values` (rotations as `x, y, z, w`).
+    pub(crate) fn vec4s(values: impl ExactSizeIterator<Item = glam::Vec4>) -> Self {
+        let count = values.len();
+        let mut bytes = Vec::with_capacity(count * 16);
+        for v in values {
+            for c in v.to_array() {
+                bytes.extend_from_slice(&c.to_le_bytes());
+            }
+        }
+        NewAccessor {
+            kind: "VEC4",
             count,
             bytes,
             bounds: None,

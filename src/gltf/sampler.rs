@@ -50,6 +50,13 @@ pub(crate) fn new(input: usize, output: usize, interpolation: Interpolation) -> 
     sampler
 }
 
+/// A new channel that turns `node` (its `rotation`) with the animation's sampler `sampler`.
+pub(crate) fn rotation_channel(sampler: usize, node: usize) -> Value {
+    let mut c = translation_channel(sampler, node);
+    json::set(&mut c["target"], "path", Value::from("rotation"));
+    c
+}
+
 /// A new channel that moves `node`'s translation with the animation's sampler `sampler`.
 pub(crate) fn translation_channel(sampler: usize, node: usize) -> Value {
     json::object([

@@ -7,6 +7,7 @@ pub(crate) mod compare;
 pub(crate) mod estimate;
 pub(crate) mod follow;
 pub(crate) mod inspect;
+pub(crate) mod orient;
 #[cfg(feature = "plot")]
 pub(crate) mod plot;
 pub(crate) mod report;

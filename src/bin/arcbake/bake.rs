@@ -253,8 +253,12 @@ fn print_movers(
                 fixed(f.t0_out.unwrap_or(0.0).into(), 3),
                 fixed(f.t1_out.unwrap_or(0.0).into(), 3),
                 fixed(f.path_length.unwrap_or(0.0), 6),
-                f.binding.animation
-            )?,
+                f.binding.animation,
+            )
+            .and_then(|()| match &f.orientation {
+                Some(o) => writeln!(err, "    {}", o.summary()),
+                None => Ok(()),
+            })?,
             Status::Skipped => writeln!(
                 err,
                 "{}",

@@ -273,9 +273,9 @@ impl Dense {
         let (f, u) = (forward.vector(), options.up_axis.vector());
         let mut worst: f64 = 0.0;
         let mut split = Vec::new();
-        for i in 0..keys.len() - 1 {
+        for (i, key) in keys[..keys.len() - 1].iter().enumerate() {
             let (a, b) = (self.key_at[i], self.key_at[i + 1]);
-            if keys[i].corner || b == a + 1 {
+            if key.corner || b == a + 1 {
                 continue;
             }
             let (ta, tb) = (f64::from(self.times[a]), f64::from(self.times[b]));

@@ -191,6 +191,9 @@ pub struct Reparameterized {
     pub speed_after: SpeedStats,
     /// Arc length at each of the source's keys (the path's integer parameters), from the table.
     pub key_lengths: Vec<f64>,
+    /// The path parameter `u` of every key of the new track (exactly the integer `k` at the
+    /// key of corner `k`), for what follows the motion (its orientation).
+    pub params: Vec<f64>,
 }
 
 /// Resamples `track` along its own path by arc length under `options.speed`.
@@ -323,7 +326,7 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
         length,
     };
     let (samples, mut residual) = place(&motion, &keys, &vertices);
-    let (new_track, refined) = match options.interpolation {
+    let (new_track, refined, params) = match options.interpolation {
         OutputInterpolation::Linear => linear_track(&motion, samples, &mut budget),
         OutputInterpolation::Cubic => cubic_track(&motion, samples, &mut budget),
     }
@@ -344,6 +347,7 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
         corners: source.corners.len(),
         speed_before: SpeedStats::default(),
         key_lengths: (0..n).map(|k| table.arclen_at_key(k)).collect(),
+        params,
     })
 }
 
@@ -436,12 +440,12 @@ fn place(motion: &Motion<'_>, keys: &[(f64, Kind)], vertices: &[Vec3]) -> (Vec<S
 
 /// LINEAR output: chords of a straight path lie on it; on a curved one, keys are added where a
 /// chord's midpoint strays from the true motion. Also returns the refinement's residual, if it
-/// refined.
+/// refined, and the keys' path parameters.
 fn linear_track(
     motion: &Motion<'_>,
     samples: Vec<Sample>,
     budget: &mut usize,
-) -> Result<(Track, Option<f64>), TrackError> {
+) -> Result<(Track, Option<f64>, Vec<f64>), TrackError> {
     let (samples, residual) = if motion.path.segments().iter().all(Cubic::is_line) {
         (samples, None)
     } else {
@@ -450,16 +454,18 @@ fn linear_track(
     };
     let times = samples.iter().map(|k| k.time).collect();
     let values = samples.iter().map(|k| k.value).collect();
-    Ok((Track::linear(times, values)?, residual))
+    let params = samples.iter().map(|k| k.u).collect();
+    Ok((Track::linear(times, values)?, residual, params))
 }
 
 /// CUBICSPLINE output: tangents from the exact derivative, keys added where the Hermite curve
-/// strays from the true motion. Also returns the refinement's residual.
+/// strays from the true motion. Also returns the refinement's residual and the keys' path
+/// parameters.
 fn cubic_track(
     motion: &Motion<'_>,
     samples: Vec<Sample>,
     budget: &mut usize,
-) -> Result<(Track, Option<f64>), TrackError> {
+) -> Result<(Track, Option<f64>, Vec<f64>), TrackError> {
     let mut keys: Vec<CubicKey> = samples.iter().map(|k| motion.cubic_key(*k)).collect();
     fix_infinite_rates(&mut keys);
     let (keys, residual) = motion.refine_cubic(keys, budget);
@@ -467,7 +473,12 @@ fn cubic_track(
     let values = keys.iter().map(|k| k.sample.value).collect();
     let ins = keys.iter().map(CubicKey::in_tangent).collect();
     let outs = keys.iter().map(CubicKey::out_tangent).collect();
-    Ok((Track::cubic(times, values, ins, outs)?, Some(residual)))
+    let params = keys.iter().map(|k| k.sample.u).collect();
+    Ok((
+        Track::cubic(times, values, ins, outs)?,
+        Some(residual),
+        params,
+    ))
 }
 
 /// Whether the extent of `values` is under [`PRECISION_ULPS`] `f32` steps of their largest

@@ -98,6 +98,7 @@ fn follow_first(asset: &mut Asset, options: &BakeOptions) -> Result<follow::Outc
         &options.follow,
         &options.follow_overrides,
         &options.reparam,
+        &options.orient,
     )?;
     // A filter may name the animation a binding creates: before the bindings, it matches nothing.
     let selected = select::select(&asset.doc, &before, options, false)?;

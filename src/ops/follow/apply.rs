@@ -3,6 +3,7 @@
 
 use std::collections::BTreeSet;
 
+use glam::DMat4;
 use rayon::prelude::*;
 
 use super::transform::transform_track;
@@ -14,6 +15,7 @@ use crate::gltf::document::Document;
 use crate::gltf::names::node_place;
 use crate::gltf::sampler;
 use crate::math::reparam::{Reparameterized, Skip, reparameterize_path};
+use crate::ops::orient::{Orientation, turn};
 use crate::ops::report::{Reason, Status};
 
 /// What [`apply`] did.
@@ -67,6 +69,7 @@ fn bake_one(doc: &Document, p: Planned) -> Result<(FollowReport, Option<Baked>),
         speed_cv_after: None,
         arclen_error: None,
         corner_keys: None,
+        orientation: None,
         notes: p.notes,
     };
     let start = p.info.start as f32;
@@ -87,10 +90,25 @@ fn bake_one(doc: &Document, p: Planned) -> Result<(FollowReport, Option<Baked>),
         }
         Ok(r) => {
             baked_report(&mut report, &r);
+            let orientation = Orientation {
+                path: &p.world,
+                corners: &p.corners,
+                to_world: DMat4::IDENTITY,
+                parent_world: p.parent_world,
+                mode: p.orient.mode,
+                forward: p.forward,
+                options: &p.orient,
+            };
+            let turned = turn(&orientation, &r, &p.reparam);
+            let rotation = turned.map(|t| {
+                report.orientation = Some(t.report);
+                t.encoded
+            });
             let baked = Baked {
                 info: p.info,
                 interpolation: r.track.interpolation(),
                 encoded: sampler::accessors(&r.track),
+                rotation,
             };
             Ok((report, Some(baked)))
         }

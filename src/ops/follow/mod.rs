@@ -19,6 +19,7 @@ use serde::Serialize;
 
 use crate::math::frame::along::Orient;
 use crate::math::speed::SpeedCurve;
+use crate::ops::orient::OrientReport;
 use crate::ops::report::{Reason, Status};
 
 pub(crate) use apply::{Outcome, apply};
@@ -130,6 +131,8 @@ pub struct FollowReport {
     pub arclen_error: Option<f64>,
     /// Corner keys added.
     pub corner_keys: Option<usize>,
+    /// The rotation written beside the translation, when the binding orients the mover.
+    pub orientation: Option<OrientReport>,
     /// Things worth knowing (animated nodes whose rest pose was used).
     pub notes: Vec<String>,
 }

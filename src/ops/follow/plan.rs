@@ -18,6 +18,8 @@ use crate::gltf::scene::Hierarchy;
 use crate::gltf::spline::spline_of;
 use crate::math::curve::cubic::Cubic;
 use crate::math::curve::path::Path;
+use crate::math::frame::Axis;
+use crate::math::frame::along::{Orient, OrientOptions};
 use crate::math::reparam::{OutputInterpolation, ReparamOptions, Timing, key_bound};
 use crate::math::speed::SpeedCurve;
 
@@ -37,6 +39,12 @@ pub(crate) struct Planned {
     pub(super) notes: Vec<String>,
     /// Whether the duration or velocity is the caller's (an override), not the file's.
     pub(super) timing_asked: bool,
+    /// The mover's parent's world matrix.
+    pub(super) parent_world: DMat4,
+    /// How the mover turns along the path (its binding's mode, the bake's other settings).
+    pub(super) orient: OrientOptions,
+    /// The mover's own forward axis.
+    pub(super) forward: Axis,
 }
 
 impl Planned {
@@ -90,6 +98,7 @@ pub(crate) fn plan(
     cli: &[FollowSpec],
     overrides: &FollowOverrides,
     reparam: &ReparamOptions,
+    orient: &OrientOptions,
 ) -> Result<Vec<Planned>, ErrorKind> {
     let bindings = bindings(asset, cli, overrides)?;
     if bindings.is_empty() {
@@ -100,7 +109,17 @@ pub(crate) fn plan(
     let cache = AccessorCache::new(asset.reader(), []);
     bindings
         .into_iter()
-        .map(|b| plan_one(asset, &cache, &hierarchy, &animated_above, b, reparam))
+        .map(|b| {
+            plan_one(
+                asset,
+                &cache,
+                &hierarchy,
+                &animated_above,
+                b,
+                reparam,
+                orient,
+            )
+        })
         .collect()
 }
 
@@ -128,6 +147,7 @@ fn plan_one(
     animated_above: &[Option<usize>],
     b: Binding,
     reparam: &ReparamOptions,
+    orient: &OrientOptions,
 ) -> Result<Planned, ErrorKind> {
     let info = b.info;
     let fail = |p: String| ErrorKind::Spline {
@@ -166,7 +186,18 @@ fn plan_one(
         },
         ..reparam.clone()
     };
+    let camera = asset
+        .doc
+        .item("nodes", info.mover)
+        .is_some_and(|n| n.get("camera").is_some());
+    let orient = OrientOptions {
+        mode: Orient::parse(info.orient).unwrap_or_default(),
+        ..orient.clone()
+    };
     Ok(Planned {
+        forward: orient.forward_of(camera),
+        orient,
+        parent_world: parent,
         kind: def.kind.name(),
         world,
         corners,

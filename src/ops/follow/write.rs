@@ -1,6 +1,7 @@
-//! Writing the baked bindings: each mover's channel goes into the animation its binding names
-//! (created if missing), replacing a translation channel that already moves the mover there, so
-//! that a baked file bakes again to the same result.
+//! Writing the baked bindings: each mover's channels go into the animation its binding names
+//! (created if missing), replacing a translation channel that already moves the mover there (and,
+//! when the mover is oriented, a rotation channel that turns it), so that a baked file bakes
+//! again to the same result.
 
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -18,6 +19,8 @@ pub(super) struct Baked {
     pub info: BindingInfo,
     pub interpolation: Interpolation,
     pub encoded: [edit::NewAccessor; 2],
+    /// The LINEAR rotation keys, when the mover is oriented along the path.
+    pub rotation: Option<[edit::NewAccessor; 2]>,
 }
 
 /// What writing did.
@@ -37,6 +40,8 @@ struct Slot {
     in_place: bool,
     mover: usize,
     interpolation: Interpolation,
+    /// A rotation channel (else a translation channel).
+    rotation: bool,
 }
 
 /// Writes the baked bindings' channels: into the named animation (created if missing), replacing
@@ -84,12 +89,19 @@ struct Prepared {
 fn prepare(asset: &mut Asset, channels: &[ChannelInfo], baked: Vec<Baked>) -> Prepared {
     // Read once: the first translation channel of each (animation, node), the users of each
     // sampler, and the first animation of each name.
-    let mut translation_of: BTreeMap<(usize, usize), &ChannelInfo> = BTreeMap::new();
+    // The key's last field: a rotation channel (else translation).
+    let mut channel_of: BTreeMap<(usize, usize, bool), &ChannelInfo> = BTreeMap::new();
     let mut users: BTreeMap<(usize, usize), usize> = BTreeMap::new();
     for c in channels {
         *users.entry((c.animation, c.sampler)).or_default() += 1;
-        if let (Some(n), Target::Translation) = (c.node, &c.target) {
-            translation_of.entry((c.animation, n)).or_insert(c);
+        match (c.node, &c.target) {
+            (Some(n), Target::Translation) => {
+                channel_of.entry((c.animation, n, false)).or_insert(c);
+            }
+            (Some(n), Target::Rotation) => {
+                channel_of.entry((c.animation, n, true)).or_insert(c);
+            }
+            _ => {}
         }
     }
     let names = Names::animations(&asset.doc);
@@ -118,22 +130,30 @@ fn prepare(asset: &mut Asset, channels: &[ChannelInfo], baked: Vec<Baked>) -> Pr
                 a
             }
         };
-        let existing = translation_of.get(&(anim, info.mover)).copied();
-        // The old sampler is rewritten in place when nothing else uses it.
-        let in_place = existing.filter(|c| users[&(anim, c.sampler)] == 1);
-        if let Some(c) = in_place {
-            candidates.insert(c.input);
-            candidates.insert(c.output);
-            rewritten.insert((anim, c.sampler));
+        let pieces = [
+            (false, b.interpolation, Some(b.encoded)),
+            (true, Interpolation::Linear, b.rotation),
+        ];
+        for (rotation, interpolation, encoded) in pieces {
+            let Some(encoded) = encoded else { continue };
+            let existing = channel_of.get(&(anim, info.mover, rotation)).copied();
+            // The old sampler is rewritten in place when nothing else uses it.
+            let in_place = existing.filter(|c| users[&(anim, c.sampler)] == 1);
+            if let Some(c) = in_place {
+                candidates.insert(c.input);
+                candidates.insert(c.output);
+                rewritten.insert((anim, c.sampler));
+            }
+            slots.push(Slot {
+                animation: anim,
+                existing: existing.map(|c| (c.channel, c.sampler)),
+                in_place: in_place.is_some(),
+                mover: info.mover,
+                interpolation,
+                rotation,
+            });
+            requests.extend(encoded);
         }
-        slots.push(Slot {
-            animation: anim,
-            existing: existing.map(|c| (c.channel, c.sampler)),
-            in_place: in_place.is_some(),
-            mover: info.mover,
-            interpolation: b.interpolation,
-        });
-        requests.extend(b.encoded);
     }
     Prepared {
         slots,
@@ -169,7 +189,11 @@ fn point_channel(asset: &mut Asset, slot: &Slot, input: usize, output: usize) ->
             samplers.push(sampler::new(input, output, slot.interpolation));
             let s = samplers.len() - 1;
             let channels = json::array_mut(animation, "channels");
-            channels.push(sampler::translation_channel(s, slot.mover));
+            channels.push(if slot.rotation {
+                sampler::rotation_channel(s, slot.mover)
+            } else {
+                sampler::translation_channel(s, slot.mover)
+            });
             channels.len() - 1
         }
     }
