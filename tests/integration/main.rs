@@ -19,6 +19,7 @@
 //! - `trust_json`: the JSON read exactly: integer fields, repeated keys, number text kept.
 //! - `writing`: what the writer does with shared data, filters, copies, folders and buffers.
 //! - `splines`: movers bound to every kind of spline node, checked in world space; three.js.
+//! - `orient`: rotation along the path, played as a viewer plays it, against frames computed here.
 //! - `properties`: invariants over generated tracks (proptest).
 //! - `trust_limits`: bounded work and memory, collapsed outputs and messages on hostile files.
 
@@ -37,6 +38,7 @@ mod corpus;
 mod hardening;
 mod invalid;
 mod mutation;
+mod orient;
 mod plots;
 mod properties;
 mod regressions;
