@@ -5,7 +5,7 @@
 //! the bank formula.
 
 use arcbake::{ArclenTable, Method, SpeedCurve, SplineKind, Target, Track};
-use glam::{DMat4, DQuat, DVec3, Vec3};
+use glam::{DMat4, DQuat, DVec3};
 use serde_json::{Value, json};
 
 use crate::builder::Builder;
@@ -542,7 +542,7 @@ fn a_flat_circle_banks_by_the_formula() {
             // Into the turn: the up axis leans towards the centre.
             assert!(up.dot(-p) > 0.0);
             // The forward axis still along the tangent.
-            let u = path.nearest(Vec3::from(p.as_vec3()).as_dvec3(), 0.0, path.end());
+            let u = path.nearest(p, 0.0, path.end());
             let tangent = path.deriv(u).normalize();
             assert!((q * DVec3::Z).angle_between(tangent) < 1e-3);
             if let Some(prev) = previous {
