@@ -169,6 +169,8 @@ fn translation(asset: &arcbake::Asset, mover: usize, animation: &str) -> Track {
 /// `S(τ)·L` at time `t` of a motion over `[t0, t1]`.
 struct Expected {
     path: arcbake::Path,
+    /// From the path's space to the world (for a baked channel, its parent's world matrix).
+    to_world: DMat4,
     table: ArclenTable,
     speed: SpeedCurve,
     t0: f64,
@@ -180,6 +182,7 @@ impl Expected {
         let table = ArclenTable::new(&path, Method::Gauss, 1e-10);
         Expected {
             path,
+            to_world: DMat4::IDENTITY,
             table,
             speed: speed.parse().unwrap(),
             t0,
@@ -194,7 +197,9 @@ impl Expected {
     }
 
     fn tangent(&self, t: f64) -> DVec3 {
-        self.path.deriv(self.u(t)).normalize()
+        self.to_world
+            .transform_vector3(self.path.deriv(self.u(t)))
+            .normalize()
     }
 }
 
@@ -552,4 +557,150 @@ fn a_flat_circle_banks_by_the_formula() {
         }
         eprintln!("bank: formula {formula:.4} rad, limit {limit}°, measured within 2e-3");
     }
+}
+
+/// A node moved by its own CUBICSPLINE translation (a rising arc) under a turned parent, with a
+/// rotation channel that shares the translation's times.
+fn driven_scene() -> Builder {
+    let mut b = Builder::new("arcbake tests");
+    let times: Vec<f32> = (0..=16).map(|i| i as f32 * 0.5).collect();
+    let p = |t: f32| {
+        let a = 0.45 * t;
+        [3.0 * a.cos(), 0.3 * t, 3.0 * a.sin() + 0.05 * t * t]
+    };
+    let input = b.times(&times);
+    let output = b.vec3s(&crate::builder::cubic_outputs(&times, p));
+    let still = b.quats(&vec![[0.0, 0.0, 0.0, 1.0]; times.len()]);
+    let car = b.node(json!({ "name": "Car" }));
+    let base = b.node(
+        json!({ "name": "Base", "children": [car], "translation": [2.0, 0.0, 1.0],
+        "rotation": [0.0, 0.25881905, 0.0, 0.96592583] }),
+    );
+    b.push(
+        "animations",
+        json!({ "name": "Drive",
+            "samplers": [Builder::sampler(input, output, "CUBICSPLINE"),
+                         Builder::sampler(input, still, "LINEAR")],
+            "channels": [{ "sampler": 0, "target": { "node": car, "path": "translation" } },
+                         { "sampler": 1, "target": { "node": car, "path": "rotation" } }] }),
+    );
+    b.scene(&[base]);
+    b
+}
+
+#[test]
+fn a_baked_translation_channel_faces_along_its_new_motion() {
+    let b = driven_scene();
+    let input = scratch("orient_bake").join("in.gltf");
+    b.write_embedded(&input);
+    let source = arcbake::load(&input).unwrap();
+    let car = node_named(&source.json(), "Car");
+    let track = translation(&source, car, "Drive");
+    for (name, extra) in [
+        ("linear", vec![]),
+        ("cubic", vec!["--interpolation", "cubic"]),
+    ] {
+        let dir = out_dir(&format!("orient_bake_{name}"));
+        let out = dir.join("out.gltf");
+        let report = dir.join("report.json");
+        let mut args = vec![
+            "bake",
+            input.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--orient",
+            "up",
+            "--speed",
+            "ease-in-out",
+            "--report",
+            report.to_str().unwrap(),
+            "-q",
+        ];
+        args.extend(extra);
+        run_ok(&args);
+        let asset = arcbake::load(&out).unwrap();
+        let doc = asset.json();
+        // One rotation channel for the car in Drive: the old one, pointed at the new keys.
+        let rotations = asset
+            .channels()
+            .unwrap()
+            .into_iter()
+            .filter(|c| c.node == Some(car) && c.target == Target::Rotation)
+            .count();
+        assert_eq!(rotations, 1);
+        let r = rotation(&asset, car, "Drive").unwrap();
+        let mut e = Expected::new(track.path(), "ease-in-out", 0.0, 8.0);
+        e.to_world = world(&doc, node_named(&doc, "Base"));
+        let [at_keys, between, level_keys, level_between] =
+            forward_errors(&r, &e, parent_rotation(&doc, car), DVec3::Z, DVec3::Y);
+        eprintln!(
+            "baked {name}: {} rotation keys; forward off {at_keys:.2e} at keys, {between:.2e} \
+             between; right axis off level {level_keys:.2e}, {level_between:.2e}",
+            r.times.len()
+        );
+        assert!(at_keys < 1e-4 && between < 2e-3, "{at_keys} {between}");
+        assert!(level_keys < 1e-4 && level_between < 2e-3);
+        let report: Value =
+            serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+        let text = report.to_string();
+        assert!(
+            text.contains("was replaced by its orientation along the path"),
+            "{text}"
+        );
+        assert!(text.contains("\"orientation\":{\"mode\":\"up\""), "{text}");
+    }
+}
+
+#[test]
+fn at_a_polyline_corner_the_mover_turns_within_one_frame() {
+    let mut b = Builder::new("arcbake tests");
+    let input = b.times(&[0.0, 1.0, 2.0, 3.0]);
+    let output = b.vec3s(&[
+        [0.0, 0.0, 0.0],
+        [4.0, 0.0, 0.0],
+        [4.0, 0.0, 4.0],
+        [0.0, 1.0, 4.0],
+    ]);
+    let node = b.node(json!({ "name": "Mover" }));
+    b.push(
+        "animations",
+        json!({ "name": "Square", "samplers": [Builder::sampler(input, output, "LINEAR")],
+            "channels": [{ "sampler": 0, "target": { "node": node, "path": "translation" } }] }),
+    );
+    b.scene(&[node]);
+    let path = scratch("orient_corner").join("in.gltf");
+    b.write_embedded(&path);
+    let out = out_dir("orient_corner").join("out.glb");
+    run_ok([
+        "bake",
+        path.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--orient",
+        "rmf",
+        "-q",
+    ]);
+    let asset = arcbake::load(&out).unwrap();
+    let r = rotation(&asset, node, "Square").unwrap();
+    let t = translation(&asset, node, "Square");
+    let legs = [DVec3::X, DVec3::Z, DVec3::new(-4.0, 1.0, 0.0).normalize()];
+    // Constant speed: the corners are reached at these times.
+    let total = 4.0 + 4.0 + 17f64.sqrt();
+    let corners = [4.0 / total * 3.0, 8.0 / total * 3.0];
+    let frame = 1.0 / 30.0;
+    for i in 0..=3000 {
+        let time = i as f64 / 1000.0;
+        let leg = corners.iter().filter(|&&c| time > c).count();
+        let settled = corners.iter().all(|&c| time <= c || time >= c + frame);
+        if !settled {
+            continue;
+        }
+        let forward = r.at(time) * DVec3::Z;
+        let angle = forward.angle_between(legs[leg]);
+        assert!(
+            angle < 1e-4,
+            "at {time} s facing {forward}, {angle} rad off leg {leg}"
+        );
+    }
+    assert!(t.times().len() > 2);
 }

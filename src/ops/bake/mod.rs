@@ -10,6 +10,7 @@ mod copies;
 mod data;
 mod report;
 mod resample;
+mod rotate;
 mod select;
 mod write;
 
@@ -76,17 +77,29 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
     let channels = animation::channels(&asset.doc).map_err(fail)?;
     let selected = select::after_bindings(&asset.doc, &channels, options, &followed.generated)
         .map_err(fail)?;
-    let mut groups =
-        resample::resample(asset, &channels, &selected, &options.reparam).map_err(fail)?;
+    let mut groups = resample::resample(
+        asset,
+        &channels,
+        &selected,
+        &options.reparam,
+        &options.orient,
+    )
+    .map_err(fail)?;
     let written = if options.keep_original {
         copies::write(asset, &channels, &selected, &mut groups)
     } else {
         write::in_place(asset, &channels, &selected, &mut groups)
     }
     .map_err(fail)?;
-    Ok(report::build(
-        options, &channels, &selected, &groups, written, followed,
-    ))
+    let turns: Vec<_> = groups
+        .works
+        .iter_mut()
+        .flat_map(|w| w.turns.iter_mut())
+        .collect();
+    let turned = rotate::write(asset, turns, &written.names).map_err(fail)?;
+    let mut report = report::build(options, &channels, &selected, &groups, written, followed);
+    report.notes.extend(turned.notes);
+    Ok(report)
 }
 
 /// The movers along splines, baked first (the channels they write are new motion, not

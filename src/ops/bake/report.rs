@@ -9,6 +9,7 @@ use super::resample::{Groups, Work};
 use super::write::Written;
 use crate::gltf::animation::{ChannelInfo, Target};
 use crate::ops::follow::{FollowReport, Outcome};
+use crate::ops::orient::OrientReport;
 use crate::ops::report::{Reason, Status, VERSION};
 
 /// One channel's line of the report.
@@ -60,6 +61,8 @@ pub struct ChannelReport {
     pub corner_keys: Option<usize>,
     /// Name of the animation written (with `--keep-original`, the `.baked` copy).
     pub written_to: Option<String>,
+    /// With `--orient`, the rotation channel written beside it for its node.
+    pub orientation: Option<OrientReport>,
 }
 
 /// Totals over a report's channels.
@@ -188,6 +191,7 @@ fn channel_report(
         arclen_error: None,
         corner_keys: None,
         written_to: None,
+        orientation: None,
     };
     let Some(group) = group else {
         let (reason, message) = if ch.target == Target::Translation {
@@ -225,6 +229,11 @@ fn channel_report(
             line.speed_cv_after = Some(baked.cv);
             line.arclen_error = Some(baked.arclen_error);
             line.corner_keys = Some(baked.corners);
+            line.orientation = group
+                .turns
+                .iter()
+                .find(|t| t.animation == ch.animation && Some(t.node) == ch.node)
+                .map(|t| t.report.clone());
             line.written_to = written
                 .get(&ch.animation)
                 .cloned()

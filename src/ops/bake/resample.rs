@@ -7,6 +7,7 @@ use std::collections::{BTreeMap, HashMap};
 use rayon::prelude::*;
 
 use super::data;
+use super::rotate::{self, Mover, Turn};
 use crate::error::ErrorKind;
 use crate::gltf::Asset;
 use crate::gltf::animation::ChannelInfo;
@@ -14,6 +15,7 @@ use crate::gltf::cache::AccessorCache;
 use crate::gltf::edit::NewAccessor;
 use crate::gltf::sampler;
 use crate::gltf::tracks::read_track_from;
+use crate::math::frame::along::OrientOptions;
 use crate::math::reparam::{ReparamOptions, Reparameterized, Skip, Timing, reparameterize};
 use crate::math::track::{Interpolation, Track};
 
@@ -25,6 +27,8 @@ pub(super) struct Work {
     pub result: Result<Summary, Skip>,
     /// The new input and output accessors, encoded while resampling.
     pub encoded: Option<[NewAccessor; 2]>,
+    /// With `--orient`, the rotation of each node the baked motion moves.
+    pub turns: Vec<Turn>,
 }
 
 /// The source sampler, as the report describes it.
@@ -72,6 +76,7 @@ impl Groups {
                         source: None,
                         result: Err(Skip::Step),
                         encoded: None,
+                        turns: Vec::new(),
                     });
                     works.len() - 1
                 });
@@ -100,8 +105,15 @@ pub(super) fn resample(
     channels: &[ChannelInfo],
     selected: &[bool],
     options: &ReparamOptions,
+    orient: &OrientOptions,
 ) -> Result<Groups, ErrorKind> {
     let mut groups = Groups::new(channels, selected);
+    let mut movers: Vec<Vec<Mover>> = vec![Vec::new(); groups.works.len()];
+    for (key, list) in rotate::targets(asset, channels, selected, orient)? {
+        if let Some(&w) = groups.work_of.get(&key) {
+            movers[w].extend(list);
+        }
+    }
     let plan = groups
         .works
         .iter()
@@ -112,7 +124,8 @@ pub(super) fn resample(
     let outcomes: Vec<Result<(), ErrorKind>> = groups
         .works
         .par_iter_mut()
-        .map(|work| resample_one(&cache, work, options))
+        .zip(&movers)
+        .map(|(work, movers)| resample_one(&cache, work, options, movers, orient))
         .collect();
     drop(cache);
     outcomes.into_iter().collect::<Result<(), ErrorKind>>()?;
@@ -126,6 +139,8 @@ fn resample_one(
     cache: &AccessorCache<'_>,
     work: &mut Work,
     options: &ReparamOptions,
+    movers: &[Mover],
+    orient: &OrientOptions,
 ) -> Result<(), ErrorKind> {
     let track = read_track_from(cache, &work.info)?;
     let result = reparameterize(&track, options);
@@ -138,6 +153,7 @@ fn resample_one(
     }
     work.source = Some(source_summary(&track, &result));
     work.result = result.map(|r| {
+        work.turns = rotate::turns(movers, &track, &r, options, orient);
         work.encoded = Some(sampler::accessors(&r.track));
         summary(&r)
     });
