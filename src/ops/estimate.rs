@@ -14,6 +14,7 @@ use crate::gltf::cache::AccessorCache;
 use crate::gltf::names::Names;
 use crate::gltf::tracks::read_track_from;
 use crate::math::arclen::Method;
+use crate::math::frame::along::{MAX_ADDED, Orient, OrientOptions};
 use crate::math::reparam::{OutputInterpolation, ReparamOptions, Timing, key_bound};
 use crate::math::speed::SpeedCurve;
 use crate::math::track::Interpolation;
@@ -31,7 +32,7 @@ pub const DEFAULT_MAX_OUTPUT: u64 = 4 << 30;
 /// [`key_bound`] keys (from its duration, key rate and source keys) of 16 bytes (LINEAR: a time
 /// and a position) or 40 bytes (CUBICSPLINE: a time, a position and two tangents); with the
 /// `uniform:M` method, the largest chord table (16 bytes an entry, `M` entries a segment) is
-/// added. It reads only the samplers' key times (and with a velocity their values, for an
+/// added; with `orient`, each oriented node's rotation keys (see `rotation_bytes`). It reads only the samplers' key times (and with a velocity their values, for an
 /// upper bound of the length); nothing is resampled.
 ///
 /// # Errors
@@ -44,6 +45,7 @@ pub(crate) fn check(
     selected: &[bool],
     planned: &[Planned],
     options: &ReparamOptions,
+    orient: &OrientOptions,
     limit: u64,
 ) -> Result<(), ErrorKind> {
     let cubic = options.interpolation == OutputInterpolation::Cubic;
@@ -51,8 +53,9 @@ pub(crate) fn check(
     let mut bound = Bound::new(options.method);
     for p in planned {
         let (keys, bytes) = p.key_bound();
+        let turned = if p.orients() { rotation_bytes(keys) } else { 0 };
         bound.add(
-            keys as u64 * bytes as u64,
+            (keys as u64 * bytes as u64).saturating_add(turned),
             &|| p.place(&asset.doc),
             keys,
             p.segments(),
@@ -75,9 +78,34 @@ pub(crate) fn check(
             || options.speed != SpeedCurve::Constant
             || ch.interpolation == Interpolation::CubicSpline;
         let most = key_bound(duration, options.fps, keys, refines);
-        bound.add(most as u64 * per_key, &|| ch.place(), most, keys - 1);
+        let turned = if orient.mode == Orient::None {
+            0
+        } else {
+            let nodes = channels
+                .iter()
+                .zip(selected)
+                .filter(|(c, s)| {
+                    **s && c.node.is_some()
+                        && (c.input, c.output, c.interpolation)
+                            == (ch.input, ch.output, ch.interpolation)
+                })
+                .count() as u64;
+            rotation_bytes(most).saturating_mul(nodes)
+        };
+        bound.add(
+            (most as u64 * per_key).saturating_add(turned),
+            &|| ch.place(),
+            most,
+            keys - 1,
+        );
     }
     bound.within(limit)
+}
+
+/// The most bytes of the rotation keys that orient a motion of `keys` translation keys: as many
+/// keys and at most [`MAX_ADDED`] more, of 20 bytes each (a time and a quaternion).
+fn rotation_bytes(keys: usize) -> u64 {
+    (keys as u64).saturating_add(MAX_ADDED as u64) * 20
 }
 
 /// The distinct source samplers of the `selected` channels that will be resampled: not STEP,

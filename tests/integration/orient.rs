@@ -704,3 +704,41 @@ fn at_a_polyline_corner_the_mover_turns_within_one_frame() {
     }
     assert!(t.times().len() > 2);
 }
+
+#[test]
+fn the_rail_sample_turns_its_camera_and_drone_along_their_paths() {
+    let out = out_dir("orient_rail_sample").join("rail.glb");
+    let r = run_ok([
+        "bake",
+        crate::util::samples().join("rail.gltf").to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "-v",
+    ]);
+    assert!(
+        r.stderr.contains("rotation (up, -Z forward, +Y up)"),
+        "{}",
+        r.stderr
+    );
+    let asset = arcbake::load(&out).unwrap();
+    let doc = asset.json();
+    for (mover, forward) in [("Camera", DVec3::NEG_Z), ("Drone", DVec3::Z)] {
+        let n = node_named(&doc, mover);
+        let rot = rotation(&asset, n, "RailMove").expect("a rotation channel");
+        let t = translation(&asset, n, "RailMove");
+        let to_world = parent_rotation(&doc, n);
+        // Facing the way the baked translation moves (its chords, so within their turn).
+        for w in t.times().windows(2) {
+            let mid = (f64::from(w[0]) + f64::from(w[1])) / 2.0;
+            let (a, b) = (t.sample(w[0]).as_dvec3(), t.sample(w[1]).as_dvec3());
+            let Some(chord) = (to_world * (b - a)).try_normalize() else {
+                continue;
+            };
+            let facing = to_world * rot.at(mid) * forward;
+            assert!(
+                facing.angle_between(chord) < 2e-2,
+                "{mover} at {mid} s faces {facing}, moves {chord}"
+            );
+        }
+    }
+}

@@ -39,7 +39,8 @@ pub fn write_all(dir: &Path) {
 /// centripetal Catmull–Rom spline in the extras of a node inside a moved and turned "Set", shown
 /// by a line mesh beside it; the drone's loop is a closed B-spline through waypoint children.
 /// Both movers are bound in their extras (constant speed for the camera, ease-in-out for the
-/// drone), so `arcbake bake samples/rail.gltf -o rail.glb` writes the "RailMove" animation.
+/// drone), and turn to face along their paths (`orient: up`; the camera looks down its -Z), so
+/// `arcbake bake samples/rail.gltf -o rail.glb` writes the "RailMove" animation.
 pub fn rail() -> Builder {
     let mut b = Builder::new(GENERATOR);
     let g = ground(&mut b);
@@ -133,7 +134,8 @@ pub fn rail() -> Builder {
         "camera": cam,
         "translation": [-5.0, 1.6, 4.0],
         "rotation": [-0.0499792, -0.3246995, -0.0172363, 0.9444],
-        "extras": { "follow_path": { "path": "Rail", "duration": 8.0, "animation": "RailMove" } }
+        "extras": { "follow_path": { "path": "Rail", "duration": 8.0, "animation": "RailMove",
+            "orient": "up" } }
     }));
     let drone_mat = b.material("Drone", [0.1, 0.6, 0.9, 1.0]);
     let drone_mesh = b.box_mesh("Drone", [0.15, 0.06, 0.15], drone_mat);
@@ -141,7 +143,7 @@ pub fn rail() -> Builder {
         "name": "Drone",
         "mesh": drone_mesh,
         "extras": { "follow_path": { "path": "DroneLoop", "duration": 8.0, "speed": "ease-in-out",
-            "animation": "RailMove" } }
+            "animation": "RailMove", "orient": "up" } }
     }));
     b.scene(&[g, set, camera, drone]);
     b

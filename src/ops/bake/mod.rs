@@ -116,6 +116,14 @@ fn follow_first(asset: &mut Asset, options: &BakeOptions) -> Result<follow::Outc
     // A filter may name the animation a binding creates: before the bindings, it matches nothing.
     let selected = select::select(&asset.doc, &before, options, false)?;
     let limit = options.max_output.unwrap_or(DEFAULT_MAX_OUTPUT);
-    estimate::check(asset, &before, &selected, &planned, &options.reparam, limit)?;
+    estimate::check(
+        asset,
+        &before,
+        &selected,
+        &planned,
+        &options.reparam,
+        &options.orient,
+        limit,
+    )?;
     follow::apply(asset, planned)
 }

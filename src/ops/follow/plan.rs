@@ -63,6 +63,11 @@ impl Planned {
         place(doc, &self.info)
     }
 
+    /// Whether the mover is turned along the path (it gets a rotation channel too).
+    pub(crate) fn orients(&self) -> bool {
+        self.orient.mode != Orient::None
+    }
+
     /// Segments of the path in world space.
     pub(crate) fn segments(&self) -> usize {
         self.world.segment_count()
