@@ -63,7 +63,8 @@ pub struct Job {
 /// # Errors
 ///
 /// [`discover_with`]'s; [`ErrorKind::Unsupported`] for pictures in a build without the `plot`
-/// feature; [`ErrorKind::Usage`] when `-o` is given more than one file, two
+/// feature; [`ErrorKind::Usage`] when the settings give a forward and an up axis on one line,
+/// `-o` is given more than one file, two
 /// inputs would be written to the same output, or `--out-dir` is an input folder or inside one;
 /// [`ErrorKind::Overwrite`] when a file would be written over a file the run reads (an input,
 /// or a buffer or image file of one; `-o` naming the input and `--in-place` replace the input,
@@ -76,6 +77,9 @@ pub fn plan_files(options: &BatchOptions) -> Result<Vec<Job>, Error> {
         )));
     }
     refuse_output_inside_inputs(options)?;
+    if let Some(problem) = options.settings.axes_conflict() {
+        return Err(Error::of_run(ErrorKind::Usage(problem)));
+    }
     let found = discover_with(
         &options.inputs,
         options.config.as_deref(),

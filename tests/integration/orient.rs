@@ -470,6 +470,114 @@ fn a_vertical_loop_in_rmf_turns_over_without_a_flip() {
     eprintln!("vertical loop: up axis off the projected RMF by {worst:.2e} rad at most");
     assert!(worst < 2e-3, "{worst}");
     assert!(upside_down, "the loop turns the mover over at the top");
+
+    // In `up` mode the loop passes the vertical: the up axis is blended there, without a flip,
+    // and the report says so.
+    let report = out_dir("orient_vertical_loop_up").join("report.json");
+    let (_, r, _) = bake_one(
+        "orient_vertical_loop_up",
+        &b,
+        &["--orient", "up", "--report", report.to_str().unwrap()],
+    );
+    for w in r.keys.windows(2) {
+        let (a, b) = (w[0] * DVec3::Y, w[1] * DVec3::Y);
+        assert!(a.angle_between(b) < 0.2, "the up axis flipped: {a} → {b}");
+    }
+    let v = crate::util::file_report(&report);
+    let near = v["follow"][0]["orientation"]["near_vertical_keys"]
+        .as_u64()
+        .unwrap();
+    assert!(near > 0, "{}", v["follow"][0]);
+    let at_keys = forward_errors(&r, &e, DQuat::IDENTITY, DVec3::Z, DVec3::Y)[0];
+    assert!(at_keys < 1e-4, "{at_keys}");
+}
+
+#[test]
+fn axes_are_chosen_on_the_command_line_and_checked() {
+    let points = rail_points();
+    let b = one_mover(&points, false, json!({ "path": "Path", "duration": 4.0 }));
+    let (asset, r, _) = bake_one(
+        "orient_axes",
+        &b,
+        &[
+            "--orient",
+            "up",
+            "--forward",
+            "-X",
+            "--up-axis",
+            "-Z",
+            "--up-vector",
+            "0,-1,0",
+        ],
+    );
+    let doc = asset.json();
+    let path = world_path(&doc, node_named(&doc, "Path"), &points, false);
+    let e = Expected::new(path, "constant", 0.0, 4.0);
+    let [at_keys, between, level, _] =
+        forward_errors(&r, &e, DQuat::IDENTITY, DVec3::NEG_X, DVec3::NEG_Z);
+    assert!(
+        at_keys < 1e-4 && between < 2e-3 && level < 1e-4,
+        "{at_keys} {between} {level}"
+    );
+    // With the world up -Y, the node's up axis (-Z) points down.
+    assert!((r.at(2.0) * DVec3::NEG_Z).y < -0.5);
+    // Axes on one line are refused, naming the setting.
+    let input = scratch("orient_axes_refused").join("in.gltf");
+    b.write_embedded(&input);
+    let out = out_dir("orient_axes_refused").join("out.glb");
+    let bad = crate::util::run([
+        "bake",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--orient",
+        "up",
+        "--up-axis",
+        "+Z",
+    ]);
+    assert_eq!(bad.code, 1, "{}", bad.stderr);
+    assert!(
+        bad.stderr
+            .contains("up-axis +Z is on one line with the forward axis +Z"),
+        "{}",
+        bad.stderr
+    );
+    assert!(!out.exists());
+    // Both axes on the command line: refused for the run, before any file is read.
+    let bad = crate::util::run([
+        "bake",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--forward",
+        "-Y",
+        "--up-axis",
+        "+Y",
+    ]);
+    assert_eq!(bad.code, 1, "{}", bad.stderr);
+    assert!(!bad.stderr.contains("in.gltf"), "{}", bad.stderr);
+    assert!(
+        bad.stderr
+            .contains("up-axis +Y is on one line with the forward axis -Y"),
+        "{}",
+        bad.stderr
+    );
+    assert!(!out.exists());
+    let bad = crate::util::run([
+        "bake",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--bank-limit",
+        "100",
+    ]);
+    assert_eq!(bad.code, 2, "{}", bad.stderr);
+    assert!(
+        bad.stderr
+            .contains("bank-limit must be between 0 and 90 degrees"),
+        "{}",
+        bad.stderr
+    );
 }
 
 #[test]

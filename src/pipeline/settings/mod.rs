@@ -420,6 +420,20 @@ impl Settings {
 }
 
 impl Settings {
+    /// When this layer gives both `forward` and `up-axis` and they are one line, the message
+    /// (a usage error on the command line: no file can be baked with them).
+    pub fn axes_conflict(&self) -> Option<String> {
+        let forward = Axis::parse(self.forward.as_deref()?)?;
+        let up = Axis::parse(self.up_axis.as_deref()?)?;
+        forward.parallel(up).then(|| {
+            format!(
+                "up-axis {} is on one line with the forward axis {}",
+                self.up_axis.as_deref().unwrap_or_default(),
+                self.forward.as_deref().unwrap_or_default()
+            )
+        })
+    }
+
     /// The orientation these settings ask for (checked), library defaults where unset.
     ///
     /// # Errors
