@@ -850,3 +850,36 @@ fn the_rail_sample_turns_its_camera_and_drone_along_their_paths() {
         }
     }
 }
+
+#[test]
+fn plot_draws_heading_arrows_on_the_path_of_an_oriented_node() {
+    let dir = out_dir("orient_plot");
+    let svg = dir.join("rail.svg");
+    run_ok([
+        "plot",
+        crate::util::samples().join("rail.gltf").to_str().unwrap(),
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("\nheading\n"), "no heading legend");
+    // Seven arrows a path, two paths: the arrow colour's strokes.
+    let strokes = text.to_uppercase().matches("#149646").count();
+    assert!(strokes >= 14, "{strokes} heading strokes");
+    // Without --orient nothing is oriented: no arrows.
+    let plain = dir.join("plain.svg");
+    run_ok([
+        "plot",
+        crate::util::samples()
+            .join("cubic_orbit.glb")
+            .to_str()
+            .unwrap(),
+        "-o",
+        plain.to_str().unwrap(),
+    ]);
+    assert!(
+        !std::fs::read_to_string(&plain)
+            .unwrap()
+            .contains("\nheading\n")
+    );
+}

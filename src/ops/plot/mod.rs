@@ -1,10 +1,14 @@
 //! Before/after pictures of baked channels: speed against time, normalized distance against
 //! time with the target `S(τ)`, and the path seen from above with dots at equal time steps, so
-//! uneven spacing shows at a glance. 1200×800 pages, two channels a page; PNG or SVG.
+//! uneven spacing shows at a glance (and small arrows where the node faces, when it is oriented
+//! along its path). 1200×800 pages, two channels a page; PNG or SVG.
 
+mod heading;
 mod render;
 
 use std::path::{Path, PathBuf};
+
+use glam::DVec3;
 
 use crate::error::{Error, ErrorKind, Result};
 use crate::gltf::Asset;
@@ -19,8 +23,15 @@ use crate::ops::series;
 
 /// The translation channels of `after` that differ from their counterpart in `before`
 /// (same animation — or its `.baked` copy — and channel), or have none (movers along splines):
-/// `(title, before track, after track)`.
-fn changed_channels(before: &Asset, after: &Asset) -> Result<Vec<(String, Option<Track>, Track)>> {
+/// `(title, before track, after track, after headings)`.
+#[allow(
+    clippy::type_complexity,
+    reason = "one row of the picture, unpacked at once"
+)]
+fn changed_channels(
+    before: &Asset,
+    after: &Asset,
+) -> Result<Vec<(String, Option<Track>, Track, Vec<(DVec3, DVec3)>)>> {
     let b_channels = before.channels()?;
     let a_channels = after.channels()?;
     let b_names = crate::gltf::names::animation_names(&before.doc);
@@ -65,7 +76,13 @@ fn changed_channels(before: &Asset, after: &Asset) -> Result<Vec<(String, Option
             .clone()
             .or(ch.node.map(|n| format!("node {n}")))
             .unwrap_or_default();
-        out.push((format!("{anim} / {node}"), before_track, after_track));
+        let arrows = heading::headings(after, &a_channels, ch, &after_track)?;
+        out.push((
+            format!("{anim} / {node}"),
+            before_track,
+            after_track,
+            arrows,
+        ));
     }
     Ok(out)
 }
@@ -115,7 +132,7 @@ pub(crate) fn stage(
     }
     let pictures: Vec<render::ChannelPicture> = changed_channels(before, after)?
         .into_iter()
-        .map(|(title, b, a)| {
+        .map(|(title, b, a, headings)| {
             let after = series::track_series(&a);
             let before = b.as_ref().map(series::track_series);
             let target = series::target(speed, f64::from(a.start()), f64::from(a.end()));
@@ -129,6 +146,7 @@ pub(crate) fn stage(
                 before,
                 after,
                 target,
+                headings,
             }
         })
         .collect();

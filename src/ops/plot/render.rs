@@ -25,6 +25,8 @@ const fn rgb(c: [u8; 3]) -> RGBColor {
     RGBColor(c[0], c[1], c[2])
 }
 const TARGET: RGBColor = RGBColor(90, 90, 90);
+/// The colour of the heading arrows.
+const HEADING: RGBColor = RGBColor(20, 150, 70);
 const FONT: &str = "sans-serif";
 
 /// The coordinates of every panel: `f64` on both axes.
@@ -39,6 +41,8 @@ pub(crate) struct ChannelPicture {
     /// `S(τ)` over the baked time range.
     pub target: Vec<(f64, f64)>,
     pub plane: (DVec3, DVec3, DVec3),
+    /// `(position, unit heading)` of the baked node where it is oriented along its path.
+    pub headings: Vec<(DVec3, DVec3)>,
 }
 
 fn register_font() -> Result<(), String> {
@@ -258,7 +262,44 @@ fn plan_panel<DB: DrawingBackend>(
         .map_err(err)?
         .label("after")
         .legend(|(x, y)| Circle::new((x + 8, y), 3, AFTER.filled()));
+    let arrows = arrows(pic, 0.15 * half);
+    if !arrows.is_empty() {
+        c.draw_series(
+            arrows
+                .into_iter()
+                .map(|a| PathElement::new(a, style(HEADING, 2))),
+        )
+        .map_err(err)?
+        .label("heading")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], style(HEADING, 2)));
+    }
     legend(&mut c)
+}
+
+/// The heading arrows of `pic` in the path's plane, `size` long: a shaft from the node's
+/// position and two barbs at the tip. A heading across the plane is drawn shorter, as seen.
+fn arrows(pic: &ChannelPicture, size: f64) -> Vec<Vec<(f64, f64)>> {
+    pic.headings
+        .iter()
+        .filter_map(|&(p, d)| {
+            let (a, b) = (project(p, pic.plane), project(p + d, pic.plane));
+            let dir = b - a;
+            if !(dir.length() > 1e-9) {
+                return None;
+            }
+            let tip = a + dir * size;
+            let back = dir.normalize() * (0.35 * size * dir.length().min(1.0));
+            let side = back.perp() * 0.6;
+            let pt = |v: glam::DVec2| (v.x, v.y);
+            Some(vec![
+                pt(a),
+                pt(tip),
+                pt(tip - back + side),
+                pt(tip),
+                pt(tip - back - side),
+            ])
+        })
+        .collect()
 }
 
 /// The page files for `file` and `pages` pages: `FILE`, `FILE-2`, `FILE-3`, …
