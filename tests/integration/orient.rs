@@ -828,6 +828,15 @@ fn the_rail_sample_turns_its_camera_and_drone_along_their_paths() {
         "{}",
         r.stderr
     );
+    let listed = run_ok([
+        "inspect",
+        crate::util::samples().join("rail.gltf").to_str().unwrap(),
+    ]);
+    assert!(
+        listed.stdout.contains("into 'RailMove', orient up"),
+        "{}",
+        listed.stdout
+    );
     let asset = arcbake::load(&out).unwrap();
     let doc = asset.json();
     for (mover, forward) in [("Camera", DVec3::NEG_Z), ("Drone", DVec3::Z)] {

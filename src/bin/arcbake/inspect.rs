@@ -66,7 +66,7 @@ fn print_splines(out: &mut impl Write, inspection: &Inspection) -> std::io::Resu
     Ok(())
 }
 
-/// The bindings: mover, path, timing, speed curve, animation.
+/// The bindings: mover, path, timing, speed curve, animation, orientation.
 fn print_bindings(out: &mut impl Write, inspection: &Inspection) -> std::io::Result<()> {
     if inspection.bindings.is_empty() {
         return Ok(());
@@ -78,9 +78,14 @@ fn print_bindings(out: &mut impl Write, inspection: &Inspection) -> std::io::Res
             (None, Some(v)) => format!("{} units/s", arcbake::short_number(v)),
             (None, None) => format!("{} s (default)", arcbake::DEFAULT_FOLLOW_DURATION),
         };
+        let orient = if b.orient == "none" {
+            String::new()
+        } else {
+            format!(", orient {}", b.orient)
+        };
         writeln!(
             out,
-            "  {} follows {}: {time} from {} s, {}, into '{}'",
+            "  {} follows {}: {time} from {} s, {}, into '{}'{orient}",
             label(b.mover_name.as_deref(), Some(b.mover)),
             label(b.path_name.as_deref(), Some(b.path)),
             arcbake::short_number(b.start),
