@@ -722,10 +722,16 @@ fn a_baked_translation_channel_faces_along_its_new_motion() {
             "ease-in-out",
             "--report",
             report.to_str().unwrap(),
-            "-q",
+            "-v",
         ];
         args.extend(extra);
-        run_ok(&args);
+        let run = run_ok(&args);
+        assert!(
+            run.stderr
+                .contains("    rotation (up, +Z forward, +Y up): "),
+            "{}",
+            run.stderr
+        );
         let asset = arcbake::load(&out).unwrap();
         let doc = asset.json();
         // One rotation channel for the car in Drive: the old one, pointed at the new keys.
@@ -890,5 +896,42 @@ fn plot_draws_heading_arrows_on_the_path_of_an_oriented_node() {
         !std::fs::read_to_string(&plain)
             .unwrap()
             .contains("\nheading\n")
+    );
+}
+
+#[test]
+fn with_keep_original_the_rotation_goes_into_the_baked_copy() {
+    let b = driven_scene();
+    let input = scratch("orient_keep").join("in.gltf");
+    b.write_embedded(&input);
+    let out = out_dir("orient_keep").join("out.glb");
+    run_ok([
+        "bake",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--orient",
+        "up",
+        "--keep-original",
+        "-q",
+    ]);
+    let asset = arcbake::load(&out).unwrap();
+    let car = node_named(&asset.json(), "Car");
+    let original = rotation(&asset, car, "Drive").unwrap();
+    assert!(
+        original
+            .keys
+            .iter()
+            .all(|q| (*q - DQuat::IDENTITY).length() < 1e-7),
+        "the original rotation is untouched"
+    );
+    assert_eq!(original.times.len(), 17);
+    let baked = rotation(&asset, car, "Drive.baked").expect("the copy is oriented");
+    assert!(baked.times.len() > 17);
+    assert!(
+        baked
+            .keys
+            .iter()
+            .any(|q| (*q - DQuat::IDENTITY).length() > 0.1)
     );
 }

@@ -222,7 +222,11 @@ fn print_channels(err: &mut impl Write, report: &Report) -> std::io::Result<()> 
                 fixed(c.speed_cv_before.unwrap_or(0.0), 4),
                 fixed(c.speed_cv_after.unwrap_or(0.0), 4),
                 c.arclen_error.unwrap_or(0.0),
-            )?,
+            )
+            .and_then(|()| match &c.orientation {
+                Some(o) => writeln!(err, "    {}", o.summary()),
+                None => Ok(()),
+            })?,
             Status::Skipped => writeln!(
                 err,
                 "  skipped  {anim} / {node} ({}): {}",
