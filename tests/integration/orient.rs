@@ -935,3 +935,36 @@ fn with_keep_original_the_rotation_goes_into_the_baked_copy() {
             .any(|q| (*q - DQuat::IDENTITY).length() > 0.1)
     );
 }
+
+#[test]
+fn arcbake_toml_orients_a_folder() {
+    let root = scratch("orient_toml");
+    driven_scene().write_embedded(&root.join("drive.gltf"));
+    std::fs::write(
+        root.join("arcbake.toml"),
+        "orient = \"rmf\"\nforward = \"+X\"\nbank = 0.3\n",
+    )
+    .unwrap();
+    let out = out_dir("orient_toml");
+    run_ok([
+        "bake",
+        root.to_str().unwrap(),
+        "--out-dir",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    let asset = arcbake::load(out.join("drive.gltf")).unwrap();
+    let doc = asset.json();
+    let car = node_named(&doc, "Car");
+    let r = rotation(&asset, car, "Drive").unwrap();
+    let track = translation(
+        &arcbake::load(root.join("drive.gltf")).unwrap(),
+        car,
+        "Drive",
+    );
+    let mut e = Expected::new(track.path(), "constant", 0.0, 8.0);
+    e.to_world = world(&doc, node_named(&doc, "Base"));
+    let [at_keys, between, _, _] =
+        forward_errors(&r, &e, parent_rotation(&doc, car), DVec3::X, DVec3::Y);
+    assert!(at_keys < 1e-4 && between < 2e-3, "{at_keys} {between}");
+}
