@@ -63,6 +63,7 @@ pub(crate) struct Turned {
 /// to the world; the node's parent's world rotation; the mode and the node's axes.
 pub(crate) struct Orientation<'a> {
     pub path: &'a Path,
+    /// The path's corners, increasing.
     pub corners: &'a [usize],
     pub to_world: DMat4,
     pub parent_world: DMat4,
@@ -116,7 +117,8 @@ pub(crate) fn turn(
         .zip(&r.params)
         .enumerate()
         .map(|(i, (&time, &u))| {
-            let corner = i < last && u.fract() == 0.0 && o.corners.contains(&(u as usize));
+            let corner =
+                i < last && u.fract() == 0.0 && o.corners.binary_search(&(u as usize)).is_ok();
             let side = if corner || i == last {
                 Side::Before
             } else {
