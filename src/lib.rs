@@ -82,6 +82,7 @@ pub use ops::follow::{
     FollowOverrides, FollowReport, FollowSpec,
 };
 pub use ops::inspect::{Inspection, PathInfo, SplineInfo, inspect};
+pub use ops::orient::{MAX_ORIENTED_KEYS, OrientReport};
 #[cfg(feature = "plot")]
 pub use ops::plot::{PLOT_SIZE, plot};
 pub use ops::report::{Reason, Status, VERSION};

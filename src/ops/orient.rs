@@ -13,6 +13,10 @@ use crate::math::frame::Axis;
 use crate::math::frame::along::{MotionKey, MotionPoint, Orient, OrientOptions, orient};
 use crate::math::reparam::{ReparamOptions, Reparameterized};
 
+/// Most keys of a motion that is oriented: the frames of every key are held at once (about 200
+/// bytes a key), so a longer motion keeps its rotation, and the report says why.
+pub const MAX_ORIENTED_KEYS: usize = 1_000_000;
+
 /// What orienting a motion did, as the report says it.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct OrientReport {
@@ -34,11 +38,16 @@ pub struct OrientReport {
     pub max_angle_between: f64,
     /// Whether the motion is a closed loop (in `rmf`, its seam's twist is spread over it).
     pub closed: bool,
+    /// Why no rotation was written, when none was.
+    pub skipped: Option<String>,
 }
 
 impl OrientReport {
     /// A line for the log: `rotation (up, +Z forward): 120 keys, 4 added, …`.
     pub fn summary(&self) -> String {
+        if let Some(why) = &self.skipped {
+            return format!("rotation ({}): not written: {why}", self.mode);
+        }
         let mut s = format!(
             "rotation ({}, {} forward, {} up): {} keys, {} added between",
             self.mode, self.forward, self.up_axis, self.keys, self.added_keys
@@ -55,7 +64,8 @@ impl OrientReport {
 
 /// A motion's rotation keys, in the node's parent space, encoded, with their report.
 pub(crate) struct Turned {
-    pub encoded: [NewAccessor; 2],
+    /// `None` when the motion has more than [`MAX_ORIENTED_KEYS`] keys (the report says so).
+    pub encoded: Option<[NewAccessor; 2]>,
     pub report: OrientReport,
 }
 
@@ -88,6 +98,26 @@ pub(crate) fn turn(
 ) -> Option<Turned> {
     if o.mode == Orient::None {
         return None;
+    }
+    if r.track.len() > MAX_ORIENTED_KEYS {
+        return Some(Turned {
+            encoded: None,
+            report: OrientReport {
+                mode: o.mode.name(),
+                forward: axis_name(o.forward),
+                up_axis: axis_name(o.options.up_axis),
+                keys: 0,
+                added_keys: 0,
+                near_vertical_keys: 0,
+                max_angle_between: 0.0,
+                closed: false,
+                skipped: Some(format!(
+                    "the motion has {} keys, more than the {MAX_ORIENTED_KEYS} that are oriented \
+                     (lower --fps)",
+                    r.track.len()
+                )),
+            },
+        });
     }
     let table = ArclenTable::new(o.path, reparam.method, reparam.accuracy);
     let track = &r.track;
@@ -161,12 +191,13 @@ pub(crate) fn turn(
         near_vertical_keys: oriented.blended,
         max_angle_between: oriented.between,
         closed,
+        skipped: None,
     };
     Some(Turned {
-        encoded: [
+        encoded: Some([
             NewAccessor::times(&oriented.times),
             NewAccessor::vec4s(rotations.into_iter()),
-        ],
+        ]),
         report,
     })
 }

@@ -968,3 +968,34 @@ fn arcbake_toml_orients_a_folder() {
         forward_errors(&r, &e, parent_rotation(&doc, car), DVec3::X, DVec3::Y);
     assert!(at_keys < 1e-4 && between < 2e-3, "{at_keys} {between}");
 }
+
+#[test]
+fn a_motion_of_too_many_keys_keeps_its_rotation_and_says_why() {
+    let points = [DVec3::ZERO, DVec3::new(10.0, 0.0, 0.0)];
+    let mut b = Builder::new("arcbake tests");
+    let path = b.node(json!({ "name": "Path", "extras": { "path": {
+        "type": "linear", "points": points_json(&points) } } }));
+    let mover = b.node(json!({ "name": "Mover", "extras": { "follow_path": {
+        "path": "Path", "duration": 10.0, "orient": "up" } } }));
+    b.scene(&[path, mover]);
+    let input = scratch("orient_many").join("in.gltf");
+    b.write_embedded(&input);
+    let out = out_dir("orient_many").join("out.glb");
+    let r = run_ok([
+        "bake",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--fps",
+        "100005",
+        "-v",
+    ]);
+    assert!(
+        r.stderr
+            .contains("rotation (up): not written: the motion has 1000051 keys"),
+        "{}",
+        r.stderr
+    );
+    let asset = arcbake::load(&out).unwrap();
+    assert!(rotation(&asset, node_named(&asset.json(), "Mover"), "follow_path").is_none());
+}

@@ -104,7 +104,7 @@ pub(super) fn turns(
             turn(&o, r, reparam).map(|Turned { encoded, report }| Turn {
                 animation: t.animation,
                 node: t.node,
-                encoded: Some(encoded),
+                encoded,
                 report,
             })
         })

@@ -100,7 +100,7 @@ fn bake_one(doc: &Document, p: Planned) -> Result<(FollowReport, Option<Baked>),
                 options: &p.orient,
             };
             let turned = turn(&orientation, &r, &p.reparam);
-            let rotation = turned.map(|t| {
+            let rotation = turned.and_then(|t| {
                 report.orientation = Some(t.report);
                 t.encoded
             });
