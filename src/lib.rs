@@ -45,6 +45,10 @@ pub use math::arclen::{ArclenTable, ChordTable, DEFAULT_ACCURACY, GaussTable, Me
 pub use math::curve::cubic::{Cubic, Hodograph, Side};
 pub use math::curve::path::Path;
 pub use math::fit::{Fitted, Played, VERIFY_POINTS, fit, hermite};
+pub use math::frame::along::{
+    BANK_SMOOTHING, BETWEEN_TOLERANCE, MAX_ADDED, MotionKey, MotionPoint, Orient, OrientOptions,
+    Oriented, orient,
+};
 pub use math::frame::bank::{GRAVITY, roll as bank_roll};
 pub use math::frame::rmf::frames as rmf_frames;
 pub use math::frame::up::{BLEND_ANGLE, frames as up_frames};
@@ -79,6 +83,7 @@ pub use ops::follow::{
     FollowOverrides, FollowReport, FollowSpec,
 };
 pub use ops::inspect::{Inspection, PathInfo, SplineInfo, inspect};
+pub use ops::orient::{MAX_ORIENTED_KEYS, OrientReport};
 #[cfg(feature = "plot")]
 pub use ops::plot::{PLOT_SIZE, TargetCurve, plot};
 pub use ops::record::Record;

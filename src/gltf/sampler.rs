@@ -94,6 +94,13 @@ pub(crate) fn record(doc: &Document, animation: usize, sampler: usize) -> Option
         .cloned()
 }
 
+/// A new channel that turns `node` (its `rotation`) with the animation's sampler `sampler`.
+pub(crate) fn rotation_channel(sampler: usize, node: usize) -> Value {
+    let mut c = translation_channel(sampler, node);
+    json::set(&mut c["target"], "path", Value::from("rotation"));
+    c
+}
+
 /// A new channel that moves `node`'s translation with the animation's sampler `sampler`.
 pub(crate) fn translation_channel(sampler: usize, node: usize) -> Value {
     json::object([

@@ -10,12 +10,14 @@ mod copies;
 mod data;
 mod report;
 mod resample;
+mod rotate;
 mod select;
 mod write;
 
 use crate::error::{Error, ErrorKind, Result};
 use crate::gltf::Asset;
 use crate::gltf::animation;
+use crate::math::frame::along::OrientOptions;
 use crate::math::reparam::ReparamOptions;
 use crate::ops::estimate::{self, DEFAULT_MAX_OUTPUT};
 use crate::ops::follow::{self, FollowOverrides, FollowSpec};
@@ -28,6 +30,9 @@ pub use report::{ChannelReport, Report, Totals};
 pub struct BakeOptions {
     /// How each channel is resampled.
     pub reparam: ReparamOptions,
+    /// How movers along splines (unless their binding says otherwise) and baked translation
+    /// channels are turned to face along their motion.
+    pub orient: OrientOptions,
     /// Bake only animations with these names (or indices); empty means all.
     pub animations: Vec<String>,
     /// Bake only channels targeting nodes with these names (or indices); empty means all.
@@ -81,6 +86,7 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
         &selected,
         &options.reparam,
         !options.no_record,
+        &options.orient,
     )
     .map_err(fail)?;
     let written = if options.keep_original {
@@ -89,9 +95,15 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
         write::in_place(asset, &channels, &selected, &mut groups)
     }
     .map_err(fail)?;
-    Ok(report::build(
-        options, &channels, &selected, &groups, written, followed,
-    ))
+    let turns: Vec<_> = groups
+        .works
+        .iter_mut()
+        .flat_map(|w| w.turns.iter_mut())
+        .collect();
+    let turned = rotate::write(asset, turns, &written.names).map_err(fail)?;
+    let mut report = report::build(options, &channels, &selected, &groups, written, followed);
+    report.notes.extend(turned.notes);
+    Ok(report)
 }
 
 /// The movers along splines, baked first (the channels they write are new motion, not
@@ -103,10 +115,19 @@ fn follow_first(asset: &mut Asset, options: &BakeOptions) -> Result<follow::Outc
         &options.follow,
         &options.follow_overrides,
         &options.reparam,
+        &options.orient,
     )?;
     // A filter may name the animation a binding creates: before the bindings, it matches nothing.
     let selected = select::select(&asset.doc, &before, options, false)?;
     let limit = options.max_output.unwrap_or(DEFAULT_MAX_OUTPUT);
-    estimate::check(asset, &before, &selected, &planned, &options.reparam, limit)?;
+    estimate::check(
+        asset,
+        &before,
+        &selected,
+        &planned,
+        &options.reparam,
+        &options.orient,
+        limit,
+    )?;
     follow::apply(asset, planned, !options.no_record)
 }

@@ -7,6 +7,7 @@ use std::collections::{BTreeMap, HashMap};
 use rayon::prelude::*;
 
 use super::data;
+use super::rotate::{self, Mover, Turn};
 use crate::error::ErrorKind;
 use crate::gltf::Asset;
 use crate::gltf::animation::ChannelInfo;
@@ -14,6 +15,7 @@ use crate::gltf::cache::AccessorCache;
 use crate::gltf::edit::NewAccessor;
 use crate::gltf::sampler;
 use crate::gltf::tracks::read_track_from;
+use crate::math::frame::along::OrientOptions;
 use crate::math::reparam::{ReparamOptions, Reparameterized, Skip, Timing, reparameterize};
 use crate::math::track::{Interpolation, Track};
 use crate::ops::record::Record;
@@ -28,6 +30,8 @@ pub(super) struct Work {
     pub encoded: Option<[NewAccessor; 2]>,
     /// The record of the bake to write on its samplers (`None`: none, and an old one removed).
     pub record: Option<serde_json::Value>,
+    /// With `--orient`, the rotation of each node the baked motion moves.
+    pub turns: Vec<Turn>,
 }
 
 /// The source sampler, as the report describes it.
@@ -76,6 +80,7 @@ impl Groups {
                         result: Err(Skip::Step),
                         encoded: None,
                         record: None,
+                        turns: Vec::new(),
                     });
                     works.len() - 1
                 });
@@ -105,8 +110,15 @@ pub(super) fn resample(
     selected: &[bool],
     options: &ReparamOptions,
     record: bool,
+    orient: &OrientOptions,
 ) -> Result<Groups, ErrorKind> {
     let mut groups = Groups::new(channels, selected);
+    let mut movers: Vec<Vec<Mover>> = vec![Vec::new(); groups.works.len()];
+    for (key, list) in rotate::targets(asset, channels, selected, orient)? {
+        if let Some(&w) = groups.work_of.get(&key) {
+            movers[w].extend(list);
+        }
+    }
     let plan = groups
         .works
         .iter()
@@ -117,7 +129,8 @@ pub(super) fn resample(
     let outcomes: Vec<Result<(), ErrorKind>> = groups
         .works
         .par_iter_mut()
-        .map(|work| resample_one(&cache, work, options, record))
+        .zip(&movers)
+        .map(|(work, movers)| resample_one(&cache, work, options, record, movers, orient))
         .collect();
     drop(cache);
     outcomes.into_iter().collect::<Result<(), ErrorKind>>()?;
@@ -132,6 +145,8 @@ fn resample_one(
     work: &mut Work,
     options: &ReparamOptions,
     record: bool,
+    movers: &[Mover],
+    orient: &OrientOptions,
 ) -> Result<(), ErrorKind> {
     let track = read_track_from(cache, &work.info)?;
     let result = reparameterize(&track, options);
@@ -144,6 +159,7 @@ fn resample_one(
     }
     work.source = Some(source_summary(&track, &result));
     work.result = result.map(|r| {
+        work.turns = rotate::turns(movers, &track, &r, options, orient);
         work.encoded = Some(sampler::accessors(&r.track));
         if record {
             work.record = Some(Record::of_bake(options, &r).to_value());

@@ -1,10 +1,14 @@
 //! Before/after pictures of baked channels: speed against time, normalized distance against
 //! time with the target `S(τ)`, and the path seen from above with dots at equal time steps, so
-//! uneven spacing shows at a glance. 1200×800 pages, two channels a page; PNG or SVG.
+//! uneven spacing shows at a glance (and small arrows where the node faces, when it is oriented
+//! along its path). 1200×800 pages, two channels a page; PNG or SVG.
 
+mod heading;
 mod render;
 
 use std::path::{Path, PathBuf};
+
+use glam::DVec3;
 
 use crate::error::{Error, ErrorKind, Result};
 use crate::gltf::Asset;
@@ -29,8 +33,14 @@ pub enum TargetCurve<'a> {
 }
 
 /// A changed channel: its title, its tracks before (none for a mover along a spline) and after,
-/// and the curve its record names.
-type Changed = (String, Option<Track>, Track, Option<SpeedCurve>);
+/// the curve its record names, and its headings (position, direction) for the arrows.
+type Changed = (
+    String,
+    Option<Track>,
+    Track,
+    Option<SpeedCurve>,
+    Vec<(DVec3, DVec3)>,
+);
 
 /// The translation channels of `after` that differ from their counterpart in `before`
 /// (same animation — or its `.baked` copy — and channel), or have none (movers along splines).
@@ -80,11 +90,13 @@ fn changed_channels(before: &Asset, after: &Asset) -> Result<Vec<Changed>> {
             .or(ch.node.map(|n| format!("node {n}")))
             .unwrap_or_default();
         let recorded = Record::of(after, ch).and_then(|r| r.curve().ok());
+        let arrows = heading::headings(after, &a_channels, ch, &after_track)?;
         out.push((
             format!("{anim} / {node}"),
             before_track,
             after_track,
             recorded,
+            arrows,
         ));
     }
     Ok(out)
@@ -138,7 +150,7 @@ pub(crate) fn stage(
     let many = changed.len() > 1;
     let pictures: Vec<render::ChannelPicture> = changed
         .into_iter()
-        .map(|(title, b, a, recorded)| {
+        .map(|(title, b, a, recorded, headings)| {
             let after = series::track_series(&a);
             let before = b.as_ref().map(series::track_series);
             let speed = match (target, &recorded) {
@@ -165,6 +177,7 @@ pub(crate) fn stage(
                 before,
                 after,
                 target,
+                headings,
             }
         })
         .collect();
