@@ -169,4 +169,17 @@ mod tests {
         assert!((s.distance.last().unwrap().1 - 1.0).abs() < 1e-9);
         assert_eq!(s.dots.len(), DOTS);
     }
+
+    #[test]
+    fn the_readme_says_how_many_dots_a_path_gets() {
+        let readme = include_str!("../../README.md");
+        let said = format!("{DOTS} dots");
+        let every = format!("one every 1/{} of the duration", DOTS - 1);
+        assert!(readme.contains(&said), "the README does not say {said:?}");
+        assert!(readme.contains(&every), "the README does not say {every:?}");
+        assert!(
+            !readme.contains("40 equal time steps"),
+            "the README still says 40 dots"
+        );
+    }
 }

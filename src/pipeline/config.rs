@@ -17,6 +17,7 @@
 //! are relative to the config's folder; a table must lie inside the config's input root or a
 //! folder allowed. Unknown keys are an error that gives the line.
 
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 use globset::{Glob, GlobMatcher};
@@ -24,7 +25,7 @@ use serde::Deserialize;
 
 use crate::error::{Error, ErrorKind};
 use crate::gltf::access::{self, Access};
-use crate::pipeline::settings::{Settings, config_struct};
+use crate::pipeline::settings::{Settings, config_struct, parse_speed};
 
 /// The file name looked for at the root of the inputs.
 pub const CONFIG_FILE: &str = "arcbake.toml";
@@ -63,9 +64,9 @@ impl Config {
     /// # Errors
     ///
     /// An [`Error`] naming the file: [`ErrorKind::Read`] when it cannot be read, else
-    /// [`ErrorKind::Config`] with the line and column of a syntax error or unknown key, the
-    /// glob that does not parse, an `allow-outside` entry that is not a folder, or a speed
-    /// table outside the folders allowed.
+    /// [`ErrorKind::Config`] with the line and column of a syntax error, an unknown key, a
+    /// value out of range, an `allow-outside` entry that is not a folder, or a speed table
+    /// outside the folders allowed or invalid; or the glob that does not parse.
     pub fn load_in(path: &Path, access: &Access) -> Result<Config, Error> {
         let fail = |message: String| Error::new(path, ErrorKind::Config(message));
         let text =
@@ -83,14 +84,41 @@ impl Config {
             rules.push((r.glob.clone(), matcher, r.settings().resolve_paths(&root)));
         }
         let defaults = file.settings().resolve_paths(&root);
+        let layers: Vec<&Settings> = std::iter::once(&defaults)
+            .chain(rules.iter().map(|r| &r.2))
+            .collect();
+        // Each value checked here, once, with its place in the file (not once per input).
+        // Layer 0 is the file's defaults, layer i its rule i - 1.
+        let at = |layer: usize, name: &str, problem: String| {
+            let span = match layer {
+                0 => file.span_of(name),
+                i => file.rule[i - 1].span_of(name),
+            };
+            fail(format!("{}{problem}", place(&text, span)))
+        };
+        for (i, s) in layers.iter().enumerate() {
+            if let Err(ErrorKind::Setting { name, problem }) = s.check() {
+                return Err(at(i, &name, problem));
+            }
+        }
         let allowed = access.clone().allow(
             std::iter::once(&defaults)
                 .chain(rules.iter().map(|r| &r.2))
                 .flat_map(Settings::allowed_folders)
                 .filter(|f| f.is_dir()),
         );
-        for s in std::iter::once(&defaults).chain(rules.iter().map(|r| &r.2)) {
-            s.check_paths(&allowed).map_err(fail)?;
+        for (i, s) in layers.iter().enumerate() {
+            s.check_paths(&allowed).map_err(|problem| {
+                let key = if problem.starts_with("speed table") {
+                    "speed"
+                } else {
+                    "allow-outside"
+                };
+                at(i, key, problem)
+            })?;
+            if let Some(spec) = s.speed.as_deref().filter(|s| s.starts_with("table:")) {
+                parse_speed(spec).map_err(|problem| at(i, "speed", problem))?;
+            }
         }
         Ok(Config {
             path: path.to_path_buf(),
@@ -109,6 +137,17 @@ impl Config {
             .filter(|(_, m, _)| m.is_match(&text))
             .fold(self.defaults.clone(), |acc, (_, _, s)| acc.then(s))
     }
+}
+
+/// `line L, column C: ` of the byte `span.start` of `text` (both from 1), or nothing.
+fn place(text: &str, span: Option<Range<usize>>) -> String {
+    let Some(start) = span.map(|s| s.start).filter(|s| *s <= text.len()) else {
+        return String::new();
+    };
+    let before = text.get(..start).unwrap_or(text);
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().unwrap_or("").chars().count() + 1;
+    format!("line {line}, column {column}: ")
 }
 
 #[cfg(test)]

@@ -206,11 +206,10 @@ impl<'a> File<'a> {
     }
 
     /// The baked asset written in full, not yet in place (so that a failure leaves nothing and
-    /// the outcome says what is on disk), its folder created in a mirrored tree.
+    /// the outcome says what is on disk), its folder created when it is missing (a mirrored
+    /// tree, or `-o out/x.glb`), once the bake has succeeded.
     fn stage(&self, asset: &Asset, save: &SaveOptions) -> Result<Staged, Error> {
-        if matches!(self.options.output, Output::Dir(_)) {
-            create_folder_of(&self.job.output)?;
-        }
+        create_folder_of(&self.job.output)?;
         asset.stage(&self.job.output, save)
     }
 }

@@ -58,7 +58,9 @@ pub struct Job {
 ///
 /// # Errors
 ///
-/// [`discover_with`]'s; [`ErrorKind::Unsupported`] for pictures in a build without the `plot`
+/// [`ErrorKind::Setting`] of the run when a setting of `options.settings` is invalid (its
+/// `table:` file cannot be read or is not a table); [`discover_with`]'s (a config file's
+/// problems among them); [`ErrorKind::Unsupported`] for pictures in a build without the `plot`
 /// feature; [`ErrorKind::Usage`] when `-o` is given more than one file, two
 /// inputs would be written to the same output, or `--out-dir` is an input folder or inside one;
 /// [`ErrorKind::Overwrite`] when a file would be written over a file the run reads (an input,
@@ -71,6 +73,8 @@ pub fn plan_files(options: &BatchOptions) -> Result<Vec<Job>, Error> {
             "pictures (--plot) need arcbake's plot feature, which this build leaves out".into(),
         )));
     }
+    // The command line's own settings (a `table:` curve read), checked once for the run.
+    options.settings.options().map_err(Error::of_run)?;
     refuse_output_inside_inputs(options)?;
     let found = discover_with(
         &options.inputs,

@@ -192,9 +192,9 @@ fn the_destination_is_one_of_o_out_dir_or_in_place() {
     let x = dir.join("x.glb");
     let x = x.to_str().unwrap();
     let folder = input.to_str().unwrap();
-    // -o takes one file only.
+    // -o takes one file only: a usage error.
     let r = run(["bake", folder, "-o", x]);
-    assert_eq!(r.code, 1);
+    assert_eq!(r.code, 2);
     assert!(
         r.stderr
             .contains("-o writes one file, but the inputs hold 5: use --out-dir or --in-place"),
@@ -378,7 +378,7 @@ fn arcbake_toml_sets_defaults_and_rules_and_flags_win() {
             "--out-dir",
             fresh.to_str().unwrap(),
         ]);
-        assert_eq!(r.code, 1, "{text}");
+        assert_eq!(r.code, 2, "{text}: a usage error");
         assert!(
             r.stderr.contains("arcbake.toml") && r.stderr.contains(expected),
             "{text}: {}",
@@ -393,7 +393,7 @@ fn arcbake_toml_sets_defaults_and_rules_and_flags_win() {
         "--out-dir",
         fresh.to_str().unwrap(),
     ]);
-    assert_eq!(r.code, 1);
+    assert_eq!(r.code, 2);
     assert!(
         r.stderr.contains("unknown speed curve 'zoom'"),
         "{}",

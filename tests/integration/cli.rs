@@ -93,14 +93,6 @@ fn errors_name_the_file_and_write_nothing() {
         (
             vec![
                 sample("uneven_linear.gltf"),
-                "--speed".into(),
-                format!("table:{}", table.display()),
-            ],
-            "bad_table.json",
-        ),
-        (
-            vec![
-                sample("uneven_linear.gltf"),
                 "--animation".into(),
                 "Nope".into(),
             ],
@@ -125,9 +117,22 @@ fn errors_name_the_file_and_write_nothing() {
         );
         assert!(!out.exists(), "{args:?} wrote an output");
     }
-    // Output folders that do not exist, or outputs that are folders.
+    // A speed table the command line names is the user's to fix: a usage error.
+    let r = run([
+        "bake".to_string(),
+        sample("uneven_linear.gltf"),
+        "--speed".into(),
+        format!("table:{}", table.display()),
+        "-o".into(),
+        out.display().to_string(),
+    ]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("bad_table.json"), "{}", r.stderr);
+    assert!(!out.exists());
+    // Output folders that cannot be created, or outputs that are folders.
+    std::fs::write(dir.join("a_file"), "not a folder").unwrap();
     for (o, message) in [
-        (dir.join("no/such/folder/x.glb"), "does not exist"),
+        (dir.join("a_file/sub/x.glb"), "cannot create folder"),
         (dir.clone(), "must end in .gltf or .glb"),
         (dir.join("folder.glb"), "is a folder"),
     ] {

@@ -3,6 +3,8 @@
 //! - `cli`: the command line as scripts see it: exit codes, messages, help.
 //! - `batch`: folders, output trees, in place, broken files, arcbake.toml, cache, shards, jobs.
 //! - `check`: the CI gate's exit codes and the curve it compares with.
+//! - `first_hour`: what a new user meets: the README's examples as written, usage errors,
+//!   settings files blamed once, completions.
 //! - `plots`: before/after pictures, decoded and measured.
 //! - `compare`: before and after side by side: played by three.js, beads, two files, skins, the
 //!   page in headless Chromium.
@@ -34,6 +36,7 @@ mod check;
 mod cli;
 mod compare;
 mod corpus;
+mod first_hour;
 mod hardening;
 mod invalid;
 mod mutation;

@@ -181,7 +181,7 @@ fn svg_and_pages() {
         "-o",
         dir.join("x.jpg").to_str().unwrap(),
     ]);
-    assert_eq!(r.code, 1);
+    assert_eq!(r.code, 2, "a usage error");
     assert!(
         r.stderr.contains("x.jpg") && r.stderr.contains(".png or .svg"),
         "{}",

@@ -109,6 +109,17 @@ fn mkfifo(path: &Path) {
 /// The one `error:` line of a run, asserted to name `file` and say `what`.
 fn assert_refused(r: &Run, file: &str, what: &[&str]) {
     assert_eq!(r.code, 1, "refused with exit 1: {}", r.stderr);
+    assert_error_line(r, file, what);
+}
+
+/// As [`assert_refused`] for what the user asked (a setting, a config file, a speed table on
+/// the command line): a usage error, exit 2, about the run and not any input.
+fn assert_usage(r: &Run, file: &str, what: &[&str]) {
+    assert_eq!(r.code, 2, "refused as a usage error: {}", r.stderr);
+    assert_error_line(r, file, what);
+}
+
+fn assert_error_line(r: &Run, file: &str, what: &[&str]) {
     let line = r
         .stderr
         .lines()
@@ -325,7 +336,7 @@ fn allow_outside_widens_the_root_on_purpose() {
 
     std::fs::write(root.join("arcbake.toml"), "allow-outside = [\"nowhere\"]\n").unwrap();
     let r = cli(&["bake", s(&root), "--out-dir", s(&dir.join("x"))], None);
-    assert_refused(&r, "arcbake.toml", &["allow-outside", "is not a folder"]);
+    assert_usage(&r, "arcbake.toml", &["allow-outside", "is not a folder"]);
 
     std::fs::remove_file(root.join("arcbake.toml")).unwrap();
     let r = cli(
@@ -399,7 +410,7 @@ fn speed_table_named_in_a_toml_was_read_outside_its_folder() {
     .unwrap();
     let out = dir.join("out");
     let r = cli(&["bake", s(&root), "--out-dir", s(&out)], None);
-    assert_refused(
+    assert_usage(
         &r,
         "arcbake.toml",
         &["speed table", "curve.json", "outside the input root"],
@@ -436,7 +447,7 @@ fn speed_table_contents_were_echoed_in_errors() {
             ],
             None,
         );
-        assert_refused(&r, "scene.gltf", &["speed table", &format!("t{i}.json")]);
+        assert_usage(&r, &format!("t{i}.json"), &["speed table"]);
         for line in text.lines().map(str::trim).filter(|l| l.len() > 2) {
             assert!(!r.stderr.contains(line), "quotes {line:?}: {}", r.stderr);
         }
@@ -536,7 +547,7 @@ fn fifo_speed_table_and_config_blocked_forever() {
     let spec = format!("table:{}", s(&pipe));
     let input = root.join("scene.gltf");
     let r = cli(&["bake", s(&input), "-o", s(&out), "--speed", &spec], None);
-    assert_refused(&r, "scene.gltf", &["speed table", "pipe.json", "is a FIFO"]);
+    assert_usage(&r, "pipe.json", &["speed table", "is a FIFO"]);
 
     mkfifo(&root.join("curve.json"));
     follower("table:curve.json").write_embedded(&root.join("rail.gltf"));
@@ -587,7 +598,7 @@ fn dev_zero_read_until_memory_ran_out() {
         ],
         None,
     );
-    assert_refused(&r, "zero.gltf", &["speed table", "is a character device"]);
+    assert_usage(&r, "/dev/zero", &["speed table", "is a character device"]);
     assert!(!out.exists());
 }
 

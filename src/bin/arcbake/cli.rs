@@ -8,13 +8,25 @@ use clap::{ArgGroup, Args, Parser, Subcommand};
 
 use crate::flags::{self, SettingFlags};
 
+/// The five commands a user needs first, under `arcbake --help`.
+pub(crate) const EXAMPLES: &str = "\
+Examples:
+  arcbake inspect in.glb                  motion paths: keys, times, length, speed
+  arcbake bake in.glb -o out.glb          constant speed, same path, same time
+  arcbake bake in.glb -o out.glb --speed ease-in-out --duration 8
+  arcbake bake assets/ --out-dir baked/   a whole tree, in parallel
+  arcbake check baked/                    exit 1 if any motion is not at constant speed
+
+Shell completions: arcbake completions bash|zsh|fish|powershell";
+
 /// Bake glTF translation animation to arc-length parameterized motion.
 ///
 /// Reads a glTF 2.0 file (.gltf with .bin or data URIs, or .glb), resamples every translation
 /// channel so that it moves along the same path in the same time at constant speed (or on the
 /// speed curve you choose), and writes the file back with everything else as it was.
 #[derive(Debug, Parser)]
-#[command(name = "arcbake", version, about, long_about, max_term_width = 100)]
+#[command(name = "arcbake", version, about, long_about, max_term_width = 100,
+          after_help = EXAMPLES)]
 pub(crate) struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -33,6 +45,20 @@ pub(crate) enum Command {
     Compare(Box<CompareArgs>),
     /// List the motion paths of a file: keys, times, length and speed.
     Inspect(InspectArgs),
+    /// Print a completion script for a shell.
+    ///
+    /// bash: `arcbake completions bash > ~/.local/share/bash-completion/completions/arcbake`;
+    /// zsh: into a folder of your $fpath as `_arcbake`; fish: `~/.config/fish/completions/
+    /// arcbake.fish`; PowerShell: `arcbake completions powershell | Out-String | Invoke-Expression`
+    /// in your profile.
+    Completions(CompletionsArgs),
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct CompletionsArgs {
+    /// The shell.
+    #[arg(value_name = "SHELL")]
+    pub shell: clap_complete::Shell,
 }
 
 #[derive(Debug, Args)]
@@ -62,7 +88,7 @@ pub(crate) struct BakeArgs {
 
     /// Files baked at once [default: the number of cores].
     #[arg(short, long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..),
-          help_heading = "Batch")]
+          allow_negative_numbers = true, help_heading = "Batch")]
     pub jobs: Option<u16>,
 
     /// Settings file for every input [default: arcbake.toml at the root of each input].
@@ -106,7 +132,8 @@ pub(crate) struct CheckArgs {
     /// For the constant curve this is the coefficient of variation of the speed (standard
     /// deviation over mean, time-weighted); for another curve, the RMS difference from the
     /// speed that curve asks for, over the mean speed.
-    #[arg(long, value_name = "CV", default_value_t = DEFAULT_MAX_CV, value_parser = non_negative)]
+    #[arg(long, value_name = "CV", default_value_t = DEFAULT_MAX_CV, value_parser = non_negative,
+          allow_negative_numbers = true)]
     pub max_cv: f64,
 
     /// The speed curve the motions should follow [default: constant, or arcbake.toml's].
@@ -118,7 +145,8 @@ pub(crate) struct CheckArgs {
     pub config: Option<PathBuf>,
 
     /// Files read at once [default: the number of cores].
-    #[arg(short, long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    #[arg(short, long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..),
+          allow_negative_numbers = true)]
     pub jobs: Option<u16>,
 
     #[command(flatten)]
@@ -144,7 +172,7 @@ pub(crate) struct PlotArgs {
     pub baked: Option<PathBuf>,
 
     /// The picture: .png or .svg; more pages as FILE-2.png, FILE-3.png, …
-    #[arg(short, long, value_name = "FILE")]
+    #[arg(short, long, value_name = "FILE", value_parser = picture)]
     pub output: PathBuf,
 
     /// Settings file [default: arcbake.toml in INPUT's folder].
@@ -180,7 +208,7 @@ pub(crate) struct CompareArgs {
 
     /// Beads along each path, at equal steps of time, coloured by speed; 0 for none.
     #[arg(long, value_name = "N", default_value_t = DEFAULT_BEADS, value_parser = beads,
-          help_heading = "Output")]
+          allow_negative_numbers = true, help_heading = "Output")]
     pub beads: usize,
 
     /// Also write a web page that plays the comparison with three.js, with speed graphs.
@@ -243,6 +271,19 @@ fn speed(s: &str) -> Result<String, String> {
     Settings::default()
         .set_flag("speed", s)
         .map(|()| s.to_string())
+}
+
+/// A picture's file name: it ends in `.png` or `.svg` (any case).
+fn picture(s: &str) -> Result<PathBuf, String> {
+    let path = PathBuf::from(s);
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("png" | "svg") => Ok(path),
+        _ => Err(format!("a picture must end in .png or .svg, got {s:?}")),
+    }
 }
 
 fn parse_shard(s: &str) -> Result<Shard, String> {

@@ -119,13 +119,17 @@ fn arg(flag: &Flag) -> Arg {
     };
     match flag.kind {
         FlagKind::Switch => arg.action(ArgAction::SetTrue),
+        // A negative number is a value, refused by the setting's check (`--fps -3`: "fps must
+        // be positive"), not taken for a flag.
         FlagKind::Value { value_name } => arg
             .value_name(value_name)
             .action(ArgAction::Set)
+            .allow_negative_numbers(true)
             .value_parser(check),
         FlagKind::List { value_name } => arg
             .value_name(value_name)
             .action(ArgAction::Append)
+            .allow_negative_numbers(true)
             .value_parser(check),
         FlagKind::Choice { value_name } => arg
             .value_name(value_name)

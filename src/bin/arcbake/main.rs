@@ -1,7 +1,8 @@
 //! The `arcbake` command: parses arguments, calls the library, reports.
 //!
-//! Exit codes: 0 success, 1 error, 2 usage error (clap's); `bake` stopped by a signal exits
-//! 128 + its number.
+//! Exit codes: 0 success, 1 error, 2 usage error (clap's, and the library's errors of the
+//! arguments or of a settings file: [`ErrorKind::Usage`], [`ErrorKind::Config`],
+//! [`ErrorKind::Setting`] of the run); `bake` stopped by a signal exits 128 + its number.
 
 mod bake;
 mod check;
@@ -15,7 +16,8 @@ mod show;
 use std::io::Write;
 use std::process::ExitCode;
 
-use clap::Parser;
+use arcbake::ErrorKind;
+use clap::{CommandFactory, Parser};
 
 use cli::{Cli, Command};
 use show::{lines, name};
@@ -32,7 +34,7 @@ fn main() -> ExitCode {
                 "{}",
                 lines("error: ", &failure.message())
             );
-            ExitCode::from(1)
+            ExitCode::from(failure.code())
         }
     }
 }
@@ -44,6 +46,15 @@ fn run(cli: Cli) -> Result<ExitCode, Failure> {
         Command::Plot(args) => plot::run(&args),
         Command::Compare(args) => compare::run(&args),
         Command::Inspect(args) => inspect::run(&args),
+        Command::Completions(args) => {
+            // Made in memory first: the generator panics on a closed pipe.
+            let mut script = Vec::new();
+            clap_complete::generate(args.shell, &mut Cli::command(), "arcbake", &mut script);
+            let mut out = std::io::stdout().lock();
+            out.write_all(&script)?;
+            out.flush()?;
+            Ok(ExitCode::SUCCESS)
+        }
     }
 }
 
@@ -59,6 +70,15 @@ enum Failure {
 }
 
 impl Failure {
+    /// The exit code: 2 when what was asked is wrong (the arguments, a settings file or a
+    /// speed table they name), else 1.
+    fn code(&self) -> u8 {
+        match self {
+            Failure::Arcbake(e) if is_usage(e) => 2,
+            _ => 1,
+        }
+    }
+
     /// The `error:` line's text: `FILE: problem` from the error's parts (the file's name
     /// escaped), `problem` alone for an error of the run.
     fn message(&self) -> String {
@@ -68,6 +88,16 @@ impl Failure {
             Failure::Print(e) => format!("cannot print: {e}"),
             Failure::Signals(e) => format!("cannot install the signal handlers: {e}"),
         }
+    }
+}
+
+/// Whether `e` is about what was asked rather than about the data: the arguments, a config file,
+/// or a setting of the run (a speed table given on the command line).
+pub(crate) fn is_usage(e: &arcbake::Error) -> bool {
+    match e.kind() {
+        ErrorKind::Usage(_) | ErrorKind::Config(_) => true,
+        ErrorKind::Setting { .. } => e.is_of_run(),
+        _ => false,
     }
 }
 

@@ -32,6 +32,8 @@ pub(crate) fn before_after(
     config: Option<&Path>,
     cli: &Settings,
 ) -> Result<(Asset, Asset, BakeOptions), Failure> {
+    // The command line's own settings (a `table:` curve read), once, as a usage error.
+    cli.options().map_err(arcbake::Error::of_run)?;
     let allowed = cli.allowed_folders();
     let found = arcbake::discover_with(
         std::slice::from_ref(&input.to_path_buf()),

@@ -210,14 +210,25 @@ macro_rules! settings {
                 #[serde(deny_unknown_fields, rename_all = "kebab-case")]
                 struct $d name {
                     $d ($d (#[$d meta])* $d extra: $d extra_ty,)*
-                    $( $field: Option<$ty>, )*
+                    $( $field: Option<toml::Spanned<$ty>>, )*
                 }
 
                 impl $d name {
                     fn settings(&self) -> Settings {
                         Settings {
-                            $( $field: self.$field.clone(), )*
+                            $( $field: self.$field.as_ref().map(|v| v.get_ref().clone()), )*
                         }
+                    }
+
+                    /// Where the value of the setting `name` (its key, `keep-original`) is in
+                    /// the file's text, bytes.
+                    fn span_of(&self, name: &str) -> Option<std::ops::Range<usize>> {
+                        $(
+                            if name == stringify!($field).replace('_', "-") {
+                                return self.$field.as_ref().map(toml::Spanned::span);
+                            }
+                        )*
+                        None
                     }
                 }
             };

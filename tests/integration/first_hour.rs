@@ -1,0 +1,324 @@
+//! What a new user meets in the first hour, as the README tells it: the quick start and the
+//! examples run as written, numbers and usage errors get the real message and exit 2, settings
+//! files are blamed once with their line, shell completions and examples in `--help`.
+
+use std::path::Path;
+
+use crate::util::{out_dir, run, run_ok, samples, scratch};
+
+fn sample(name: &str) -> String {
+    samples().join(name).display().to_string()
+}
+
+fn readme() -> String {
+    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md"))
+        .expect("the README is there")
+}
+
+/// The fenced blocks of `text` whose info string is `lang`, each as its lines.
+fn blocks<'a>(text: &'a str, lang: &str) -> Vec<Vec<&'a str>> {
+    let mut out = Vec::new();
+    let mut current: Option<Vec<&str>> = None;
+    for line in text.lines() {
+        let fence = line.trim_start().strip_prefix("```");
+        match (&mut current, fence) {
+            (None, Some(info)) if info.trim() == lang => current = Some(Vec::new()),
+            (Some(_), Some(_)) => out.extend(current.take()),
+            (Some(lines), None) => lines.push(line),
+            _ => {}
+        }
+    }
+    out
+}
+
+#[test]
+fn the_quick_start_puts_arcbake_on_the_path_before_the_examples_use_it() {
+    let text = readme();
+    let quick = &text[text.find("## Quick start").expect("a Quick start")..];
+    let quick = &quick[..quick.find("\nMore examples").expect("then more examples")];
+    let block = &blocks(quick, "sh")[0];
+    assert!(
+        block
+            .iter()
+            .any(|l| l.starts_with("cargo install --path .")),
+        "the Quick start does not install arcbake: {block:?}"
+    );
+    // Every command line of the README after the install line.
+    let commands: Vec<&str> = blocks(&text, "sh").into_iter().flatten().collect();
+    let first_use = commands
+        .iter()
+        .position(|l| l.starts_with("arcbake "))
+        .expect("examples");
+    let install = commands
+        .iter()
+        .position(|l| l.starts_with("cargo install --path ."))
+        .expect("the install line");
+    assert!(
+        install < first_use,
+        "arcbake is used before it is installed"
+    );
+}
+
+#[test]
+fn the_library_examples_are_complete_with_no_hidden_lines() {
+    let text = readme();
+    let rust = blocks(&text, "rust");
+    assert!(rust.len() >= 2, "the README's Library examples are gone");
+    for block in rust {
+        for line in &block {
+            let t = line.trim_start();
+            assert!(
+                !(t == "#" || t.starts_with("# ")),
+                "a hidden doctest line a reader cannot copy: {line:?}"
+            );
+            assert!(!t.contains("tempfile"), "needs a dev-dependency: {line:?}");
+        }
+        assert!(
+            block.iter().any(|l| l.starts_with("fn main()")),
+            "not a whole program: {block:?}"
+        );
+    }
+}
+
+#[test]
+fn dash_o_creates_the_missing_output_folder() {
+    let dir = out_dir("first_hour_dash_o");
+    let out = dir.join("out/deeper/in.gltf");
+    let r = run_ok([
+        "bake",
+        &sample("uneven_linear.gltf"),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(out.is_file(), "{}", r.stderr);
+    assert!(dir.join("out/deeper/in.bin").is_file(), "the sidecar");
+    assert!(r.stderr.contains("in.gltf"), "{}", r.stderr);
+}
+
+#[test]
+fn a_failed_bake_creates_no_output_folder() {
+    let dir = scratch("first_hour_no_folder");
+    let broken = dir.join("broken.gltf");
+    std::fs::write(&broken, "{ \"asset\": ").unwrap();
+    let r = run([
+        "bake",
+        broken.to_str().unwrap(),
+        "-o",
+        dir.join("out/x.glb").to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(!dir.join("out").exists(), "a folder was left for nothing");
+}
+
+#[test]
+fn negative_numbers_get_the_settings_message_not_a_hint_about_dashes() {
+    let input = sample("uneven_linear.gltf");
+    let dir = scratch("first_hour_negative");
+    let out = dir.join("x.glb");
+    let out = out.to_str().unwrap();
+    for (args, message) in [
+        (
+            vec!["bake", &input, "-o", out, "--fps", "-3"],
+            "fps must be positive, found -3",
+        ),
+        (
+            vec!["bake", &input, "-o", out, "--duration", "-1"],
+            "duration must be positive, found -1",
+        ),
+        (
+            vec!["bake", &input, "-o", out, "--velocity", "-2.5"],
+            "velocity must be positive, found -2.5",
+        ),
+        (vec!["bake", &input, "-o", out, "--jobs", "-2"], "--jobs"),
+        (
+            vec!["check", &input, "--max-cv", "-1"],
+            "expected a number ≥ 0",
+        ),
+        (
+            vec!["plot", &input, "-o", "x.png", "--fps", "-30"],
+            "fps must be positive",
+        ),
+    ] {
+        let r = run(&args);
+        assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+        assert!(r.stderr.contains(message), "{args:?}: {}", r.stderr);
+        assert!(!r.stderr.contains("'-- -"), "{args:?}: {}", r.stderr);
+        assert!(!Path::new(out).exists());
+    }
+    // A negative start time is a time like any other.
+    let r = run(["bake", &input, "-o", out, "--start", "-1"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+}
+
+#[test]
+fn usage_like_errors_exit_2() {
+    let dir = scratch("first_hour_usage");
+    let out = dir.join("x.glb");
+    let r = run([
+        "bake",
+        &sample("uneven_linear.gltf"),
+        &sample("cubic_orbit.glb"),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(
+        r.stderr
+            .contains("-o writes one file, but the inputs hold 2"),
+        "{}",
+        r.stderr
+    );
+    assert!(!out.exists());
+    let jpg = dir.join("x.jpg");
+    let r = run([
+        "plot",
+        &sample("cubic_orbit.glb"),
+        "-o",
+        jpg.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("a picture must end in .png or .svg"),
+        "{}",
+        r.stderr
+    );
+    assert!(!jpg.exists());
+}
+
+/// A folder of two inputs with `toml` as its `arcbake.toml`, and a bad speed table next to it.
+fn config_tree(test: &str, toml: &str) -> std::path::PathBuf {
+    let dir = scratch(test);
+    let tree = dir.join("assets");
+    std::fs::create_dir_all(&tree).unwrap();
+    for f in ["uneven_linear.gltf", "uneven_linear.bin", "cubic_orbit.glb"] {
+        std::fs::copy(samples().join(f), tree.join(f)).unwrap();
+    }
+    std::fs::write(tree.join("bad.json"), "[[0,0],[0.5,0.7],[0.6,0.4],[1,1]]").unwrap();
+    std::fs::write(tree.join("arcbake.toml"), toml).unwrap();
+    dir
+}
+
+#[test]
+fn a_bad_config_value_is_one_usage_error_with_its_line_and_column() {
+    for (toml, message) in [
+        (
+            "speed = \"constant\"\n\n[[rule]]\nglob = \"*.glb\"\nfps = -1\n",
+            "arcbake.toml: line 5, column 7: fps must be positive, found -1",
+        ),
+        (
+            "interpolation = \"quadratic\"\n",
+            "arcbake.toml: line 1, column 17: interpolation must be linear or cubic",
+        ),
+        (
+            "fps = 30\nspeed = \"table:bad.json\"\n",
+            "arcbake.toml: line 2, column 9: speed table",
+        ),
+        (
+            "fps = \"x\"\n",
+            "arcbake.toml: TOML parse error at line 1, column 7",
+        ),
+    ] {
+        let dir = config_tree("first_hour_config", toml);
+        let baked = dir.join("baked");
+        let r = run([
+            "bake",
+            dir.join("assets").to_str().unwrap(),
+            "--out-dir",
+            baked.to_str().unwrap(),
+        ]);
+        assert_eq!(r.code, 2, "{toml}: {}", r.stderr);
+        assert!(r.stderr.contains(message), "{toml}: {}", r.stderr);
+        assert_eq!(
+            r.stderr.matches("error:").count(),
+            1,
+            "reported once: {}",
+            r.stderr
+        );
+        assert!(
+            !r.stderr.contains(".glb") && !r.stderr.contains(".gltf"),
+            "blamed on an input: {}",
+            r.stderr
+        );
+        assert!(!baked.exists(), "{toml}: something was written");
+    }
+}
+
+#[test]
+fn a_bad_speed_table_on_the_command_line_is_one_usage_error() {
+    let dir = config_tree("first_hour_table", "");
+    let table = dir.join("assets/bad.json");
+    let r = run([
+        "bake",
+        dir.join("assets").to_str().unwrap(),
+        "--out-dir",
+        dir.join("baked").to_str().unwrap(),
+        "--speed",
+        &format!("table:{}", table.display()),
+    ]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert_eq!(r.stderr.matches("error:").count(), 1, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("bad.json") && r.stderr.contains("key 2 is below key 1"),
+        "{}",
+        r.stderr
+    );
+    assert!(!dir.join("baked").exists());
+}
+
+#[test]
+fn completions_for_every_shell() {
+    for shell in ["bash", "zsh", "fish", "powershell"] {
+        let r = run_ok(["completions", shell]);
+        assert!(
+            r.stdout.contains("arcbake") && r.stdout.contains("inspect"),
+            "{shell}: {}",
+            r.stdout
+        );
+        assert!(r.stdout.contains("duration"), "{shell}: no flags");
+    }
+    let r = run(["completions", "tcsh"]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+}
+
+#[test]
+fn help_ends_with_examples_of_the_common_commands() {
+    let r = run_ok(["--help"]);
+    let examples = &r.stdout[r.stdout.find("Examples:").expect("an Examples section")..];
+    let commands: Vec<&str> = examples
+        .lines()
+        .filter(|l| l.starts_with("  arcbake "))
+        .collect();
+    assert_eq!(commands.len(), 5, "{examples}");
+    for sub in ["inspect", "bake", "check"] {
+        assert!(
+            commands
+                .iter()
+                .any(|c| c.contains(&format!("arcbake {sub} "))),
+            "no {sub} example: {examples}"
+        );
+    }
+    assert!(r.stdout.contains("completions"), "{}", r.stdout);
+}
+
+#[test]
+fn the_release_binary_carries_no_debug_info_and_profiling_does() {
+    let text =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("Cargo.toml")).unwrap();
+    let manifest: toml::Table = text.parse().unwrap();
+    let profile = &manifest["profile"];
+    let release = &profile["release"];
+    assert!(
+        matches!(
+            release.get("debug"),
+            None | Some(toml::Value::Boolean(false))
+        ) || release.get("debug") == Some(&toml::Value::Integer(0)),
+        "the release profile carries debug info: {release:?}"
+    );
+    let profiling = &profile["profiling"];
+    assert_eq!(profiling["inherits"].as_str(), Some("release"));
+    assert!(
+        profiling["debug"] == toml::Value::Boolean(true)
+            || profiling["debug"].as_integer().is_some_and(|d| d > 0),
+        "{profiling:?}"
+    );
+}
