@@ -94,21 +94,31 @@ impl std::error::Error for Error {
     }
 }
 
+/// What the system said, once: `No such file or directory`, without the `(os error 2)` that
+/// repeats it as a number.
+fn os_text(e: &std::io::Error) -> String {
+    let text = e.to_string();
+    match (e.raw_os_error(), text.rfind(" (os error ")) {
+        (Some(_), Some(at)) if text.ends_with(')') => text[..at].to_string(),
+        _ => text,
+    }
+}
+
 /// What is wrong.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum ErrorKind {
     /// The file cannot be read.
-    #[error("cannot read: {0}")]
+    #[error("cannot read: {}", os_text(.0))]
     Read(#[source] std::io::Error),
     /// An input given by name does not exist.
     #[error("cannot read: no such file or folder")]
     NotFound,
     /// The output cannot be written.
-    #[error("cannot write: {0}")]
+    #[error("cannot write: {}", os_text(.0))]
     Write(#[source] std::io::Error),
     /// A folder for the outputs cannot be created.
-    #[error("cannot create folder: {0}")]
+    #[error("cannot create folder: {}", os_text(.0))]
     CreateFolder(#[source] std::io::Error),
     /// The file is empty.
     #[error("the file is empty")]

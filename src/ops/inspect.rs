@@ -8,6 +8,7 @@ use crate::gltf::animation::{self, Target};
 use crate::gltf::spline;
 use crate::gltf::tracks::tracks_by_source;
 use crate::math::arclen::{ArclenTable, DEFAULT_ACCURACY, Method};
+use crate::math::reparam::below_precision;
 use crate::math::track::SpeedStats;
 use crate::ops::follow::{self, BindingInfo};
 
@@ -36,6 +37,10 @@ pub struct PathInfo {
     pub length: f64,
     /// Speed over time, scene units per second (all zero for STEP, which never moves smoothly).
     pub speed: SpeedStats,
+    /// Whether the keys span less than 1024 `f32` steps of their coordinates: rounding noise
+    /// (a bone that does not really move), whose length and speed mean nothing; `bake` skips
+    /// such a channel as `below-precision`.
+    pub noise: bool,
 }
 
 /// A spline node, as `arcbake inspect` lists it.
@@ -140,6 +145,7 @@ fn motion_paths(asset: &Asset) -> Result<Vec<PathInfo>> {
                 t1: track.end(),
                 length,
                 speed,
+                noise: !track.is_still() && below_precision(track.values()),
             });
         }
         Ok(())

@@ -4,6 +4,9 @@
 
 use std::path::Path;
 
+use serde_json::{Value, json};
+
+use crate::builder::Builder;
 use crate::util::{out_dir, run, run_ok, samples, scratch};
 
 fn sample(name: &str) -> String {
@@ -321,4 +324,126 @@ fn the_release_binary_carries_no_debug_info_and_profiling_does() {
             || profiling["debug"].as_integer().is_some_and(|d| d > 0),
         "{profiling:?}"
     );
+}
+
+/// A file with a channel of each kind a user meets: a real motion (`Walker`), one of f32
+/// rounding noise (`Bone`, a bone that does not really move), a STEP one (`Door`), and a
+/// rotation of the walker.
+fn mixed_scene(path: &Path) {
+    let mut b = Builder::new("arcbake tests");
+    let walker = b.node(json!({ "name": "Walker" }));
+    let bone = b.node(json!({ "name": "Bone" }));
+    let door = b.node(json!({ "name": "Door" }));
+    let t = b.times(&[0.0, 1.0, 3.0]);
+    let walk = b.vec3s(&[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 4.0, 0.0]]);
+    let step = f32::EPSILON * 100.0;
+    let noise = b.vec3s(&[
+        [100.0, 50.0, 0.0],
+        [100.0 + step, 50.0, 0.0],
+        [100.0, 50.0 + step, 0.0],
+    ]);
+    let open = b.vec3s(&[[0.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 0.0]]);
+    let turn = b.quats(&[
+        [0.0, 0.0, 0.0, 1.0],
+        [0.0, 0.0, 0.38268343, 0.9238795],
+        [0.0, 0.0, 0.70710677, 0.70710677],
+    ]);
+    b.push(
+        "animations",
+        json!({ "name": "Day",
+        "channels": [
+            { "sampler": 0, "target": { "node": walker, "path": "translation" } },
+            { "sampler": 1, "target": { "node": bone, "path": "translation" } },
+            { "sampler": 2, "target": { "node": door, "path": "translation" } },
+            { "sampler": 3, "target": { "node": walker, "path": "rotation" } },
+        ],
+        "samplers": [
+            Builder::sampler(t, walk, "LINEAR"),
+            Builder::sampler(t, noise, "LINEAR"),
+            Builder::sampler(t, open, "STEP"),
+            Builder::sampler(t, turn, "LINEAR"),
+        ] }),
+    );
+    b.scene(&[walker, bone, door]);
+    b.write_embedded(path);
+}
+
+#[test]
+fn inspect_takes_files_and_folders_with_a_header_each() {
+    let dir = out_dir("first_hour_inspect");
+    std::fs::copy(samples().join("cubic_orbit.glb"), dir.join("orbit.glb")).unwrap();
+    mixed_scene(&dir.join("sub_mixed.gltf"));
+    let missing = dir.join("missing.glb");
+    let r = run([
+        "inspect",
+        dir.to_str().unwrap(),
+        &sample("uneven_linear.gltf"),
+        missing.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 1, "a missing file fails the run: {}", r.stderr);
+    let headers: Vec<&str> = r.stdout.lines().filter(|l| l.starts_with("== ")).collect();
+    assert_eq!(headers.len(), 3, "{}", r.stdout);
+    assert!(headers[0].contains("orbit.glb") && headers[1].contains("sub_mixed.gltf"));
+    assert!(headers[2].contains("uneven_linear.gltf"));
+    assert_eq!(r.stdout.matches("animation  ").count(), 3, "{}", r.stdout);
+    // The OS error once, after the file's name, without its number.
+    let errors: Vec<&str> = r
+        .stderr
+        .lines()
+        .filter(|l| l.starts_with("error:"))
+        .collect();
+    assert_eq!(errors.len(), 1, "{}", r.stderr);
+    assert!(
+        errors[0].ends_with("missing.glb: cannot read: No such file or directory"),
+        "{}",
+        errors[0]
+    );
+    // JSON: an array of one object per file.
+    let r = run_ok([
+        "inspect",
+        "--json",
+        dir.to_str().unwrap(),
+        &sample("uneven_linear.gltf"),
+    ]);
+    let v: Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(v.as_array().map(Vec::len), Some(3), "{v}");
+    assert!(
+        v[2]["input"]
+            .as_str()
+            .unwrap()
+            .ends_with("uneven_linear.gltf")
+    );
+    // One file: as before, no header, one object.
+    let r = run_ok(["inspect", &sample("uneven_linear.gltf")]);
+    assert!(r.stdout.starts_with("animation"), "{}", r.stdout);
+    let r = run_ok(["inspect", "--json", &sample("uneven_linear.gltf")]);
+    let v: Value = serde_json::from_str(&r.stdout).unwrap();
+    assert!(v.is_object());
+}
+
+#[test]
+fn inspect_says_noise_for_a_channel_of_rounding_noise() {
+    let dir = scratch("first_hour_noise");
+    let file = dir.join("mixed.gltf");
+    mixed_scene(&file);
+    let r = run_ok(["inspect", file.to_str().unwrap()]);
+    let bone = r
+        .stdout
+        .lines()
+        .find(|l| l.contains("Bone (1)"))
+        .unwrap_or_else(|| panic!("{}", r.stdout));
+    assert!(bone.contains("noise"), "{bone}");
+    assert!(
+        !bone.contains("0.0000"),
+        "a length or cv shown for noise: {bone}"
+    );
+    let walker = r.stdout.lines().find(|l| l.contains("Walker (0)")).unwrap();
+    assert!(
+        !walker.contains("noise") && walker.contains("5.0000"),
+        "{walker}"
+    );
+    let r = run_ok(["inspect", "--json", file.to_str().unwrap()]);
+    let v: Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(v["paths"][1]["noise"], true);
+    assert_eq!(v["paths"][0]["noise"], false);
 }

@@ -43,7 +43,7 @@ pub(crate) enum Command {
     /// Write one glTF file that plays a file before and after baking side by side, with beads
     /// along the paths, and a web page that plays it.
     Compare(Box<CompareArgs>),
-    /// List the motion paths of a file: keys, times, length and speed.
+    /// List the motion paths of files: keys, times, length and speed.
     Inspect(InspectArgs),
     /// Print a completion script for a shell.
     ///
@@ -232,9 +232,9 @@ pub(crate) struct CompareArgs {
 
 #[derive(Debug, Args)]
 pub(crate) struct InspectArgs {
-    /// The glTF file to read (.gltf or .glb).
-    #[arg(value_name = "INPUT")]
-    pub input: PathBuf,
+    /// glTF files (.gltf or .glb) and folders (searched recursively for them).
+    #[arg(value_name = "INPUT", required = true)]
+    pub inputs: Vec<PathBuf>,
 
     #[command(flatten)]
     pub settings: SettingFlags<flags::Input>,

@@ -2,47 +2,116 @@
 //! bindings.
 
 use std::io::Write;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use arcbake::{Access, Inspection};
+use arcbake::{Access, ErrorKind, Inspection};
 use serde::Serialize;
 
 use crate::Failure;
 use crate::cli::InspectArgs;
 use crate::plot::warn_notes;
-use crate::show::{fixed, label, name};
+use crate::show::{fixed, label, lines, name};
 
 #[derive(Serialize)]
-struct InspectJson<'a> {
+struct InspectJson {
     input: String,
     #[serde(flatten)]
-    inspection: &'a Inspection,
+    inspection: Inspection,
 }
 
+/// Every file of the inputs (folders searched as `bake` searches them), one table each under a
+/// header naming it when there are several; a file that cannot be read is an `error:` line and
+/// the others go on (exit 1 at the end). `--json`: one object for one file, else an array.
 pub(crate) fn run(args: &InspectArgs) -> Result<ExitCode, Failure> {
-    let access = Access::for_file(&args.input).allow(args.settings.settings.allowed_folders());
-    let asset = arcbake::load_with(&args.input, &access)?;
-    warn_notes(&args.input, &asset)?;
-    let inspection = arcbake::inspect(&asset)?;
-    let mut out = std::io::stdout().lock();
-    if args.json {
-        let doc = InspectJson {
-            input: args.input.display().to_string(),
-            inspection: &inspection,
-        };
-        serde_json::to_writer_pretty(&mut out, &doc).map_err(std::io::Error::from)?;
-        writeln!(out)?;
-        return Ok(ExitCode::SUCCESS);
+    let allowed = args.settings.settings.allowed_folders();
+    let mut files: Vec<(PathBuf, Access)> = Vec::new();
+    let mut failed = false;
+    for input in &args.inputs {
+        if input.is_dir() {
+            match arcbake::discover_with(std::slice::from_ref(input), None, &[], &allowed) {
+                Ok(found) => files.extend(found.into_iter().map(|f| {
+                    let access = f.access(&f.settings(&args.settings.settings));
+                    (f.input, access)
+                })),
+                Err(e) => {
+                    failed = true;
+                    print_error(&e)?;
+                }
+            }
+        } else {
+            files.push((input.clone(), Access::for_file(input).allow(&allowed)));
+        }
     }
+    let several = files.len() > 1;
+    let mut docs = Vec::new();
+    let mut out = std::io::stdout().lock();
+    for (i, (path, access)) in files.iter().enumerate() {
+        let inspection = match arcbake::load_with(path, access).and_then(|asset| {
+            warn_notes(path, &asset).map_err(|e| arcbake::Error::new(path, ErrorKind::Write(e)))?;
+            arcbake::inspect(&asset)
+        }) {
+            Ok(inspection) => inspection,
+            Err(e) => {
+                failed = true;
+                out.flush()?;
+                print_error(&e)?;
+                continue;
+            }
+        };
+        if args.json {
+            docs.push(InspectJson {
+                input: path.display().to_string(),
+                inspection,
+            });
+            continue;
+        }
+        if several {
+            if i > 0 {
+                writeln!(out)?;
+            }
+            writeln!(out, "== {} ==", name(path))?;
+        }
+        print_one(&mut out, path, &inspection)?;
+    }
+    if args.json {
+        match (several, docs.as_slice()) {
+            (false, [doc]) => serde_json::to_writer_pretty(&mut out, doc),
+            (false, []) => Ok(()),
+            _ => serde_json::to_writer_pretty(&mut out, &docs),
+        }
+        .map_err(std::io::Error::from)?;
+        if several || !docs.is_empty() {
+            writeln!(out)?;
+        }
+    }
+    Ok(if failed {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+/// An `error:` line for a file that cannot be inspected.
+fn print_error(e: &arcbake::Error) -> std::io::Result<()> {
+    let text = if e.is_of_run() {
+        e.kind().to_string()
+    } else {
+        format!("{}: {}", name(e.path()), e.kind())
+    };
+    writeln!(std::io::stderr(), "{}", lines("error: ", &text))
+}
+
+/// One file's table, spline paths and bindings.
+fn print_one(out: &mut impl Write, path: &Path, inspection: &Inspection) -> std::io::Result<()> {
     let paths = &inspection.paths;
     if paths.is_empty() {
-        writeln!(out, "{}: no translation channels", name(&args.input))?;
+        writeln!(out, "{}: no translation channels", name(path))?;
     } else {
-        print_table(&mut out, paths)?;
+        print_table(out, paths)?;
     }
-    print_splines(&mut out, &inspection)?;
-    print_bindings(&mut out, &inspection)?;
-    Ok(ExitCode::SUCCESS)
+    print_splines(out, inspection)?;
+    print_bindings(out, inspection)
 }
 
 /// The spline nodes: kind, source, points, open or closed, length.
@@ -95,6 +164,8 @@ fn print_table(out: &mut impl Write, paths: &[arcbake::PathInfo]) -> std::io::Re
     let rows: Vec<[String; 11]> = paths
         .iter()
         .map(|p| {
+            // Rounding noise has no length or speed worth a number.
+            let number = |v: f64| if p.noise { "-".into() } else { fixed(v, 4) };
             [
                 label(p.animation_name.as_deref(), Some(p.animation)),
                 label(p.node_name.as_deref(), p.node),
@@ -102,11 +173,15 @@ fn print_table(out: &mut impl Write, paths: &[arcbake::PathInfo]) -> std::io::Re
                 p.keys.to_string(),
                 fixed(p.t0.into(), 3),
                 fixed(p.t1.into(), 3),
-                fixed(p.length, 4),
-                fixed(p.speed.min, 4),
-                fixed(p.speed.mean, 4),
-                fixed(p.speed.max, 4),
-                fixed(p.speed.cv, 4),
+                if p.noise {
+                    "noise".into()
+                } else {
+                    fixed(p.length, 4)
+                },
+                number(p.speed.min),
+                number(p.speed.mean),
+                number(p.speed.max),
+                number(p.speed.cv),
             ]
         })
         .collect();
