@@ -46,6 +46,32 @@ pub enum Reason {
     Collapsed,
 }
 
+impl Reason {
+    /// The code, as reports write it (`below-precision`).
+    pub fn code(self) -> &'static str {
+        match self {
+            Reason::NotTranslation => "not-translation",
+            Reason::Filtered => "filtered",
+            Reason::Step => "step",
+            Reason::SingleKey => "single-key",
+            Reason::ZeroLength => "zero-length",
+            Reason::BelowPrecision => "below-precision",
+            Reason::ZeroDuration => "zero-duration",
+            Reason::DurationOutOfRange => "duration-out-of-range",
+            Reason::OutOfRange => "out-of-range",
+            Reason::TooManyKeys => "too-many-keys",
+            Reason::LengthOverflow => "length-overflow",
+            Reason::Collapsed => "collapsed",
+        }
+    }
+
+    /// Whether a channel skipped for this reason was a candidate at all: not for a channel
+    /// that is no motion path (rotation, scale, weights) or one the filters left out.
+    pub fn is_of_a_candidate(self) -> bool {
+        !matches!(self, Reason::NotTranslation | Reason::Filtered)
+    }
+}
+
 impl From<crate::math::reparam::Skip> for Reason {
     fn from(skip: crate::math::reparam::Skip) -> Self {
         use crate::math::reparam::Skip;
@@ -60,6 +86,31 @@ impl From<crate::math::reparam::Skip> for Reason {
             Skip::OutOfRange => Reason::OutOfRange,
             Skip::LengthOverflow => Reason::LengthOverflow,
             Skip::Collapsed => Reason::Collapsed,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn codes_are_what_reports_write() {
+        for r in [
+            Reason::NotTranslation,
+            Reason::Filtered,
+            Reason::Step,
+            Reason::SingleKey,
+            Reason::ZeroLength,
+            Reason::BelowPrecision,
+            Reason::ZeroDuration,
+            Reason::DurationOutOfRange,
+            Reason::OutOfRange,
+            Reason::TooManyKeys,
+            Reason::LengthOverflow,
+            Reason::Collapsed,
+        ] {
+            assert_eq!(serde_json::to_value(r).unwrap(), r.code());
         }
     }
 }

@@ -23,6 +23,9 @@ pub struct BatchTotals {
     pub files: usize,
     /// Files baked.
     pub baked: usize,
+    /// Of the files baked, those where nothing changed (no channel baked, no mover followed):
+    /// written as they were read.
+    pub unchanged: usize,
     /// Files skipped by the cache, unchanged since their last bake.
     pub skipped: usize,
     /// Files that failed.
@@ -135,7 +138,12 @@ impl BatchTotals {
     /// Counts one file.
     fn add(&mut self, outcome: &FileOutcome) {
         match outcome.status {
-            FileStatus::Baked => self.baked += 1,
+            FileStatus::Baked => {
+                self.baked += 1;
+                if outcome.report.as_ref().is_some_and(|r| !r.changed()) {
+                    self.unchanged += 1;
+                }
+            }
             FileStatus::Skipped => self.skipped += 1,
             FileStatus::Failed => self.failed += 1,
             FileStatus::Cancelled => self.cancelled += 1,

@@ -152,7 +152,15 @@ impl<'a> File<'a> {
         report.notes.splice(0..0, asset.notes().iter().cloned());
         let mut staged = self.stage(&asset, &save)?;
         let speed = &bake_options.reparam.speed;
-        self.stage_picture(before.as_ref(), &asset, speed, &mut staged, outcome)?;
+        let changed = report.changed();
+        self.stage_picture(
+            before.as_ref(),
+            &asset,
+            speed,
+            changed,
+            &mut staged,
+            outcome,
+        )?;
         if self.cancel.load(Ordering::SeqCst) {
             return Err(Failure::Cancelled);
         }
@@ -173,17 +181,19 @@ impl<'a> File<'a> {
     }
 
     /// With `--plot`, the before/after picture of `before` and `after` against `speed`, drawn
-    /// in full into `staged` (its folder created) and listed in `outcome`.
+    /// in full into `staged` (its folder created) and listed in `outcome`; none when nothing
+    /// `changed`.
     fn stage_picture(
         &self,
         before: Option<&Asset>,
         after: &Asset,
         speed: &SpeedCurve,
+        changed: bool,
         staged: &mut Staged,
         outcome: &mut FileOutcome,
     ) -> Result<(), Error> {
         #[cfg(feature = "plot")]
-        if let (Some(file), Some(before)) = (&self.plot, before) {
+        if let (Some(file), Some(before), true) = (&self.plot, before, changed) {
             create_folder_of(file)?;
             let (pages, pictures) = plot::stage(before, after, speed, file)?;
             staged.append(pictures);
@@ -191,7 +201,7 @@ impl<'a> File<'a> {
         }
         // Without the feature, `plan_files` refuses `--plot`: there is never a picture to draw.
         #[cfg(not(feature = "plot"))]
-        let _ = (before, after, speed, staged, outcome);
+        let _ = (before, after, speed, changed, staged, outcome);
         Ok(())
     }
 

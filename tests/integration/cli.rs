@@ -177,11 +177,8 @@ fn report_describes_every_channel() {
         "-v",
     ]);
     assert!(r.stderr.contains("baked    Patrol / Mover"), "{}", r.stderr);
-    assert!(
-        r.stderr.contains("skipped  Patrol / Mover (rotation)"),
-        "{}",
-        r.stderr
-    );
+    // A rotation is no motion path: not listed as skipped (the report still has it).
+    assert!(!r.stderr.contains("(rotation)"), "{}", r.stderr);
     let whole: Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
     assert_eq!(whole["tool"], "arcbake");
     assert_eq!(whole["version"], env!("CARGO_PKG_VERSION"));

@@ -447,3 +447,116 @@ fn inspect_says_noise_for_a_channel_of_rounding_noise() {
     assert_eq!(v["paths"][1]["noise"], true);
     assert_eq!(v["paths"][0]["noise"], false);
 }
+
+#[test]
+fn skipped_channels_are_counted_by_reason_and_rotations_are_not_skipped() {
+    let dir = scratch("first_hour_skips");
+    let input = dir.join("mixed.gltf");
+    mixed_scene(&input);
+    let out = out_dir("first_hour_skips").join("mixed.glb");
+    let r = run_ok(["bake", input.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert!(
+        r.stderr
+            .contains("baked 1 translation channel (2 skipped: 1 below-precision, 1 step) →"),
+        "{}",
+        r.stderr
+    );
+    let summary = r.stderr.lines().last().unwrap();
+    assert!(
+        summary.contains("1 channel baked, 2 skipped: 1 below-precision, 1 step;"),
+        "{summary}"
+    );
+    assert!(!r.stderr.contains("rotation"), "{}", r.stderr);
+    assert_eq!(
+        r.stderr.lines().count(),
+        2,
+        "one line per channel without -v: {}",
+        r.stderr
+    );
+    let r = run_ok([
+        "bake",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "-v",
+    ]);
+    let skipped: Vec<&str> = r
+        .stderr
+        .lines()
+        .filter(|l| l.trim_start().starts_with("skipped"))
+        .collect();
+    assert_eq!(skipped.len(), 2, "{}", r.stderr);
+    assert!(skipped[0].contains("Bone") && skipped[1].contains("Door"));
+    assert!(!r.stderr.contains("rotation"), "{}", r.stderr);
+    // A batch counts over its files.
+    let tree = dir.join("tree");
+    std::fs::create_dir_all(&tree).unwrap();
+    mixed_scene(&tree.join("a.gltf"));
+    mixed_scene(&tree.join("b.gltf"));
+    let r = run_ok([
+        "bake",
+        tree.to_str().unwrap(),
+        "--out-dir",
+        out_dir("first_hour_skips_tree").to_str().unwrap(),
+    ]);
+    assert!(
+        r.stderr
+            .contains("2 files: 2 baked, 0 skipped (unchanged), 0 failed; 2 channels baked, 4 skipped: 2 below-precision, 2 step;"),
+        "{}",
+        r.stderr
+    );
+}
+
+#[test]
+fn a_file_with_nothing_to_bake_says_unchanged_and_gets_no_picture() {
+    let dir = scratch("first_hour_unchanged");
+    let input = dir.join("mixed.gltf");
+    mixed_scene(&input);
+    let out = out_dir("first_hour_unchanged").join("door.glb");
+    let pictures = dir.join("pictures");
+    let report = dir.join("report.json");
+    let r = run_ok([
+        "bake",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--node",
+        "Door",
+        "--plot",
+        pictures.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    assert!(
+        r.stderr
+            .contains("unchanged: no translation channel to bake (1 skipped: 1 step) →"),
+        "{}",
+        r.stderr
+    );
+    assert!(!r.stderr.contains("baked 0"), "{}", r.stderr);
+    assert!(!r.stderr.contains("picture"), "{}", r.stderr);
+    assert!(
+        r.stderr
+            .contains("1 file: 0 baked, 1 with nothing to bake,"),
+        "{}",
+        r.stderr
+    );
+    assert!(out.is_file(), "the output is still written");
+    assert!(
+        !pictures.exists() || std::fs::read_dir(&pictures).unwrap().next().is_none(),
+        "a picture of nothing"
+    );
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    assert_eq!(v["totals"]["unchanged"], 1);
+    assert_eq!(v["files"][0]["plots"].as_array().map(Vec::len), Some(0));
+    // A file that changes still gets its picture.
+    let r = run_ok([
+        "bake",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--plot",
+        pictures.to_str().unwrap(),
+    ]);
+    assert!(r.stderr.contains("picture →"), "{}", r.stderr);
+}

@@ -169,7 +169,7 @@ fn an_out_dir_that_is_or_lies_in_an_input_folder_is_refused() {
             "--out-dir",
             out.to_str().unwrap(),
         ]);
-        assert_eq!(r.code, 1, "{}: {}", out.display(), r.stderr);
+        assert_eq!(r.code, 2, "a usage error: {}: {}", out.display(), r.stderr);
         assert!(
             r.stderr.contains("the output folder is the input folder"),
             "{}",

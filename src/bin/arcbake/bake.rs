@@ -9,7 +9,8 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Duration;
 
 use arcbake::{
-    BatchOptions, BatchReport, ErrorKind, FileOutcome, FileStatus, Output, Progress, Report, Status,
+    BatchOptions, BatchReport, ChannelReport, ErrorKind, FileOutcome, FileStatus, Output, Progress,
+    Report, Status,
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::Serialize;
@@ -140,7 +141,9 @@ fn print_outcomes(args: &BakeArgs, report: &BatchReport) -> std::io::Result<()> 
     Ok(())
 }
 
-/// `5 files: 3 baked, 0 skipped (unchanged), 2 failed; 2 channels baked, 2 movers followed; …`
+/// `5 files: 3 baked, 0 skipped (unchanged), 2 failed; 2 channels baked, 2 movers followed; …`,
+/// with `N with nothing to bake` after `baked` and the channels skipped by reason after the
+/// channels baked when there are any.
 fn print_summary(err: &mut impl Write, report: &BatchReport) -> std::io::Result<()> {
     let t = &report.totals;
     let movers = if t.movers_followed > 0 {
@@ -151,16 +154,68 @@ fn print_summary(err: &mut impl Write, report: &BatchReport) -> std::io::Result<
     } else {
         String::new()
     };
+    let counts = skipped_by_reason(
+        report
+            .files
+            .iter()
+            .filter_map(|f| f.report.as_ref())
+            .flat_map(|r| &r.channels),
+    );
+    let skipped = if counts.is_empty() {
+        String::new()
+    } else {
+        format!(", {}", skipped_text(&counts))
+    };
+    let unchanged = if t.unchanged > 0 {
+        format!(", {} with nothing to bake", t.unchanged)
+    } else {
+        String::new()
+    };
     writeln!(
         err,
-        "{}: {} baked, {} skipped (unchanged), {} failed; {} baked{movers}; {:.2} s",
+        "{}: {} baked{unchanged}, {} skipped (unchanged), {} failed; {} baked{movers}{skipped}; \
+         {:.2} s",
         plural(t.files, "file", "files"),
-        t.baked,
+        t.baked - t.unchanged,
         t.skipped,
         t.failed,
         plural(t.channels_baked, "channel", "channels"),
         t.seconds
     )
+}
+
+/// The channels skipped for what their data is (`step`, `below-precision`, …), counted by
+/// reason in the order they first appear; channels that are no motion path (rotation, scale,
+/// weights) and those the filters leave out are no candidates and not counted.
+fn skipped_by_reason<'a>(
+    channels: impl IntoIterator<Item = &'a ChannelReport>,
+) -> Vec<(&'static str, usize)> {
+    let mut counts: Vec<(&'static str, usize)> = Vec::new();
+    let reasons = channels
+        .into_iter()
+        .filter(|c| c.status == Status::Skipped)
+        .filter_map(|c| c.reason)
+        .filter(|r| r.is_of_a_candidate());
+    for reason in reasons {
+        match counts.iter_mut().find(|(code, _)| *code == reason.code()) {
+            Some((_, n)) => *n += 1,
+            None => counts.push((reason.code(), 1)),
+        }
+    }
+    counts
+}
+
+/// `2 skipped: 1 step, 1 below-precision`, or `0 skipped`.
+fn skipped_text(counts: &[(&str, usize)]) -> String {
+    let total: usize = counts.iter().map(|c| c.1).sum();
+    if total == 0 {
+        return "0 skipped".into();
+    }
+    let each: Vec<String> = counts
+        .iter()
+        .map(|(code, n)| format!("{n} {code}"))
+        .collect();
+    format!("{total} skipped: {}", each.join(", "))
 }
 
 /// The lines of one file that did not fail: its warnings always, its channels and movers with
@@ -203,9 +258,11 @@ fn print_file(
     Ok(())
 }
 
-/// A line per channel: baked (keys, length, speed before and after, error) or skipped (why).
+/// A line per channel: baked (keys, length, speed before and after, error) or skipped (why);
+/// channels that are no candidates (rotation, scale, weights, filtered out) are not listed.
 fn print_channels(err: &mut impl Write, report: &Report) -> std::io::Result<()> {
-    for c in &report.channels {
+    let candidate = |c: &&ChannelReport| c.reason.is_none_or(|r| r.is_of_a_candidate());
+    for c in report.channels.iter().filter(candidate) {
         let anim = short_label(c.animation_name.as_deref(), Some(c.animation));
         let node = short_label(c.node_name.as_deref(), c.node);
         match c.status {
@@ -271,18 +328,22 @@ fn print_movers(
     Ok(())
 }
 
-/// `baked 2 translation channels (0 skipped) → out.glb`, and the pictures written.
+/// `baked 2 translation channels (1 skipped: 1 step) → out.glb`, or `unchanged (…) → out.glb`
+/// when nothing was baked, and the pictures written.
 fn print_written(
     err: &mut impl Write,
     file: &FileOutcome,
     report: &Report,
     prefix: &str,
 ) -> std::io::Result<()> {
-    let skipped = report
-        .channels
-        .iter()
-        .filter(|c| c.target == "translation" && c.status == Status::Skipped)
-        .count();
+    let skipped = skipped_text(&skipped_by_reason(&report.channels));
+    if !report.changed() {
+        return writeln!(
+            err,
+            "{prefix}unchanged: no translation channel to bake ({skipped}) → {}",
+            file.output
+        );
+    }
     let followed = report
         .follow
         .iter()
@@ -298,7 +359,7 @@ fn print_written(
     };
     writeln!(
         err,
-        "{prefix}baked {} ({skipped} skipped){along} → {}",
+        "{prefix}baked {} ({skipped}){along} → {}",
         plural(
             report.totals.baked,
             "translation channel",

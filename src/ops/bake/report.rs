@@ -102,6 +102,14 @@ pub struct Report {
     pub follow: Vec<FollowReport>,
 }
 
+impl Report {
+    /// Whether the bake changed the motion: a channel baked or a mover followed. A file where
+    /// nothing changed is written as it was read (`unchanged`).
+    pub fn changed(&self) -> bool {
+        self.totals.baked > 0 || self.follow.iter().any(|f| f.status == Status::Baked)
+    }
+}
+
 /// The report of a bake of `channels` (the `selected` ones resampled in `groups`), written as
 /// `written` says, after the movers along splines (`followed`).
 pub(super) fn build(
