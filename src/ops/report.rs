@@ -44,6 +44,8 @@ pub enum Reason {
     LengthOverflow,
     /// The motion lasts less than 1e-3 of a frame: its keys would collapse into one.
     Collapsed,
+    /// Two corners of the path would be reached at one `f32` time: one would be cut.
+    CornersCollide,
 }
 
 impl Reason {
@@ -62,6 +64,7 @@ impl Reason {
             Reason::TooManyKeys => "too-many-keys",
             Reason::LengthOverflow => "length-overflow",
             Reason::Collapsed => "collapsed",
+            Reason::CornersCollide => "corners-collide",
         }
     }
 
@@ -86,6 +89,7 @@ impl From<crate::math::reparam::Skip> for Reason {
             Skip::OutOfRange => Reason::OutOfRange,
             Skip::LengthOverflow => Reason::LengthOverflow,
             Skip::Collapsed => Reason::Collapsed,
+            Skip::CornersCollide => Reason::CornersCollide,
         }
     }
 }
@@ -109,6 +113,7 @@ mod tests {
             Reason::TooManyKeys,
             Reason::LengthOverflow,
             Reason::Collapsed,
+            Reason::CornersCollide,
         ] {
             assert_eq!(serde_json::to_value(r).unwrap(), r.code());
         }

@@ -141,9 +141,19 @@ fn the_corpus_bakes_as_one_batch_and_passes_the_gate() {
     let r = crate::util::run(&args);
     assert_eq!(r.code, 1, "one broken file fails the run:\n{}", r.stderr);
     assert!(r.stderr.contains("broken.glb: "), "{}", r.stderr);
+    // Files with nothing to bake (only STEP, still or noise channels) are counted apart.
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    let unchanged = v["totals"]["unchanged"].as_u64().unwrap() as usize;
+    let apart = if unchanged > 0 {
+        format!(", {unchanged} with nothing to bake")
+    } else {
+        String::new()
+    };
     let summary = format!(
-        "{} files: {models} baked, 0 skipped (unchanged), 1 failed;",
-        models + 1
+        "{} files: {} baked{apart}, 0 skipped (unchanged), 1 failed;",
+        models + 1,
+        models - unchanged
     );
     assert!(
         r.stderr.lines().last().unwrap().starts_with(&summary),

@@ -560,3 +560,145 @@ fn a_file_with_nothing_to_bake_says_unchanged_and_gets_no_picture() {
     ]);
     assert!(r.stderr.contains("picture →"), "{}", r.stderr);
 }
+
+/// `--duration 1e-4` on a path with corners wrote 1–3 keys: the corners closer than 1e-3 of a
+/// frame were merged away, the mover cut across the path, exit 0, and `check` passed it. Now
+/// every corner keeps its key, and the motion between keys stays on the path.
+#[test]
+fn a_tiny_duration_keeps_every_corner() {
+    let input = samples().join("uneven_linear.gltf");
+    let source = arcbake::load(&input).unwrap();
+    let channel = source
+        .channels()
+        .unwrap()
+        .into_iter()
+        .find(|c| c.target == arcbake::Target::Translation)
+        .unwrap();
+    let track = source.track(&channel).unwrap();
+    let corners: Vec<[f32; 3]> = track
+        .corner_keys(&track.path())
+        .iter()
+        .map(|&k| track.values()[k].to_array())
+        .collect();
+    assert!(corners.len() >= 3, "the sample turns: {corners:?}");
+    for (cubic, name) in [(false, "linear.glb"), (true, "cubic.glb")] {
+        let out = out_dir("first_hour_tiny_duration").join(name);
+        let mut args = vec![
+            "bake",
+            input.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--duration",
+            "1e-4",
+        ];
+        if cubic {
+            args.extend(["--interpolation", "cubic"]);
+        }
+        run_ok(&args);
+        let expect = crate::util::Expect {
+            cubic,
+            duration: Some(1e-4),
+            ..Default::default()
+        };
+        let checked = crate::util::check_bake(&input, &out, &expect);
+        assert_eq!(checked.baked, 1);
+        let baked = arcbake::load(&out).unwrap();
+        let c = baked.channels().unwrap().into_iter().next().unwrap();
+        let values: Vec<[f32; 3]> = baked
+            .track(&c)
+            .unwrap()
+            .values()
+            .iter()
+            .map(|v| v.to_array())
+            .collect();
+        for corner in &corners {
+            assert!(
+                values.contains(corner),
+                "{name}: corner {corner:?} cut: {values:?}"
+            );
+        }
+        let r = run_ok(["check", out.to_str().unwrap()]);
+        assert!(r.stdout.contains("0 above it"), "{}", r.stdout);
+    }
+}
+
+/// A path whose keys are far from time 0 (1e6 s, where `f32` time steps are 1/16 s), with a
+/// corner after the first key.
+fn late_corner(path: &Path) {
+    let mut b = Builder::new("arcbake tests");
+    let n = b.node(json!({ "name": "Late" }));
+    let t = b.times(&[1.0e6, 1.0e6 + 1.0, 1.0e6 + 3.0]);
+    let p = b.vec3s(&[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 4.0, 0.0]]);
+    b.push(
+        "animations",
+        json!({ "name": "Move",
+        "channels": [{ "sampler": 0, "target": { "node": n, "path": "translation" } }],
+        "samplers": [Builder::sampler(t, p, "LINEAR")] }),
+    );
+    b.scene(&[n]);
+    b.write_glb(path);
+}
+
+#[test]
+fn options_that_make_a_motion_impossible_are_errors_naming_the_channel_and_option() {
+    let dir = scratch("first_hour_impossible");
+    let late = dir.join("late.glb");
+    late_corner(&late);
+    let patrol = sample("uneven_linear.gltf");
+    let out = dir.join("out.glb");
+    let place = "animation 0 (\"Move\") channel 0";
+    for (input, options, says) in [
+        // The corner would fall on the start's f32 time: cut.
+        (
+            late.to_str().unwrap(),
+            vec!["--duration", "0.05"],
+            vec![place, "--duration 0.05 s", "corners", "one would be cut"],
+        ),
+        (
+            &patrol,
+            vec!["--duration", "1e39"],
+            vec![
+                "animation 0 (\"Patrol\") channel 0",
+                "--duration 1e39 s",
+                "32-bit float time",
+            ],
+        ),
+        (
+            &patrol,
+            vec!["--duration", "1e6", "--fps", "100"],
+            vec![
+                "channel 0",
+                "--duration 1000000 s",
+                "--fps",
+                "10,000,000 keys",
+            ],
+        ),
+        (
+            &patrol,
+            vec!["--velocity", "1e-9"],
+            vec!["channel 0", "--velocity", "10,000,000 keys"],
+        ),
+        (
+            &patrol,
+            vec!["--fps", "1e7"],
+            vec!["channel 0", "--fps 10000000", "10,000,000 keys"],
+        ),
+    ] {
+        let mut args = vec!["bake", input, "-o", out.to_str().unwrap()];
+        args.extend(options.iter().copied());
+        let r = run(&args);
+        assert_eq!(r.code, 1, "{options:?}: {}", r.stderr);
+        let line = r
+            .stderr
+            .lines()
+            .find(|l| l.starts_with("error:"))
+            .unwrap_or("");
+        for s in &says {
+            assert!(line.contains(s), "{options:?}: no {s:?} in {line}");
+        }
+        assert!(!out.exists(), "{options:?} wrote output");
+    }
+    // The file's own data is not refused: its times far from 0 bake as they are.
+    let ok = out_dir("first_hour_impossible").join("late.glb");
+    run_ok(["bake", late.to_str().unwrap(), "-o", ok.to_str().unwrap()]);
+}

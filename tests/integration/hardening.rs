@@ -669,13 +669,23 @@ fn non_increasing_key_times() {
 }
 
 #[test]
-fn output_in_a_folder_that_does_not_exist_or_that_is_a_folder() {
+fn output_in_a_folder_that_cannot_be_made_or_that_is_a_folder() {
     let d = scratch("broken_outputs");
     let input = write(&d, "good.glb", &good_glb());
     let before = std::fs::read(&input).unwrap();
-    for (out, message) in [
-        (d.join("missing/deeper/out.glb"), "the output folder"),
-        (d.join("a_folder.glb"), "the output is a folder"),
+    // A missing folder is created; one under a regular file cannot be.
+    std::fs::write(d.join("plain"), "a file").unwrap();
+    for (out, message, named) in [
+        (
+            d.join("plain/deeper/out.glb"),
+            "cannot create folder",
+            "plain/deeper",
+        ),
+        (
+            d.join("a_folder.glb"),
+            "the output is a folder",
+            "a_folder.glb",
+        ),
     ] {
         if out.file_name().unwrap() == "a_folder.glb" {
             std::fs::create_dir_all(&out).unwrap();
@@ -683,9 +693,7 @@ fn output_in_a_folder_that_does_not_exist_or_that_is_a_folder() {
         let r = run(["bake", input.to_str().unwrap(), "-o", out.to_str().unwrap()]);
         assert_eq!(r.code, 1);
         assert!(
-            r.stderr.contains(message)
-                && r.stderr
-                    .contains(out.file_name().unwrap().to_str().unwrap()),
+            r.stderr.contains(message) && r.stderr.contains(named),
             "{}",
             r.stderr
         );

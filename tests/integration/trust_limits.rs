@@ -456,12 +456,17 @@ fn numbers_in_messages_are_short() {
         "{line}"
     );
 
+    // A usage error about the config, not the input.
     std::fs::write(dir.join("arcbake.toml"), "fps = -1e300\n").unwrap();
-    let line = refused(&input, &out, &["bake", i, "-o", o]);
+    let r = run(["bake", i, "-o", o]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
     assert!(
-        line.contains("fps must be positive, found -1e300"),
-        "{line}"
+        r.stderr
+            .contains("arcbake.toml: line 1, column 7: fps must be positive, found -1e300"),
+        "{}",
+        r.stderr
     );
+    assert!(!out.exists());
     std::fs::remove_file(dir.join("arcbake.toml")).unwrap();
 
     let far = dir.join("far.glb");

@@ -2,7 +2,7 @@
 //! is reached, the end; near-duplicates merged; and for LINEAR output, keys between grid keys
 //! where the straight interpolation of the distance would stray from `S(τ)`.
 
-use super::{LINEAR_TOLERANCE, MAX_KEYS, MAX_REFINE, MERGE_FRACTION, REFINE_EXTRA};
+use super::{LINEAR_TOLERANCE, MAX_KEYS, MAX_REFINE, MERGE_FRACTION, REFINE_EXTRA, Skip};
 use crate::math::arclen::ArclenTable;
 use crate::math::speed::SpeedCurve;
 
@@ -29,6 +29,14 @@ impl Kind {
 /// the time each of `corners` (keys of the path, with their arc lengths in `table`, of total
 /// `length`) is reached under `speed`; near-duplicates merged ([`dedupe`]). Also returns the
 /// budget of keys the refinements may still add.
+///
+/// Every corner is kept, however close to another corner or the ends (closer than a frame, or
+/// than 1e-3 of one): only keys that would share one `f32` time are merged.
+///
+/// # Errors
+///
+/// [`Skip::CornersCollide`] when two corners at different places (or a corner and an end)
+/// would be reached at one `f32` time, so that one of them would be cut.
 #[allow(
     clippy::too_many_arguments,
     reason = "the motion's parameters, each one number"
@@ -42,7 +50,7 @@ pub(super) fn schedule(
     table: &ArclenTable,
     length: f64,
     speed: &SpeedCurve,
-) -> (Vec<(f64, Kind)>, usize) {
+) -> Result<(Vec<(f64, Kind)>, usize), Skip> {
     let frame = 1.0 / fps;
     let merge = MERGE_FRACTION * frame;
     let mut keys: Vec<(f64, Kind)> = Vec::with_capacity((duration * fps) as usize + 2);
@@ -64,11 +72,27 @@ pub(super) fn schedule(
         corner_times.push((t0 + tau * duration, Kind::Corner(k)));
     }
     keys.push((t1, Kind::End));
+    let candidates = corner_times.clone();
     merge_sorted(&mut keys, corner_times);
     let keys = dedupe(keys, merge);
+    // A corner may only give way to a key at its own place (two corners at one arc length).
+    let place = |kind: Kind| match kind {
+        Kind::Start => 0.0,
+        Kind::End => length,
+        Kind::Corner(k) => table.arclen_at_key(k),
+        Kind::Grid => f64::NAN,
+    };
+    for (t, kind) in candidates {
+        let kept = keys.iter().find(|k| k.0 as f32 == t as f32 || k.1 == kind);
+        match kept {
+            Some(k) if k.1 == kind => {}
+            Some(k) if (place(k.1) - place(kind)).abs() <= 1e-9 * length => {}
+            _ => return Err(Skip::CornersCollide),
+        }
+    }
     // The keys refinement may add: as many again as the grid and corners, plus a few.
     let budget = (keys.len() + REFINE_EXTRA).min(MAX_KEYS.saturating_sub(keys.len()));
-    (keys, budget)
+    Ok((keys, budget))
 }
 
 /// Merges the (sorted) `extra` keys into the sorted `keys`.
@@ -92,9 +116,10 @@ pub(super) fn merge_sorted(keys: &mut Vec<(f64, Kind)>, mut extra: Vec<(f64, Kin
     *keys = out;
 }
 
-/// Drops keys that are closer than `merge` seconds to a neighbour or that would not be
-/// strictly increasing once stored as `f32`, keeping the more important key of each pair
-/// (start and end over corners over grid keys).
+/// Drops grid keys that are closer than `merge` seconds to a neighbour, and keys that would not
+/// be strictly increasing once stored as `f32`, keeping the more important key of each pair
+/// (start and end over corners over grid keys). Corners, the start and the end are never
+/// merged with each other for being close, only for sharing one `f32` time.
 ///
 /// One pass is enough: `keys` are sorted, so a key that replaces the last one kept is later
 /// than it, and only moves further from the key kept before; the result has no close pair left
@@ -103,7 +128,8 @@ pub(super) fn dedupe(keys: Vec<(f64, Kind)>, merge: f64) -> Vec<(f64, Kind)> {
     let mut out: Vec<(f64, Kind)> = Vec::with_capacity(keys.len());
     for key in keys {
         if let Some(last) = out.last_mut() {
-            let close = key.0 - last.0 < merge || key.0 as f32 <= last.0 as f32;
+            let grid = key.1 == Kind::Grid || last.1 == Kind::Grid;
+            let close = (grid && key.0 - last.0 < merge) || key.0 as f32 <= last.0 as f32;
             if close {
                 if key.1.priority() > last.1.priority() {
                     *last = key;
@@ -215,8 +241,10 @@ mod tests {
                 (0.0, Kind::Start),
                 (0.508, Kind::Corner(1)),
                 (1.0, Kind::Grid),
+                (1.995, Kind::Corner(2)),
                 (2.0, Kind::End),
-            ]
+            ],
+            "grid keys merge into their neighbours; a corner stays however close to the end"
         );
         assert_eq!(
             dedupe(once.clone(), merge),
@@ -224,7 +252,26 @@ mod tests {
             "a second pass changes nothing"
         );
         for pair in once.windows(2) {
-            assert!(pair[1].0 - pair[0].0 >= merge && (pair[1].0 as f32) > (pair[0].0 as f32));
+            let grid = pair[0].1 == Kind::Grid || pair[1].1 == Kind::Grid;
+            assert!(!grid || pair[1].0 - pair[0].0 >= merge);
+            assert!((pair[1].0 as f32) > (pair[0].0 as f32));
         }
+        // Corners merge only when they share one f32 time.
+        let keys = vec![
+            (1.0, Kind::Start),
+            (1.0 + 1e-9, Kind::Corner(1)),
+            (1.5, Kind::Corner(2)),
+            (1.5 + 1e-6, Kind::Corner(3)),
+            (2.0, Kind::End),
+        ];
+        assert_eq!(
+            dedupe(keys, merge),
+            vec![
+                (1.0, Kind::Start),
+                (1.5, Kind::Corner(2)),
+                (1.5 + 1e-6, Kind::Corner(3)),
+                (2.0, Kind::End),
+            ]
+        );
     }
 }

@@ -98,6 +98,52 @@ pub struct ReparamOptions {
 }
 
 impl ReparamOptions {
+    /// Why `skip` is the fault of these options (the caller's) rather than of the file's data,
+    /// if it is: a duration or velocity asked for that does not fit `f32` time, makes the
+    /// motion collapse or its corners collide, or (with a key rate other than
+    /// [`DEFAULT_FPS`]) needs more than [`MAX_KEYS`] keys. The caller refuses the channel
+    /// with this message instead of skipping it.
+    pub(crate) fn refusal(&self, skip: Skip) -> Option<String> {
+        let timed = self.timing != Timing::Keep;
+        let asked = self.asked();
+        match skip {
+            Skip::Collapsed if timed => Some(self.collapse_message()),
+            Skip::DurationOutOfRange if timed => Some(format!(
+                "{asked} puts the end of the motion out of the range of 32-bit float time"
+            )),
+            Skip::CornersCollide if timed => Some(format!(
+                "{asked} makes two corners of the path fall on one 32-bit float time, so one \
+                 would be cut; ask for a longer motion"
+            )),
+            Skip::TooManyKeys if timed || self.fps != DEFAULT_FPS => Some(format!(
+                "{} makes the motion need more than 10,000,000 keys (the most one channel may \
+                 have); ask for fewer keys per second or a shorter motion",
+                if timed {
+                    format!("{asked} at {} fps (--fps)", short_number(self.fps))
+                } else {
+                    format!("--fps {}", short_number(self.fps))
+                }
+            )),
+            _ => None,
+        }
+    }
+
+    /// The timing asked for, naming its option: `--duration 1e-30 s`.
+    fn asked(&self) -> String {
+        match self.timing {
+            Timing::Duration(d) => {
+                format!("the duration asked for (--duration {} s)", short_number(d))
+            }
+            Timing::Velocity(v) => {
+                format!(
+                    "the velocity asked for (--velocity {} units/s)",
+                    short_number(v)
+                )
+            }
+            Timing::Keep => "the timing asked for".to_string(),
+        }
+    }
+
     /// Why a motion collapsed into one key when it is these options' duration or velocity (the
     /// caller's, not the file's) that made it last less than 1e-3 of a frame.
     pub(crate) fn collapse_message(&self) -> String {
@@ -164,6 +210,12 @@ pub enum Skip {
     /// end of the floating-point range) that their differences overflow.
     #[error("the path's length overflows: its coordinates are too large to measure it")]
     LengthOverflow,
+    /// Two corners of the path (or a corner and an end) at different places would be reached
+    /// at one `f32` time, so one of them would be cut.
+    #[error(
+        "two corners of the path would be reached at one 32-bit float time, so one would be cut"
+    )]
+    CornersCollide,
     /// The motion lasts less than 1e-3 of a frame (e.g. key times a subnormal
     /// `f32` apart, or a duration of 1e-30 s): its keys would all collapse into one.
     #[error(
@@ -310,7 +362,7 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
         &table,
         length,
         speed,
-    );
+    )?;
     if options.interpolation == OutputInterpolation::Linear {
         keys = refine_profile(keys, speed, span.t0, span.duration, &mut budget);
     }

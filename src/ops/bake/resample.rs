@@ -14,7 +14,7 @@ use crate::gltf::cache::AccessorCache;
 use crate::gltf::edit::NewAccessor;
 use crate::gltf::sampler;
 use crate::gltf::tracks::read_track_from;
-use crate::math::reparam::{ReparamOptions, Reparameterized, Skip, Timing, reparameterize};
+use crate::math::reparam::{ReparamOptions, Reparameterized, Skip, reparameterize};
 use crate::math::track::{Interpolation, Track};
 
 /// One resampling of one source.
@@ -129,12 +129,13 @@ fn resample_one(
 ) -> Result<(), ErrorKind> {
     let track = read_track_from(cache, &work.info)?;
     let result = reparameterize(&track, options);
-    if result == Err(Skip::Collapsed) && options.timing != Timing::Keep {
-        return Err(ErrorKind::Output(format!(
-            "{}: {}",
-            work.info.place(),
-            options.collapse_message()
-        )));
+    // What the caller's options make impossible is refused, not skipped.
+    if let Some(why) = result
+        .as_ref()
+        .err()
+        .and_then(|skip| options.refusal(*skip))
+    {
+        return Err(ErrorKind::Output(format!("{}: {why}", work.info.place())));
     }
     work.source = Some(source_summary(&track, &result));
     work.result = result.map(|r| {

@@ -75,11 +75,13 @@ fn bake_one(doc: &Document, p: Planned) -> Result<(FollowReport, Option<Baked>),
         Ok(r)
     });
     match result {
-        Err(Skip::Collapsed) if p.timing_asked => Err(ErrorKind::Output(format!(
-            "{}: {}",
-            node_place(doc, p.info.mover),
-            p.reparam.collapse_message()
-        ))),
+        Err(skip) if p.timing_asked && p.reparam.refusal(skip).is_some() => {
+            Err(ErrorKind::Output(format!(
+                "{}: {}",
+                node_place(doc, p.info.mover),
+                p.reparam.refusal(skip).unwrap_or_default()
+            )))
+        }
         Err(skip) => {
             report.reason = Some(Reason::from(skip));
             report.message = Some(skip.to_string());
