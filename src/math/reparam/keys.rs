@@ -31,12 +31,13 @@ impl Kind {
 /// budget of keys the refinements may still add.
 ///
 /// Every corner is kept, however close to another corner or the ends (closer than a frame, or
-/// than 1e-3 of one): only keys that would share one `f32` time are merged.
+/// than 1e-3 of one): only keys that would share one `f32` time are merged, and only when they
+/// are within [`LINEAR_TOLERANCE`] of the path length of each other.
 ///
 /// # Errors
 ///
-/// [`Skip::CornersCollide`] when two corners at different places (or a corner and an end)
-/// would be reached at one `f32` time, so that one of them would be cut.
+/// [`Skip::CornersCollide`] when two corners further apart than that (or a corner and an end)
+/// would be reached at one `f32` time, so that the path between them would be cut.
 #[allow(
     clippy::too_many_arguments,
     reason = "the motion's parameters, each one number"
@@ -75,18 +76,29 @@ pub(super) fn schedule(
     let candidates = corner_times.clone();
     merge_sorted(&mut keys, corner_times);
     let keys = dedupe(keys, merge);
-    // A corner may only give way to a key at its own place (two corners at one arc length).
+    // A corner may only give way to a key at one f32 time with it that is at its place, within
+    // LINEAR_TOLERANCE of the length: what is cut is then below what the output is held to.
     let place = |kind: Kind| match kind {
         Kind::Start => 0.0,
         Kind::End => length,
         Kind::Corner(k) => table.arclen_at_key(k),
         Kind::Grid => f64::NAN,
     };
+    // A corner that is not kept shares its f32 time with the key kept in its stead: both lists
+    // are walked once, in time order.
+    let mut candidates = candidates;
+    candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut j = 0;
     for (t, kind) in candidates {
-        let kept = keys.iter().find(|k| k.0 as f32 == t as f32 || k.1 == kind);
-        match kept {
+        let t = t as f32;
+        while j < keys.len() && (keys[j].0 as f32) < t {
+            j += 1;
+        }
+        match keys.get(j) {
             Some(k) if k.1 == kind => {}
-            Some(k) if (place(k.1) - place(kind)).abs() <= 1e-9 * length => {}
+            Some(k)
+                if k.0 as f32 == t
+                    && (place(k.1) - place(kind)).abs() <= LINEAR_TOLERANCE * length => {}
             _ => return Err(Skip::CornersCollide),
         }
     }

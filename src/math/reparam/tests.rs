@@ -247,3 +247,71 @@ fn baking_twice_changes_nothing_beyond_f32_noise() {
         );
     }
 }
+
+#[test]
+fn corners_closer_than_a_frame_keep_their_keys() {
+    // A zig-zag of 6 corners baked into 1e-4 s: corner keys microseconds apart.
+    let points: Vec<Vec3> = (0..8)
+        .map(|i| Vec3::new(i as f32, (i % 2) as f32, 0.0))
+        .collect();
+    let times: Vec<f32> = (0..8).map(|i| i as f32).collect();
+    let source = Track::linear(times, points.clone()).unwrap();
+    for interpolation in [OutputInterpolation::Linear, OutputInterpolation::Cubic] {
+        let options = ReparamOptions {
+            timing: Timing::Duration(1e-4),
+            interpolation,
+            ..ReparamOptions::default()
+        };
+        let out = reparameterize(&source, &options).unwrap();
+        assert_eq!(
+            out.track.len(),
+            8,
+            "{interpolation:?}: {:?}",
+            out.track.times()
+        );
+        assert_eq!(out.track.values(), &points[..], "every vertex, bit for bit");
+        let d = deviation(&source, &out.track, &SpeedCurve::Constant, 16).unwrap();
+        assert!(
+            d.path < 1e-6 && d.profile < 1e-3,
+            "{interpolation:?}: {d:?}"
+        );
+    }
+}
+
+#[test]
+fn corners_that_would_share_an_f32_time_refuse_the_channel() {
+    // At 1e6 s, f32 time steps are 1/16 s: a 0.05 s motion puts its corner on the start's time.
+    let source = Track::linear(
+        vec![1.0e6, 1.0e6 + 1.0, 1.0e6 + 3.0],
+        vec![Vec3::ZERO, Vec3::X, Vec3::new(1.0, 4.0, 0.0)],
+    )
+    .unwrap();
+    let options = ReparamOptions {
+        timing: Timing::Duration(0.05),
+        ..ReparamOptions::default()
+    };
+    assert_eq!(
+        reparameterize(&source, &options).map(|r| r.track.len()),
+        Err(Skip::CornersCollide)
+    );
+    assert!(
+        options
+            .refusal(Skip::CornersCollide)
+            .unwrap()
+            .contains("--duration 0.05 s")
+    );
+    // Its own timing is fine.
+    assert!(reparameterize(&source, &ReparamOptions::default()).is_ok());
+    // A corner a hair from the end (a jump of 1e-7 at the last time) keeps its key one f32
+    // step before the end.
+    let end = Vec3::new(1.0, 1.0, 1e-7);
+    let hair = Track::linear(
+        vec![0.0, 1.0, 2.0, 2.0],
+        vec![Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), end],
+    )
+    .unwrap();
+    let out = reparameterize(&hair, &ReparamOptions::default()).unwrap();
+    let t = &out.track;
+    assert_eq!((t.end(), *t.values().last().unwrap()), (2.0, end));
+    assert_eq!(t.values()[t.len() - 2], Vec3::new(1.0, 1.0, 0.0));
+}
