@@ -8,6 +8,7 @@ use crate::gltf::animation::{self, Target};
 use crate::gltf::spline;
 use crate::gltf::tracks::tracks_by_source;
 use crate::math::arclen::{ArclenTable, DEFAULT_ACCURACY, Method};
+use crate::math::reparam::below_precision;
 use crate::math::track::SpeedStats;
 use crate::ops::follow::{self, BindingInfo};
 use crate::ops::record::Record;
@@ -39,6 +40,10 @@ pub struct PathInfo {
     pub speed: SpeedStats,
     /// The record of the bake that wrote its sampler (`extras.arcbake`), if it has one.
     pub record: Option<Record>,
+    /// Whether the keys span less than 1024 `f32` steps of their coordinates: rounding noise
+    /// (a bone that does not really move), whose length and speed mean nothing; `bake` skips
+    /// such a channel as `below-precision`.
+    pub noise: bool,
 }
 
 /// A spline node, as `arcbake inspect` lists it.
@@ -144,6 +149,7 @@ fn motion_paths(asset: &Asset) -> Result<Vec<PathInfo>> {
                 length,
                 speed,
                 record: Record::of(asset, ch),
+                noise: !track.is_still() && below_precision(track.values()),
             });
         }
         Ok(())

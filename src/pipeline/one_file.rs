@@ -160,7 +160,15 @@ impl<'a> File<'a> {
         report.notes.splice(0..0, asset.notes().iter().cloned());
         let (copied, mut staged) = self.stage(&asset, &save)?;
         let speed = &bake_options.reparam.speed;
-        self.stage_picture(before.as_ref(), &asset, speed, &mut staged, outcome)?;
+        let changed = report.changed();
+        self.stage_picture(
+            before.as_ref(),
+            &asset,
+            speed,
+            changed,
+            &mut staged,
+            outcome,
+        )?;
         if self.cancel.load(Ordering::SeqCst) {
             return Err(Failure::Cancelled);
         }
@@ -184,17 +192,19 @@ impl<'a> File<'a> {
     }
 
     /// With `--plot`, the before/after picture of `before` and `after` against `speed`, drawn
-    /// in full into `staged` (its folder created) and listed in `outcome`.
+    /// in full into `staged` (its folder created) and listed in `outcome`; none when nothing
+    /// `changed`.
     fn stage_picture(
         &self,
         before: Option<&Asset>,
         after: &Asset,
         speed: &SpeedCurve,
+        changed: bool,
         staged: &mut Staged,
         outcome: &mut FileOutcome,
     ) -> Result<(), Error> {
         #[cfg(feature = "plot")]
-        if let (Some(file), Some(before)) = (&self.plot, before) {
+        if let (Some(file), Some(before), true) = (&self.plot, before, changed) {
             create_folder_of(file)?;
             // Each channel against the curve it was baked with (a mover's, its binding's).
             let target = plot::TargetCurve::Recorded(speed);
@@ -204,7 +214,7 @@ impl<'a> File<'a> {
         }
         // Without the feature, `plan_files` refuses `--plot`: there is never a picture to draw.
         #[cfg(not(feature = "plot"))]
-        let _ = (before, after, speed, staged, outcome);
+        let _ = (before, after, speed, changed, staged, outcome);
         Ok(())
     }
 
@@ -219,15 +229,13 @@ impl<'a> File<'a> {
     }
 
     /// The baked asset written in full, not yet in place (so that a failure leaves nothing and
-    /// the outcome says what is on disk), its folder created in a mirrored tree; apart, the
-    /// files copied next to it, which stay inside the output folder (`--out-dir`, or the
-    /// output's own folder).
+    /// the outcome says what is on disk), its folder created when it is missing (a mirrored
+    /// tree, or `-o out/x.glb`), once the bake has succeeded; apart, the files copied next to
+    /// it, which stay inside the output folder (`--out-dir`, or the output's own folder).
     fn stage(&self, asset: &Asset, save: &SaveOptions) -> Result<(Vec<Copied>, Staged), Error> {
+        create_folder_of(&self.job.output)?;
         let root = match &self.options.output {
-            Output::Dir(d) => {
-                create_folder_of(&self.job.output)?;
-                Some(d.as_path())
-            }
+            Output::Dir(d) => Some(d.as_path()),
             Output::File(_) | Output::InPlace => None,
         };
         asset.stage_parts(&self.job.output, save, root)
