@@ -44,6 +44,15 @@ pub use glam;
 pub use math::arclen::{ArclenTable, ChordTable, DEFAULT_ACCURACY, GaussTable, Method};
 pub use math::curve::cubic::{Cubic, Hodograph, Side};
 pub use math::curve::path::Path;
+pub use math::fit::{Fitted, Played, VERIFY_POINTS, fit, hermite};
+pub use math::frame::along::{
+    BANK_SMOOTHING, BETWEEN_TOLERANCE, MAX_ADDED, MotionKey, MotionPoint, Orient, OrientOptions,
+    Oriented, orient,
+};
+pub use math::frame::bank::{GRAVITY, roll as bank_roll};
+pub use math::frame::rmf::frames as rmf_frames;
+pub use math::frame::up::{BLEND_ANGLE, frames as up_frames};
+pub use math::frame::{Axis, Frame, rotations, tangents};
 pub use math::measure::{Deviation, deviation, deviation_along};
 pub use math::reparam::{
     CUBIC_TOLERANCE, DEFAULT_FPS, LINEAR_TOLERANCE, MAX_KEYS, OutputInterpolation, PRECISION_ULPS,
@@ -59,8 +68,8 @@ pub use math::warp::TimeWarp;
 // The glTF document (`gltf/`): loading and saving losslessly, the file-system policy, channels.
 pub use gltf::animation::{ChannelInfo, Target};
 pub use gltf::{
-    Access, Asset, ChannelData, SaveOptions, load, load_bytes, load_bytes_with, load_with,
-    write_bytes as write_file,
+    Access, Asset, ChannelData, Resources, SaveOptions, load, load_bytes, load_bytes_with,
+    load_with, write_bytes as write_file,
 };
 
 // Operations on one asset (`ops/`), each with its options and report.
@@ -76,8 +85,10 @@ pub use ops::follow::{
     FollowOverrides, FollowReport, FollowSpec,
 };
 pub use ops::inspect::{Inspection, PathInfo, SplineInfo, inspect};
+pub use ops::orient::{MAX_ORIENTED_KEYS, OrientReport};
 #[cfg(feature = "plot")]
-pub use ops::plot::{PLOT_SIZE, plot};
+pub use ops::plot::{PLOT_SIZE, TargetCurve, plot};
+pub use ops::record::Record;
 pub use ops::report::{Reason, Status, VERSION};
 pub use ops::series::{AFTER_COLOR, BEFORE_COLOR};
 

@@ -12,6 +12,7 @@ use serde::Serialize;
 use crate::error::Error;
 use crate::ops::report::{Status, VERSION};
 use crate::pipeline::cache::{CacheEntry, Manifest};
+use crate::pipeline::copies::Copies;
 use crate::pipeline::one_file::{FileOutcome, FileStatus, bake_one};
 use crate::pipeline::plan::{BatchOptions, plan_files};
 use crate::pipeline::pool::pool;
@@ -23,6 +24,9 @@ pub struct BatchTotals {
     pub files: usize,
     /// Files baked.
     pub baked: usize,
+    /// Of the files baked, those where nothing changed (no channel baked, no mover followed):
+    /// written as they were read.
+    pub unchanged: usize,
     /// Files skipped by the cache, unchanged since their last bake.
     pub skipped: usize,
     /// Files that failed.
@@ -99,11 +103,12 @@ pub fn bake_files_cancellable(
     };
     progress(Progress::Start(jobs.len()));
     let pool = pool(options.jobs, jobs.len())?;
+    let copies = Copies::default();
     let results: Vec<(FileOutcome, Option<CacheEntry>)> = pool.install(|| {
         jobs.par_iter()
             .map(|job| {
                 progress(Progress::Begin(&job.found.input));
-                let r = bake_one(job, options, &manifest, cancel);
+                let r = bake_one(job, options, &manifest, &copies, cancel);
                 progress(Progress::Done(&job.found.input, r.0.status));
                 r
             })
@@ -137,7 +142,12 @@ impl BatchTotals {
     /// Counts one file.
     fn add(&mut self, outcome: &FileOutcome) {
         match outcome.status {
-            FileStatus::Baked => self.baked += 1,
+            FileStatus::Baked => {
+                self.baked += 1;
+                if outcome.report.as_ref().is_some_and(|r| !r.changed()) {
+                    self.unchanged += 1;
+                }
+            }
             FileStatus::Skipped => self.skipped += 1,
             FileStatus::Failed => self.failed += 1,
             FileStatus::Cancelled => self.cancelled += 1,

@@ -42,6 +42,10 @@ pub struct BatchOptions {
     pub shard: Option<Shard>,
     /// Folder for before/after pictures, one per file.
     pub plot: Option<PathBuf>,
+    /// The JSON report the caller will write after the run (`--report`): planned with the
+    /// run's other writes, so it is refused when it would replace a file the run reads or
+    /// writes.
+    pub report: Option<PathBuf>,
 }
 
 /// One file to bake.
@@ -58,8 +62,11 @@ pub struct Job {
 ///
 /// # Errors
 ///
-/// [`discover_with`]'s; [`ErrorKind::Unsupported`] for pictures in a build without the `plot`
-/// feature; [`ErrorKind::Usage`] when `-o` is given more than one file, two
+/// [`ErrorKind::Setting`] of the run when a setting of `options.settings` is invalid (its
+/// `table:` file cannot be read or is not a table); [`discover_with`]'s (a config file's
+/// problems among them); [`ErrorKind::Unsupported`] for pictures in a build without the `plot`
+/// feature; [`ErrorKind::Usage`] when the settings give a forward and an up axis on one line,
+/// `-o` is given more than one file, two
 /// inputs would be written to the same output, or `--out-dir` is an input folder or inside one;
 /// [`ErrorKind::Overwrite`] when a file would be written over a file the run reads (an input,
 /// or a buffer or image file of one; `-o` naming the input and `--in-place` replace the input,
@@ -71,7 +78,12 @@ pub fn plan_files(options: &BatchOptions) -> Result<Vec<Job>, Error> {
             "pictures (--plot) need arcbake's plot feature, which this build leaves out".into(),
         )));
     }
+    // The command line's own settings (a `table:` curve read), checked once for the run.
+    options.settings.options().map_err(Error::of_run)?;
     refuse_output_inside_inputs(options)?;
+    if let Some(problem) = options.settings.axes_conflict() {
+        return Err(Error::of_run(ErrorKind::Usage(problem)));
+    }
     let found = discover_with(
         &options.inputs,
         options.config.as_deref(),
@@ -169,7 +181,7 @@ fn refuse_overwrites(options: &BatchOptions, jobs: &[Job]) -> Result<(), Error> 
                 .collect(),
         })
         .collect();
-    let manifest: Vec<overwrite::Write> = options
+    let mut extra: Vec<overwrite::Write> = options
         .cache
         .iter()
         .map(|d| overwrite::Write {
@@ -177,8 +189,47 @@ fn refuse_overwrites(options: &BatchOptions, jobs: &[Job]) -> Result<(), Error> 
             label: "cache manifest",
         })
         .collect();
-    overwrite::check_run(&files, &manifest)
+    if let Some(report) = &options.report {
+        refuse_report_over_writes(report, &files, &extra)?;
+        extra.push(overwrite::Write {
+            path: report.clone(),
+            label: "report",
+        });
+    }
+    overwrite::check_run(&files, &extra)
         .map_err(|(path, message)| Error::new(path, ErrorKind::Overwrite(message)))
+}
+
+/// Refuses a report that would be written over a file the run writes (an output, its
+/// sidecar, a picture, the cache manifest): the report would replace it after the run.
+fn refuse_report_over_writes(
+    report: &Path,
+    files: &[overwrite::JobFiles],
+    extra: &[overwrite::Write],
+) -> Result<(), Error> {
+    let id = overwrite::entry(report);
+    let outputs = files.iter().flat_map(|f| {
+        let side = (f.embed != Some(true))
+            .then(|| overwrite::sidecar_of(&f.output))
+            .flatten();
+        std::iter::once((f.output.clone(), "output"))
+            .chain(side.map(|s| (s, "sidecar")))
+            .chain(f.also.iter().map(|w| (w.path.clone(), w.label)))
+    });
+    let others = extra.iter().map(|w| (w.path.clone(), w.label));
+    for (path, label) in outputs.chain(others) {
+        if overwrite::entry(&path) == id {
+            return Err(Error::new(
+                report,
+                ErrorKind::Usage(format!(
+                    "the report would be written over the run's {label} '{}'; name another file \
+                     for --report",
+                    path.display()
+                )),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The picture file for a job: `<plot dir>/<relative path>.png`.

@@ -192,9 +192,9 @@ fn the_destination_is_one_of_o_out_dir_or_in_place() {
     let x = dir.join("x.glb");
     let x = x.to_str().unwrap();
     let folder = input.to_str().unwrap();
-    // -o takes one file only.
+    // -o takes one file only: a usage error.
     let r = run(["bake", folder, "-o", x]);
-    assert_eq!(r.code, 1);
+    assert_eq!(r.code, 2);
     assert!(
         r.stderr
             .contains("-o writes one file, but the inputs hold 5: use --out-dir or --in-place"),
@@ -320,8 +320,11 @@ fn arcbake_toml_sets_defaults_and_rules_and_flags_win() {
     assert_eq!(orbit["options"]["fps"], 30.0);
     assert_eq!(orbit["options"]["duration"], 4.0);
     assert_eq!(orbit["channels"][0]["t1_out"], 4.0);
-    // The eased files pass the gate against their own config, not against constant speed.
-    let eased = run(["check", out.to_str().unwrap()]);
+    // The baked files pass the gate with no flags: each sampler records its curve.
+    let recorded = run(["check", out.to_str().unwrap()]);
+    assert_eq!(recorded.code, 0, "{}", recorded.stdout);
+    // The eased files pass against their own config, not against constant speed.
+    let eased = run(["check", out.to_str().unwrap(), "--speed", "constant"]);
     assert_eq!(eased.code, 1, "{}", eased.stdout);
     assert!(
         eased.stdout.contains("FAIL") && eased.stdout.contains("orbit.glb"),
@@ -378,7 +381,7 @@ fn arcbake_toml_sets_defaults_and_rules_and_flags_win() {
             "--out-dir",
             fresh.to_str().unwrap(),
         ]);
-        assert_eq!(r.code, 1, "{text}");
+        assert_eq!(r.code, 2, "{text}: a usage error");
         assert!(
             r.stderr.contains("arcbake.toml") && r.stderr.contains(expected),
             "{text}: {}",
@@ -393,7 +396,7 @@ fn arcbake_toml_sets_defaults_and_rules_and_flags_win() {
         "--out-dir",
         fresh.to_str().unwrap(),
     ]);
-    assert_eq!(r.code, 1);
+    assert_eq!(r.code, 2);
     assert!(
         r.stderr.contains("unknown speed curve 'zoom'"),
         "{}",

@@ -3,6 +3,8 @@
 //! - `cli`: the command line as scripts see it: exit codes, messages, help.
 //! - `batch`: folders, output trees, in place, broken files, arcbake.toml, cache, shards, jobs.
 //! - `check`: the CI gate's exit codes and the curve it compares with.
+//! - `first_hour`: what a new user meets: the README's examples as written, usage errors,
+//!   settings files blamed once, completions.
 //! - `plots`: before/after pictures, decoded and measured.
 //! - `compare`: before and after side by side: played by three.js, beads, two files, skins, the
 //!   page in headless Chromium.
@@ -13,6 +15,7 @@
 //! - `mutation`: thousands of damaged files end in a value or a clean error, deterministically.
 //! - `regressions`: one test per bug found, named after what broke.
 //! - `retime`: what moves with a baked node follows its time warp: rotations, children, skins.
+//! - `resources`: images and buffers embedded, copied or referenced; outputs that move anywhere.
 //! - `trust_reads`: a file reads only what it may reach: URIs in its root, regular files, bounded.
 //! - `trust_writes`: writing only what the user asked for: never over what the run reads, devices
 //!   and FIFOs written through, modes, concurrent runs, signals, pictures and outputs agreeing.
@@ -20,7 +23,9 @@
 //! - `trust_json`: the JSON read exactly: integer fields, repeated keys, number text kept.
 //! - `writing`: what the writer does with shared data, filters, copies, folders and buffers.
 //! - `splines`: movers bound to every kind of spline node, checked in world space; three.js.
+//! - `orient`: rotation along the path, played as a viewer plays it, against frames computed here.
 //! - `properties`: invariants over generated tracks (proptest).
+//! - `record`: the record of a bake on its samplers, and `check`, `plot`, `inspect` reading it.
 //! - `trust_limits`: bounded work and memory, collapsed outputs and messages on hostile files.
 
 #[path = "../support/builder.rs"]
@@ -35,12 +40,16 @@ mod check;
 mod cli;
 mod compare;
 mod corpus;
+mod first_hour;
 mod hardening;
 mod invalid;
 mod mutation;
+mod orient;
 mod plots;
 mod properties;
+mod record;
 mod regressions;
+mod resources;
 mod retime;
 mod roundtrip;
 mod samples;

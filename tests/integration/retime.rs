@@ -759,3 +759,33 @@ fn retime_is_an_arcbake_toml_key_and_the_flag_wins() {
     assert_eq!(bad.code, 2, "{}", bad.stderr);
     assert!(bad.stderr.contains("retime"), "{}", bad.stderr);
 }
+
+/// With `--orient`, the baked node's own rotation is replaced by its orientation along the
+/// path, not re-timed (the two would otherwise both claim it); its children still follow.
+#[test]
+fn an_oriented_rover_faces_its_path_and_its_wheel_still_follows() {
+    let (_, out, report) = bake_rover("retime_oriented", "oriented", &["--orient", "up"]);
+    let facing = report_line(&report, "Rover", "rotation");
+    assert_ne!(facing["status"], "retimed", "{facing}");
+    let wheel = report_line(&report, "Wheel", "rotation");
+    assert_eq!(wheel["status"], "retimed", "{wheel}");
+    let notes = report["files"][0]["notes"].to_string();
+    assert!(
+        notes.contains("was replaced by its orientation along the path"),
+        "{notes}"
+    );
+    // The rover drives along +X: its forward axis (+Z) turned onto +X at every key.
+    let baked = load(&out);
+    let k = keys(&baked, &channel(&baked, "Rover", "rotation"));
+    assert_eq!(k.width, 4);
+    for q in k.outputs.chunks(4) {
+        let q = DQuat::from_xyzw(
+            f64::from(q[0]),
+            f64::from(q[1]),
+            f64::from(q[2]),
+            f64::from(q[3]),
+        );
+        let forward = q * DVec3::Z;
+        assert!((forward - DVec3::X).length() < 1e-4, "{forward}");
+    }
+}

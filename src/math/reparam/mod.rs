@@ -99,6 +99,52 @@ pub struct ReparamOptions {
 }
 
 impl ReparamOptions {
+    /// Why `skip` is the fault of these options (the caller's) rather than of the file's data,
+    /// if it is: a duration or velocity asked for that does not fit `f32` time, makes the
+    /// motion collapse or its corners collide, or (with a key rate other than
+    /// [`DEFAULT_FPS`]) needs more than [`MAX_KEYS`] keys. The caller refuses the channel
+    /// with this message instead of skipping it.
+    pub(crate) fn refusal(&self, skip: Skip) -> Option<String> {
+        let timed = self.timing != Timing::Keep;
+        let asked = self.asked();
+        match skip {
+            Skip::Collapsed if timed => Some(self.collapse_message()),
+            Skip::DurationOutOfRange if timed => Some(format!(
+                "{asked} puts the end of the motion out of the range of 32-bit float time"
+            )),
+            Skip::CornersCollide if timed => Some(format!(
+                "{asked} makes two corners of the path fall on one 32-bit float time, so one \
+                 would be cut; ask for a longer motion"
+            )),
+            Skip::TooManyKeys if timed || self.fps != DEFAULT_FPS => Some(format!(
+                "{} makes the motion need more than 10,000,000 keys (the most one channel may \
+                 have); ask for fewer keys per second or a shorter motion",
+                if timed {
+                    format!("{asked} at {} fps (--fps)", short_number(self.fps))
+                } else {
+                    format!("--fps {}", short_number(self.fps))
+                }
+            )),
+            _ => None,
+        }
+    }
+
+    /// The timing asked for, naming its option: `--duration 1e-30 s`.
+    fn asked(&self) -> String {
+        match self.timing {
+            Timing::Duration(d) => {
+                format!("the duration asked for (--duration {} s)", short_number(d))
+            }
+            Timing::Velocity(v) => {
+                format!(
+                    "the velocity asked for (--velocity {} units/s)",
+                    short_number(v)
+                )
+            }
+            Timing::Keep => "the timing asked for".to_string(),
+        }
+    }
+
     /// Why a motion collapsed into one key when it is these options' duration or velocity (the
     /// caller's, not the file's) that made it last less than 1e-3 of a frame.
     pub(crate) fn collapse_message(&self) -> String {
@@ -165,6 +211,12 @@ pub enum Skip {
     /// end of the floating-point range) that their differences overflow.
     #[error("the path's length overflows: its coordinates are too large to measure it")]
     LengthOverflow,
+    /// Two corners of the path (or a corner and an end) at different places would be reached
+    /// at one `f32` time, so one of them would be cut.
+    #[error(
+        "two corners of the path would be reached at one 32-bit float time, so one would be cut"
+    )]
+    CornersCollide,
     /// The motion lasts less than 1e-3 of a frame (e.g. key times a subnormal
     /// `f32` apart, or a duration of 1e-30 s): its keys would all collapse into one.
     #[error(
@@ -195,6 +247,9 @@ pub struct Reparameterized {
     /// The time warp of the new motion: for each new time, the source time at the same point
     /// of the path, to re-time whatever moves with the node.
     pub warp: TimeWarp,
+    /// The path parameter `u` of every key of the new track (exactly the integer `k` at the
+    /// key of corner `k`), for what follows the motion (its orientation).
+    pub params: Vec<f64>,
 }
 
 /// Resamples `track` along its own path by arc length under `options.speed`.
@@ -318,7 +373,7 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
         &table,
         length,
         speed,
-    );
+    )?;
     if options.interpolation == OutputInterpolation::Linear {
         keys = refine_profile(keys, speed, span.t0, span.duration, &mut budget);
     }
@@ -331,7 +386,7 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
         length,
     };
     let (samples, mut residual) = place(&motion, &keys, &vertices);
-    let (new_track, refined) = match options.interpolation {
+    let (new_track, refined, params) = match options.interpolation {
         OutputInterpolation::Linear => linear_track(&motion, samples, &mut budget),
         OutputInterpolation::Cubic => cubic_track(&motion, samples, &mut budget),
     }
@@ -364,6 +419,7 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
             (0..n).map(source.key_time).collect(),
             1.0 / options.fps,
         ),
+        params,
     })
 }
 
@@ -456,12 +512,12 @@ fn place(motion: &Motion<'_>, keys: &[(f64, Kind)], vertices: &[Vec3]) -> (Vec<S
 
 /// LINEAR output: chords of a straight path lie on it; on a curved one, keys are added where a
 /// chord's midpoint strays from the true motion. Also returns the refinement's residual, if it
-/// refined.
+/// refined, and the keys' path parameters.
 fn linear_track(
     motion: &Motion<'_>,
     samples: Vec<Sample>,
     budget: &mut usize,
-) -> Result<(Track, Option<f64>), TrackError> {
+) -> Result<(Track, Option<f64>, Vec<f64>), TrackError> {
     let (samples, residual) = if motion.path.segments().iter().all(Cubic::is_line) {
         (samples, None)
     } else {
@@ -470,16 +526,18 @@ fn linear_track(
     };
     let times = samples.iter().map(|k| k.time).collect();
     let values = samples.iter().map(|k| k.value).collect();
-    Ok((Track::linear(times, values)?, residual))
+    let params = samples.iter().map(|k| k.u).collect();
+    Ok((Track::linear(times, values)?, residual, params))
 }
 
 /// CUBICSPLINE output: tangents from the exact derivative, keys added where the Hermite curve
-/// strays from the true motion. Also returns the refinement's residual.
+/// strays from the true motion. Also returns the refinement's residual and the keys' path
+/// parameters.
 fn cubic_track(
     motion: &Motion<'_>,
     samples: Vec<Sample>,
     budget: &mut usize,
-) -> Result<(Track, Option<f64>), TrackError> {
+) -> Result<(Track, Option<f64>, Vec<f64>), TrackError> {
     let mut keys: Vec<CubicKey> = samples.iter().map(|k| motion.cubic_key(*k)).collect();
     fix_infinite_rates(&mut keys);
     let (keys, residual) = motion.refine_cubic(keys, budget);
@@ -487,7 +545,12 @@ fn cubic_track(
     let values = keys.iter().map(|k| k.sample.value).collect();
     let ins = keys.iter().map(CubicKey::in_tangent).collect();
     let outs = keys.iter().map(CubicKey::out_tangent).collect();
-    Ok((Track::cubic(times, values, ins, outs)?, Some(residual)))
+    let params = keys.iter().map(|k| k.sample.u).collect();
+    Ok((
+        Track::cubic(times, values, ins, outs)?,
+        Some(residual),
+        params,
+    ))
 }
 
 /// Whether the extent of `values` is under [`PRECISION_ULPS`] `f32` steps of their largest

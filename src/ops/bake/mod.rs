@@ -11,12 +11,16 @@ mod data;
 mod report;
 mod resample;
 mod retime;
+mod rotate;
 mod select;
 mod write;
 
+use std::collections::BTreeSet;
+
 use crate::error::{Error, ErrorKind, Result};
 use crate::gltf::Asset;
-use crate::gltf::animation;
+use crate::gltf::animation::{self, Target};
+use crate::math::frame::along::OrientOptions;
 use crate::math::reparam::ReparamOptions;
 use crate::ops::estimate::{self, DEFAULT_MAX_OUTPUT};
 use crate::ops::follow::{self, FollowOverrides, FollowSpec};
@@ -30,6 +34,9 @@ pub use retime::Retime;
 pub struct BakeOptions {
     /// How each channel is resampled.
     pub reparam: ReparamOptions,
+    /// How movers along splines (unless their binding says otherwise) and baked translation
+    /// channels are turned to face along their motion.
+    pub orient: OrientOptions,
     /// Bake only animations with these names (or indices); empty means all.
     pub animations: Vec<String>,
     /// Bake only channels targeting nodes with these names (or indices); empty means all.
@@ -49,6 +56,9 @@ pub struct BakeOptions {
     pub max_output: Option<u64>,
     /// Which channels move with a baked node and are re-timed by its warp (see [`Retime`]).
     pub retime: Retime,
+    /// Write no record of the bake (`extras.arcbake`, see [`Record`](crate::Record)) on the
+    /// samplers baked, and remove the record a baked sampler had.
+    pub no_record: bool,
 }
 
 /// Bakes `asset` in place and reports what happened to every channel.
@@ -79,8 +89,24 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
     let named = select::named_nodes(&asset.doc, options);
     let joints = select::skin_joints(&asset.doc, &channels, &mut selected, &named);
     let keep_warps = options.retime != Retime::None;
-    let mut groups = resample::resample(asset, &channels, &selected, &options.reparam, keep_warps)
-        .map_err(fail)?;
+    let mut groups = resample::resample(
+        asset,
+        &channels,
+        &selected,
+        &options.reparam,
+        !options.no_record,
+        &options.orient,
+        keep_warps,
+    )
+    .map_err(fail)?;
+    // (animation, node) of every rotation `--orient` writes.
+    let oriented: BTreeSet<(usize, usize)> = groups
+        .works
+        .iter()
+        .flat_map(|w| w.turns.iter())
+        .filter(|t| t.encoded.is_some())
+        .map(|t| (t.animation, t.node))
+        .collect();
     let plan = retime::plan(
         &asset.doc,
         &channels,
@@ -89,9 +115,21 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
         options.retime,
         &named,
         &followed.generated,
+        &oriented,
     )
     .map_err(fail)?;
     retime::apply(asset, &channels, &plan, &mut groups).map_err(fail)?;
+    // Only the nodes still driving turn along their paths: a descendant's translation that
+    // follows an ancestor's warp is no path of its own.
+    let drivers: BTreeSet<(usize, usize)> = channels
+        .iter()
+        .enumerate()
+        .filter(|&(i, c)| selected[i] && c.target == Target::Translation)
+        .filter_map(|(_, c)| c.node.map(|n| (c.animation, n)))
+        .collect();
+    for w in &mut groups.works {
+        w.turns.retain(|t| drivers.contains(&(t.animation, t.node)));
+    }
     let writes: Vec<bool> = (0..channels.len())
         .map(|i| selected[i] || plan.follower_of.contains_key(&i))
         .collect();
@@ -101,14 +139,20 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
         write::in_place(asset, &channels, &writes, &mut groups)
     }
     .map_err(fail)?;
+    let turns: Vec<_> = groups
+        .works
+        .iter_mut()
+        .flat_map(|w| w.turns.iter_mut())
+        .collect();
+    let turned = rotate::write(asset, turns, &written.names).map_err(fail)?;
     let outcome = report::Decisions {
         selected: &selected,
         joints: &joints,
         plan: &plan,
     };
-    Ok(report::build(
-        options, &channels, outcome, &groups, written, followed,
-    ))
+    let mut report = report::build(options, &channels, outcome, &groups, written, followed);
+    report.notes.extend(turned.notes);
+    Ok(report)
 }
 
 /// The movers along splines, baked first (the channels they write are new motion, not
@@ -120,10 +164,19 @@ fn follow_first(asset: &mut Asset, options: &BakeOptions) -> Result<follow::Outc
         &options.follow,
         &options.follow_overrides,
         &options.reparam,
+        &options.orient,
     )?;
     // A filter may name the animation a binding creates: before the bindings, it matches nothing.
     let selected = select::select(&asset.doc, &before, options, false)?;
     let limit = options.max_output.unwrap_or(DEFAULT_MAX_OUTPUT);
-    estimate::check(asset, &before, &selected, &planned, &options.reparam, limit)?;
-    follow::apply(asset, planned)
+    estimate::check(
+        asset,
+        &before,
+        &selected,
+        &planned,
+        &options.reparam,
+        &options.orient,
+        limit,
+    )?;
+    follow::apply(asset, planned, !options.no_record)
 }

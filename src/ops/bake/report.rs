@@ -10,6 +10,7 @@ use super::retime::Plan;
 use super::write::Written;
 use crate::gltf::animation::{ChannelInfo, Target};
 use crate::ops::follow::{FollowReport, Outcome};
+use crate::ops::orient::OrientReport;
 use crate::ops::report::{Reason, Status, VERSION};
 
 /// One channel's line of the report.
@@ -71,6 +72,8 @@ pub struct ChannelReport {
     /// `rad` (rotations, compared as quaternions of either sign) or `range` (a fraction of the
     /// channel's range).
     pub deviation_unit: Option<&'static str>,
+    /// With `--orient`, the rotation channel written beside it for its node.
+    pub orientation: Option<OrientReport>,
 }
 
 /// The baked channel a re-timed channel follows.
@@ -124,6 +127,14 @@ pub struct Report {
     pub notes: Vec<String>,
     /// Movers baked along spline nodes.
     pub follow: Vec<FollowReport>,
+}
+
+impl Report {
+    /// Whether the bake changed the motion: a channel baked or a mover followed. A file where
+    /// nothing changed is written as it was read (`unchanged`).
+    pub fn changed(&self) -> bool {
+        self.totals.baked > 0 || self.follow.iter().any(|f| f.status == Status::Baked)
+    }
 }
 
 /// What the bake decided for each channel.
@@ -287,6 +298,7 @@ fn channel_report(
         retimed: None,
         max_deviation: None,
         deviation_unit: None,
+        orientation: None,
     };
     let Some(group) = group else {
         let (reason, message) = if ch.target == Target::Translation {
@@ -324,6 +336,11 @@ fn channel_report(
             line.speed_cv_after = Some(baked.cv);
             line.arclen_error = Some(baked.arclen_error);
             line.corner_keys = Some(baked.corners);
+            line.orientation = group
+                .turns
+                .iter()
+                .find(|t| t.animation == ch.animation && Some(t.node) == ch.node)
+                .map(|t| t.report.clone());
             line.written_to = written
                 .get(&ch.animation)
                 .cloned()

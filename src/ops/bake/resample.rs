@@ -7,6 +7,7 @@ use std::collections::{BTreeMap, HashMap};
 use rayon::prelude::*;
 
 use super::data;
+use super::rotate::{self, Mover, Turn};
 use crate::error::ErrorKind;
 use crate::gltf::Asset;
 use crate::gltf::animation::ChannelInfo;
@@ -14,9 +15,11 @@ use crate::gltf::cache::AccessorCache;
 use crate::gltf::edit::NewAccessor;
 use crate::gltf::sampler;
 use crate::gltf::tracks::read_track_from;
-use crate::math::reparam::{ReparamOptions, Reparameterized, Skip, Timing, reparameterize};
+use crate::math::frame::along::OrientOptions;
+use crate::math::reparam::{ReparamOptions, Reparameterized, Skip, reparameterize};
 use crate::math::track::{Interpolation, Track};
 use crate::math::warp::TimeWarp;
+use crate::ops::record::Record;
 
 /// One resampling of one source.
 pub(super) struct Work {
@@ -30,6 +33,10 @@ pub(super) struct Work {
     pub warp: Option<TimeWarp>,
     /// For a re-timed sampler: how.
     pub retimed: Option<Retimed>,
+    /// The record of the bake to write on its samplers (`None`: none, and an old one removed).
+    pub record: Option<serde_json::Value>,
+    /// With `--orient`, the rotation of each node the baked motion moves.
+    pub turns: Vec<Turn>,
 }
 
 /// How a re-timed channel was re-timed, for the report.
@@ -88,6 +95,8 @@ impl Groups {
                         encoded: None,
                         warp: None,
                         retimed: None,
+                        record: None,
+                        turns: Vec::new(),
                     });
                     works.len() - 1
                 });
@@ -104,7 +113,7 @@ impl Groups {
 }
 
 /// Checks the data of `channels` (see [`data::check`]), then reads and resamples the source of
-/// every `selected` channel once, on all cores, decoding each accessor once however many
+/// every `selected` channel once (with the record of its bake when `record`), on all cores, decoding each accessor once however many
 /// samplers read it. The first error in file order is reported, whatever the threads' timing.
 ///
 /// # Errors
@@ -116,9 +125,17 @@ pub(super) fn resample(
     channels: &[ChannelInfo],
     selected: &[bool],
     options: &ReparamOptions,
+    record: bool,
+    orient: &OrientOptions,
     keep_warps: bool,
 ) -> Result<Groups, ErrorKind> {
     let mut groups = Groups::new(channels, selected);
+    let mut movers: Vec<Vec<Mover>> = vec![Vec::new(); groups.works.len()];
+    for (key, list) in rotate::targets(asset, channels, selected, orient)? {
+        if let Some(&w) = groups.work_of.get(&key) {
+            movers[w].extend(list);
+        }
+    }
     let plan = groups
         .works
         .iter()
@@ -129,7 +146,10 @@ pub(super) fn resample(
     let outcomes: Vec<Result<(), ErrorKind>> = groups
         .works
         .par_iter_mut()
-        .map(|work| resample_one(&cache, work, options, keep_warps))
+        .zip(&movers)
+        .map(|(work, movers)| {
+            resample_one(&cache, work, options, record, movers, orient, keep_warps)
+        })
         .collect();
     drop(cache);
     outcomes.into_iter().collect::<Result<(), ErrorKind>>()?;
@@ -143,20 +163,28 @@ fn resample_one(
     cache: &AccessorCache<'_>,
     work: &mut Work,
     options: &ReparamOptions,
+    record: bool,
+    movers: &[Mover],
+    orient: &OrientOptions,
     keep_warp: bool,
 ) -> Result<(), ErrorKind> {
     let track = read_track_from(cache, &work.info)?;
     let result = reparameterize(&track, options);
-    if result == Err(Skip::Collapsed) && options.timing != Timing::Keep {
-        return Err(ErrorKind::Output(format!(
-            "{}: {}",
-            work.info.place(),
-            options.collapse_message()
-        )));
+    // What the caller's options make impossible is refused, not skipped.
+    if let Some(why) = result
+        .as_ref()
+        .err()
+        .and_then(|skip| options.refusal(*skip))
+    {
+        return Err(ErrorKind::Output(format!("{}: {why}", work.info.place())));
     }
     work.source = Some(source_summary(&track, &result));
     work.result = result.map(|r| {
+        work.turns = rotate::turns(movers, &track, &r, options, orient);
         work.encoded = Some(sampler::accessors(&r.track));
+        if record {
+            work.record = Some(Record::of_bake(options, &r).to_value());
+        }
         let summary = summary(&r);
         if keep_warp {
             work.warp = Some(r.warp);

@@ -78,12 +78,17 @@ fn kind_of(ch: &ChannelInfo) -> ValueKind {
 /// (unselected in place: a descendant's translation under a driver, unless `named`).
 ///
 /// Drivers are the selected channels whose bake succeeded; `generated` channels (movers along
-/// splines, `(animation, channel)`) never follow.
+/// splines, `(animation, channel)`) never follow, nor do the rotations of drivers among the
+/// `oriented` `(animation, node)` pairs, which `--orient` replaces.
 ///
 /// # Errors
 ///
 /// [`ErrorKind::Animation`] when a sampler is shared by channels of two drivers (or by a driver
 /// and a channel of another), naming both.
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the bake's decisions so far, each a different input"
+)]
 pub(super) fn plan(
     doc: &Document,
     channels: &[ChannelInfo],
@@ -92,6 +97,7 @@ pub(super) fn plan(
     mode: Retime,
     named: &BTreeSet<usize>,
     generated: &BTreeSet<(usize, usize)>,
+    oriented: &BTreeSet<(usize, usize)>,
 ) -> Result<Plan, ErrorKind> {
     let mut plan = Plan {
         follower_of: BTreeMap::new(),
@@ -155,6 +161,14 @@ pub(super) fn plan(
         let Some(driver_node) = table[node] else {
             continue;
         };
+        // A driver's rotation that `--orient` replaces is not re-timed: the orientation takes
+        // its place.
+        if driver_node == node
+            && ch.target == Target::Rotation
+            && oriented.contains(&(ch.animation, node))
+        {
+            continue;
+        }
         let driver = drivers[&(ch.animation, driver_node)];
         if driver == i {
             continue;
@@ -321,6 +335,8 @@ fn retime_one(
             corners: 0,
         }),
         encoded: Some(encoded),
+        record: None,
+        turns: Vec::new(),
         warp: None,
         retimed: Some(Retimed {
             max_deviation: out.max_deviation,

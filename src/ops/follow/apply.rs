@@ -3,6 +3,7 @@
 
 use std::collections::BTreeSet;
 
+use glam::DMat4;
 use rayon::prelude::*;
 
 use super::transform::transform_track;
@@ -14,6 +15,8 @@ use crate::gltf::document::Document;
 use crate::gltf::names::node_place;
 use crate::gltf::sampler;
 use crate::math::reparam::{Reparameterized, Skip, reparameterize_path};
+use crate::ops::orient::{Orientation, turn};
+use crate::ops::record::Record;
 use crate::ops::report::{Reason, Status};
 
 /// What [`apply`] did.
@@ -32,14 +35,20 @@ pub(crate) struct Outcome {
 ///
 /// [`ErrorKind::Output`] when the duration or velocity the caller asked for would collapse a
 /// motion to one key; otherwise as [`write()`].
-pub(crate) fn apply(asset: &mut Asset, planned: Vec<Planned>) -> Result<Outcome, ErrorKind> {
+pub(crate) fn apply(
+    asset: &mut Asset,
+    planned: Vec<Planned>,
+    record: bool,
+) -> Result<Outcome, ErrorKind> {
     let mut outcome = Outcome::default();
     if planned.is_empty() {
         return Ok(outcome);
     }
     let doc = &asset.doc;
-    let results: Vec<Result<(FollowReport, Option<Baked>), ErrorKind>> =
-        planned.into_par_iter().map(|p| bake_one(doc, p)).collect();
+    let results: Vec<Result<(FollowReport, Option<Baked>), ErrorKind>> = planned
+        .into_par_iter()
+        .map(|p| bake_one(doc, p, record))
+        .collect();
     let mut baked = Vec::new();
     for r in results {
         let (report, b) = r?;
@@ -53,7 +62,11 @@ pub(crate) fn apply(asset: &mut Asset, planned: Vec<Planned>) -> Result<Outcome,
 }
 
 /// One binding resampled: its report, and its keys unless it was skipped.
-fn bake_one(doc: &Document, p: Planned) -> Result<(FollowReport, Option<Baked>), ErrorKind> {
+fn bake_one(
+    doc: &Document,
+    p: Planned,
+    record: bool,
+) -> Result<(FollowReport, Option<Baked>), ErrorKind> {
     let mut report = FollowReport {
         binding: p.info.clone(),
         kind: p.kind,
@@ -67,6 +80,7 @@ fn bake_one(doc: &Document, p: Planned) -> Result<(FollowReport, Option<Baked>),
         speed_cv_after: None,
         arclen_error: None,
         corner_keys: None,
+        orientation: None,
         notes: p.notes,
     };
     let start = p.info.start as f32;
@@ -75,11 +89,13 @@ fn bake_one(doc: &Document, p: Planned) -> Result<(FollowReport, Option<Baked>),
         Ok(r)
     });
     match result {
-        Err(Skip::Collapsed) if p.timing_asked => Err(ErrorKind::Output(format!(
-            "{}: {}",
-            node_place(doc, p.info.mover),
-            p.reparam.collapse_message()
-        ))),
+        Err(skip) if p.timing_asked && p.reparam.refusal(skip).is_some() => {
+            Err(ErrorKind::Output(format!(
+                "{}: {}",
+                node_place(doc, p.info.mover),
+                p.reparam.refusal(skip).unwrap_or_default()
+            )))
+        }
         Err(skip) => {
             report.reason = Some(Reason::from(skip));
             report.message = Some(skip.to_string());
@@ -87,10 +103,26 @@ fn bake_one(doc: &Document, p: Planned) -> Result<(FollowReport, Option<Baked>),
         }
         Ok(r) => {
             baked_report(&mut report, &r);
+            let orientation = Orientation {
+                path: &p.world,
+                corners: &p.corners,
+                to_world: DMat4::IDENTITY,
+                parent_world: p.parent_world,
+                mode: p.orient.mode,
+                forward: p.forward,
+                options: &p.orient,
+            };
+            let turned = turn(&orientation, &r, &p.reparam);
+            let rotation = turned.and_then(|t| {
+                report.orientation = Some(t.report);
+                t.encoded
+            });
             let baked = Baked {
                 info: p.info,
                 interpolation: r.track.interpolation(),
                 encoded: sampler::accessors(&r.track),
+                record: record.then(|| Record::of_bake(&p.reparam, &r).to_value()),
+                rotation,
             };
             Ok((report, Some(baked)))
         }

@@ -17,7 +17,9 @@ use std::str::FromStr;
 
 use serde::Serialize;
 
+use crate::math::frame::along::Orient;
 use crate::math::speed::SpeedCurve;
+use crate::ops::orient::OrientReport;
 use crate::ops::report::{Reason, Status};
 
 pub(crate) use apply::{Outcome, apply};
@@ -70,6 +72,8 @@ pub struct FollowOverrides {
     pub speed: Option<SpeedCurve>,
     /// Animation to write into.
     pub animation: Option<String>,
+    /// How movers turn along their paths (the rest of the orientation settings are the bake's).
+    pub orient: Option<Orient>,
 }
 
 /// A binding, as `arcbake inspect` lists it.
@@ -95,6 +99,8 @@ pub struct BindingInfo {
     pub animation: String,
     /// `extras` or `command-line`.
     pub from: &'static str,
+    /// How the mover turns along the path: `none`, `up` or `rmf`.
+    pub orient: &'static str,
 }
 
 /// What happened to one binding in a bake.
@@ -125,6 +131,8 @@ pub struct FollowReport {
     pub arclen_error: Option<f64>,
     /// Corner keys added.
     pub corner_keys: Option<usize>,
+    /// The rotation written beside the translation, when the binding orients the mover.
+    pub orientation: Option<OrientReport>,
     /// Things worth knowing (animated nodes whose rest pose was used).
     pub notes: Vec<String>,
 }

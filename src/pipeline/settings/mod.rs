@@ -14,10 +14,12 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::error::ErrorKind;
-use crate::gltf::SaveOptions;
 use crate::gltf::access::Access;
 use crate::gltf::speed_table::read_speed;
+use crate::gltf::{Resources, SaveOptions};
 use crate::math::arclen::{DEFAULT_ACCURACY, Method};
+use crate::math::frame::Axis;
+use crate::math::frame::along::{Orient, OrientOptions};
 use crate::math::reparam::{DEFAULT_FPS, OutputInterpolation, ReparamOptions, Timing};
 use crate::math::speed::SpeedCurve;
 use crate::ops::bake::{BakeOptions, Retime};
@@ -47,6 +49,21 @@ const RETIMES: &[(&str, &str, Retime)] = &[
     ),
 ];
 
+/// The values of `orient`: the name, what it does (for `--help`), and the mode.
+const ORIENTS: &[(&str, &str, Orient)] = &[
+    ("none", "leave the rotation as it is", Orient::None),
+    (
+        "up",
+        "forward along the motion, up in the vertical plane through it (no roll)",
+        Orient::Up,
+    ),
+    (
+        "rmf",
+        "forward along the motion, up turned as little as possible (rotation-minimizing)",
+        Orient::Rmf,
+    ),
+];
+
 /// The values of `interpolation`: the name, what it writes (for `--help`), and what it asks for.
 const INTERPOLATIONS: &[(&str, &str, OutputInterpolation)] = &[
     ("linear", "LINEAR samplers", OutputInterpolation::Linear),
@@ -60,7 +77,9 @@ const INTERPOLATIONS: &[(&str, &str, OutputInterpolation)] = &[
 declare::settings! {
     $
 
-    /// With .gltf: embed the buffer as a data URI, no sidecar.
+    /// With .gltf: embed the buffer as a data URI, no sidecar, and images too.
+    ///
+    /// Implies --resources embed unless that is given.
     embed: bool {
         flag: switch,
         heading: "Output",
@@ -68,6 +87,23 @@ declare::settings! {
         shown: None,
         layer: replace,
         check: checks::any,
+    }
+
+    /// How images and buffers in other files are written: embed, copy or reference.
+    ///
+    /// embed: into the .glb's BIN chunk (images as buffer views, mimeType from the bytes when
+    /// missing) or data: URIs in a .gltf. copy: each file copied next to the output under the
+    /// same relative path, never outside the output folder (once per run when files share it).
+    /// reference: left where they are, URIs rewritten to reach them. A .gltf in its input's
+    /// folder (and --in-place) keeps its URIs as they are. Files outside the input root are
+    /// neither copied nor embedded unless --allow-outside allows them.
+    resources: String {
+        flag: choice("MODE", Resources::ALL),
+        heading: "Output",
+        default: None,
+        shown: Some("embed for .glb, copy for .gltf in another folder".to_string()),
+        layer: replace,
+        check: |name: &str, v: &String| checks::one_of(name, v, Resources::ALL),
     }
 
     /// Speed curve S(τ).
@@ -168,6 +204,20 @@ declare::settings! {
         check: checks::any,
     }
 
+    /// Write no record of the bake on the baked samplers.
+    ///
+    /// Otherwise each baked sampler gets extras.arcbake (arcbake's version, the speed curve,
+    /// fps, interpolation, keys, holds and retime modes, t0, t1, path length), which check,
+    /// plot and inspect read; other extras are kept, and a record there is replaced.
+    no_record: bool {
+        flag: switch,
+        heading: "Output",
+        default: Some(false),
+        shown: None,
+        layer: replace,
+        check: checks::any,
+    }
+
     /// Keep the originals; add baked copies named '<name>.baked'.
     keep_original: bool {
         flag: switch,
@@ -200,6 +250,70 @@ declare::settings! {
         shown: Some(DEFAULT_FOLLOW_START.to_string()),
         layer: replace,
         check: checks::finite,
+    }
+
+    /// Turn movers to face along their motion: none, up or rmf.
+    ///
+    /// Applies to movers along splines and to baked translation channels: a rotation channel
+    /// is written beside the translation (replacing the node's rotation channel in that
+    /// animation). A mover's extras.follow_path "orient" is used when this is not given.
+    orient: String {
+        flag: choice("MODE", ORIENTS),
+        heading: "Orientation",
+        default: Some(Orient::None.name().to_string()),
+        shown: Some(Orient::None.name().to_string()),
+        layer: replace,
+        check: |name: &str, v: &String| checks::one_of(name, v, ORIENTS),
+    }
+
+    /// The world's up for --orient, as X,Y,Z.
+    up_vector: String {
+        flag: value("X,Y,Z"),
+        heading: "Orientation",
+        default: Some("0,1,0".to_string()),
+        shown: Some("0,1,0".to_string()),
+        layer: replace,
+        check: checks::direction,
+    }
+
+    /// The node's own axis that faces forward: +Z, -Z, +X, -X, +Y or -Y.
+    forward: String {
+        flag: value("AXIS"),
+        heading: "Orientation",
+        default: None,
+        shown: Some("+Z; -Z for a node with a camera".to_string()),
+        layer: replace,
+        check: checks::axis,
+    }
+
+    /// The node's own axis that points up: +Z, -Z, +X, -X, +Y or -Y.
+    up_axis: String {
+        flag: value("AXIS"),
+        heading: "Orientation",
+        default: Some("+Y".to_string()),
+        shown: Some("+Y".to_string()),
+        layer: replace,
+        check: checks::axis,
+    }
+
+    /// Roll into turns by atan(FACTOR · v² · κ / 9.81); 0 does not bank.
+    bank: f64 {
+        flag: value("FACTOR"),
+        heading: "Orientation",
+        default: Some(0.0),
+        shown: Some("0".to_string()),
+        layer: replace,
+        check: checks::finite,
+    }
+
+    /// The largest bank angle, degrees.
+    bank_limit: f64 {
+        flag: value("DEGREES"),
+        heading: "Orientation",
+        default: Some(45.0),
+        shown: Some("45".to_string()),
+        layer: replace,
+        check: checks::degrees,
     }
 
     /// Arc-length accuracy relative to the path length.
@@ -342,7 +456,9 @@ impl Settings {
             .collect::<Result<_, _>>()
             .map_err(setting("follow"))?;
         let animations = self.animation.clone().unwrap_or_default();
+        let orient = self.orient_options()?;
         let follow_overrides = FollowOverrides {
+            orient: self.orient.is_some().then_some(orient.mode),
             duration: self.duration,
             velocity: self.velocity,
             start: self.start,
@@ -354,6 +470,7 @@ impl Settings {
             },
         };
         let bake = BakeOptions {
+            orient,
             reparam,
             animations,
             nodes: self.node.clone().unwrap_or_default(),
@@ -365,11 +482,73 @@ impl Settings {
                 Some(name) => retime_of(name),
                 None => Retime::default(),
             },
+            no_record: self.no_record.unwrap_or(false),
+        };
+        let resources = match self.resources.as_deref() {
+            Some(r) => Some(r.parse::<Resources>().map_err(setting("resources"))?),
+            None => self.embed.filter(|e| *e).map(|_| Resources::Embed),
         };
         let save = SaveOptions {
             embed: self.embed.unwrap_or(false),
+            resources,
         };
         Ok((bake, save))
+    }
+}
+
+impl Settings {
+    /// When this layer gives both `forward` and `up-axis` and they are one line, the message
+    /// (a usage error on the command line: no file can be baked with them).
+    pub fn axes_conflict(&self) -> Option<String> {
+        let forward = Axis::parse(self.forward.as_deref()?)?;
+        let up = Axis::parse(self.up_axis.as_deref()?)?;
+        forward.parallel(up).then(|| {
+            format!(
+                "up-axis {} is on one line with the forward axis {}",
+                self.up_axis.as_deref().unwrap_or_default(),
+                self.forward.as_deref().unwrap_or_default()
+            )
+        })
+    }
+
+    /// The orientation these settings ask for (checked), library defaults where unset.
+    ///
+    /// # Errors
+    ///
+    /// [`ErrorKind::Setting`] when the forward and up axes are one line.
+    fn orient_options(&self) -> Result<OrientOptions, ErrorKind> {
+        let defaults = OrientOptions::default();
+        let axis = |v: &Option<String>| v.as_deref().and_then(Axis::parse);
+        let options = OrientOptions {
+            mode: self
+                .orient
+                .as_deref()
+                .and_then(Orient::parse)
+                .unwrap_or(defaults.mode),
+            world_up: self
+                .up_vector
+                .as_deref()
+                .and_then(checks::parse_vector)
+                .unwrap_or(defaults.world_up),
+            forward: axis(&self.forward),
+            up_axis: axis(&self.up_axis).unwrap_or(defaults.up_axis),
+            bank: self.bank.unwrap_or(defaults.bank),
+            bank_limit: self.bank_limit.map_or(defaults.bank_limit, f64::to_radians),
+        };
+        let forward = [options.forward_of(false), options.forward_of(true)];
+        if let Some(f) = forward.into_iter().find(|f| f.parallel(options.up_axis)) {
+            return Err(ErrorKind::Setting {
+                name: "up-axis".into(),
+                problem: format!(
+                    "up-axis {} is on one line with the forward axis {}",
+                    self.up_axis.as_deref().unwrap_or("+Y"),
+                    self.forward
+                        .as_deref()
+                        .unwrap_or(if f == Axis::PosZ { "+Z" } else { "-Z" })
+                ),
+            });
+        }
+        Ok(options)
     }
 }
 
