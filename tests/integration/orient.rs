@@ -535,7 +535,8 @@ fn axes_are_chosen_on_the_command_line_and_checked() {
         "--up-axis",
         "+Z",
     ]);
-    assert_eq!(bad.code, 1, "{}", bad.stderr);
+    // A usage error: the options contradict each other whatever the file.
+    assert_eq!(bad.code, 2, "{}", bad.stderr);
     assert!(
         bad.stderr
             .contains("up-axis +Z is on one line with the forward axis +Z"),
