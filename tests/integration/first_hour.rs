@@ -487,7 +487,12 @@ fn skipped_channels_are_counted_by_reason_and_rotations_are_not_skipped() {
         .collect();
     assert_eq!(skipped.len(), 2, "{}", r.stderr);
     assert!(skipped[0].contains("Bone") && skipped[1].contains("Door"));
-    assert!(!r.stderr.contains("rotation"), "{}", r.stderr);
+    // The walker's rotation is no motion path: never skipped (it is re-timed with the walker).
+    assert!(
+        skipped.iter().all(|l| !l.contains("rotation")),
+        "{}",
+        r.stderr
+    );
     // A batch counts over its files.
     let tree = dir.join("tree");
     std::fs::create_dir_all(&tree).unwrap();

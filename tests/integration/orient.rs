@@ -555,7 +555,7 @@ fn axes_are_chosen_on_the_command_line_and_checked() {
         "--up-axis",
         "+Y",
     ]);
-    assert_eq!(bad.code, 1, "{}", bad.stderr);
+    assert_eq!(bad.code, 2, "{}", bad.stderr);
     assert!(!bad.stderr.contains("in.gltf"), "{}", bad.stderr);
     assert!(
         bad.stderr
