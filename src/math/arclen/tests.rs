@@ -6,24 +6,61 @@ use super::*;
 use crate::math::curve::cubic::Cubic;
 use crate::math::quadrature::{GL8, integrate};
 
-/// Reference `s(u)`: composite 8-point Gauss–Legendre with a fixed 4096 panels per segment,
-/// independent of the adaptive scheme under test.
-fn reference_arclen(path: &Path, u: f64) -> f64 {
-    let (k, x) = path.locate(u);
-    let full: f64 = path.segments()[..k].iter().map(|c| composite(c, 1.0)).sum();
-    full + composite(&path.segments()[k], x)
+/// Reference `s(u)`: composite 8-point Gauss–Legendre on a fixed 4096 panels per segment,
+/// independent of the adaptive scheme under test. The panel sums are tabulated once, so that a
+/// query costs one 8-point rule over the part of a panel it ends in.
+struct Reference {
+    path: Path,
+    /// Per segment, the arc length from the path start to each of its 4097 panel boundaries.
+    cumulative: Vec<Vec<f64>>,
 }
 
-fn composite(c: &Cubic, x: f64) -> f64 {
-    let q = c.hodograph();
-    let m = 4096;
-    (0..m)
-        .map(|i| {
-            let a = x * i as f64 / m as f64;
-            let b = x * (i + 1) as f64 / m as f64;
-            integrate(&GL8, a, b, |v| q.speed(v))
-        })
-        .sum()
+const REFERENCE_PANELS: usize = 4096;
+
+impl Reference {
+    fn new(path: &Path) -> Self {
+        let mut start = 0.0;
+        let cumulative = path
+            .segments()
+            .iter()
+            .map(|c| {
+                let q = c.hodograph();
+                let m = REFERENCE_PANELS as f64;
+                let mut row = Vec::with_capacity(REFERENCE_PANELS + 1);
+                row.push(start);
+                for i in 0..REFERENCE_PANELS {
+                    let (a, b) = (i as f64 / m, (i + 1) as f64 / m);
+                    start += integrate(&GL8, a, b, |v| q.speed(v));
+                    row.push(start);
+                }
+                row
+            })
+            .collect();
+        Reference {
+            path: path.clone(),
+            cumulative,
+        }
+    }
+
+    fn length(&self) -> f64 {
+        *self
+            .cumulative
+            .last()
+            .and_then(|r| r.last())
+            .unwrap_or(&0.0)
+    }
+
+    fn arclen(&self, u: f64) -> f64 {
+        let (k, x) = self.path.locate(u);
+        let i = ((x * REFERENCE_PANELS as f64).floor() as usize).min(REFERENCE_PANELS - 1);
+        let a = i as f64 / REFERENCE_PANELS as f64;
+        let q = self.path.segments()[k].hodograph();
+        self.cumulative[k][i] + integrate(&GL8, a, x, |v| q.speed(v))
+    }
+}
+
+fn reference_arclen(path: &Path, u: f64) -> f64 {
+    Reference::new(path).arclen(u)
 }
 
 /// The parabola y = x² on [0, 1], whose length is ½√5 + ¼·ln(2 + √5).
@@ -217,7 +254,8 @@ fn inversion_reaches_accuracy_on_hard_curves() {
         ("helix", hermite_helix(1.0, 0.1, 2.0, 9).0),
     ];
     for (name, path) in &curves {
-        let reference_length = reference_arclen(path, path.end());
+        let reference = Reference::new(path);
+        let reference_length = reference.length();
         for i in [3, 6, 9] {
             let accuracy = 10f64.powi(-i);
             let t = ArclenTable::new(path, Method::Gauss, accuracy);
@@ -230,7 +268,7 @@ fn inversion_reaches_accuracy_on_hard_curves() {
             for j in 0..=200 {
                 let s = l * j as f64 / 200.0;
                 let u = t.inv_arclen(s);
-                worst = worst.max((reference_arclen(path, u) - s).abs());
+                worst = worst.max((reference.arclen(u) - s).abs());
             }
             assert!(
                 worst < accuracy * reference_length,
@@ -301,15 +339,128 @@ fn holds_and_jumps_do_not_break_the_inversion() {
     assert!(t.inv_arclen(0.0).is_finite());
 }
 
+/// Lengths in three orders (rising, falling, and a permutation that jumps back and forth by
+/// hundreds of panels), each inverted in one call: every result is the one a lone
+/// `inv_arclen` gives, and so is the residual's bound.
 #[test]
 fn sorted_and_unsorted_inversion_agree() {
-    let path = hermite_circle(3.0, 11);
+    // Uneven segments and near-stops give the table many panels of unequal length.
+    let mut segments: Vec<Cubic> = hermite_circle(3.0, 11).segments().to_vec();
+    segments.extend(short_handle().segments().iter().copied());
+    segments.extend(cusp().segments().iter().copied());
+    let path = Path::new(segments);
     let t = ArclenTable::new(&path, Method::Gauss, 1e-8);
+    let ArclenTable::Gauss(g) = &t else {
+        unreachable!()
+    };
+    assert!(g.panels() >= 30, "{} panels", g.panels());
     let l = t.length();
-    let sorted: Vec<f64> = (0..=997).map(|i| l * i as f64 / 997.0).collect();
-    let mut a = Vec::new();
-    t.inv_arclen_all(&sorted, &mut a);
-    for (i, &s) in sorted.iter().enumerate().rev() {
-        assert_eq!(a[i], t.inv_arclen(s));
+    let rising: Vec<f64> = (0..=997).map(|i| l * i as f64 / 997.0).collect();
+    let falling: Vec<f64> = rising.iter().rev().copied().collect();
+    // 389 is prime to 998: every length once, in an order far from sorted.
+    let shuffled: Vec<f64> = (0..998).map(|i| rising[(i * 389) % 998]).collect();
+    assert!(shuffled.windows(2).filter(|w| w[1] < w[0]).count() > 300);
+    for (name, lengths) in [
+        ("rising", &rising),
+        ("falling", &falling),
+        ("shuffled", &shuffled),
+    ] {
+        let mut us = Vec::new();
+        let residual = t.inv_arclen_all(lengths, &mut us);
+        assert_eq!(us.len(), lengths.len(), "{name}");
+        let mut worst: f64 = 0.0;
+        for (&s, &u) in lengths.iter().zip(&us) {
+            assert_eq!(u, t.inv_arclen(s), "{name}: s = {s}");
+            worst = worst.max((t.arclen(u) - s).abs());
+        }
+        assert!(residual <= g.inversion_tolerance(), "{name}: {residual:e}");
+        // The table's own s(u) at the returned parameters agrees to the tolerance too.
+        assert!(worst <= 2.0 * g.inversion_tolerance(), "{name}: {worst:e}");
     }
+}
+
+/// The panel search from a hint past the length asked for (the falling branch), from a hint
+/// beyond the last panel, and forward by more than its short walk: each lands on the panel
+/// that holds the length, so the inverse is the same as without a hint.
+#[test]
+fn panel_search_is_correct_from_any_hint() {
+    let mut segments: Vec<Cubic> = hermite_circle(1.0, 9).segments().to_vec();
+    segments.extend(short_handle().segments().iter().copied());
+    let path = Path::new(segments);
+    let g = GaussTable::new(&path, 1e-9);
+    let panels = g.panels();
+    assert!(panels > 20, "{panels} panels");
+    let l = g.length();
+    for j in 1..200 {
+        let s = l * j as f64 / 200.0;
+        let want = g.inv_arclen(s);
+        for hint in [
+            0,
+            1,
+            panels / 3,
+            panels / 2,
+            panels - 2,
+            panels - 1,
+            panels + 7,
+        ] {
+            let mut h = hint;
+            let (u, _) = g.inv_arclen_hinted(s, &mut h);
+            assert_eq!(u, want, "s = {s} from hint {hint}");
+            // The hint is left at the panel found: a second search from it finds it again.
+            let found = h;
+            assert!(found < panels);
+            assert_eq!(g.inv_arclen_hinted(s, &mut h).0, want);
+            assert_eq!(h, found, "s = {s} from hint {hint}");
+        }
+    }
+}
+
+/// Out-of-range input is clamped: a negative or NaN parameter has length 0 and one past the
+/// end the whole length; a negative or NaN length is at the start and one past the whole
+/// length at the end. For every method.
+#[test]
+fn negative_nan_and_past_the_end_input_is_clamped() {
+    let path = hermite_circle(2.0, 5);
+    let n = path.end();
+    for method in [
+        Method::Gauss,
+        Method::Adaptive,
+        Method::Uniform { steps: 8 },
+    ] {
+        let t = ArclenTable::new(&path, method, 1e-6);
+        let l = t.length();
+        assert!(l > 12.0, "{method:?}: {l}");
+        for u in [-1.0, -1e-300, -0.0, f64::NAN, f64::NEG_INFINITY] {
+            assert_eq!(t.arclen(u), 0.0, "{method:?}: s({u})");
+        }
+        for u in [n, n + 1e-9, n + 3.0, f64::INFINITY] {
+            assert_eq!(t.arclen(u), l, "{method:?}: s({u})");
+        }
+        for s in [-1.0, -1e-300, -0.0, f64::NAN, f64::NEG_INFINITY] {
+            assert_eq!(t.inv_arclen(s), 0.0, "{method:?}: u({s})");
+        }
+        for s in [l, l * (1.0 + 1e-12), 2.0 * l, f64::INFINITY] {
+            assert_eq!(t.inv_arclen(s), n, "{method:?}: u({s})");
+        }
+        // Inside, both are strictly increasing and invert each other.
+        let mut us = Vec::new();
+        let lengths = [f64::NAN, -3.0, 0.25 * l, 0.5 * l, 3.0 * l];
+        t.inv_arclen_all(&lengths, &mut us);
+        assert_eq!(us[..2], [0.0, 0.0], "{method:?}");
+        assert_eq!(us[4], n, "{method:?}");
+        assert!(
+            0.0 < us[2] && us[2] < us[3] && us[3] < n,
+            "{method:?}: {us:?}"
+        );
+        assert!((t.arclen(us[2]) - 0.25 * l).abs() < 1e-6 * l, "{method:?}");
+    }
+    let g = GaussTable::new(&path, 1e-6);
+    for s in [-1.0, f64::NAN] {
+        let mut hint = 3;
+        assert_eq!(g.inv_arclen_hinted(s, &mut hint), (0.0, 0.0));
+        assert_eq!(hint, 0);
+    }
+    let mut hint = 0;
+    assert_eq!(g.inv_arclen_hinted(2.0 * g.length(), &mut hint), (n, 0.0));
+    assert_eq!(hint, g.panels() - 1);
 }
