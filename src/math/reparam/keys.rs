@@ -227,4 +227,65 @@ mod tests {
             assert!(pair[1].0 - pair[0].0 >= merge && (pair[1].0 as f32) > (pair[0].0 as f32));
         }
     }
+
+    /// The keys of a 0.2 s clip at 30 fps.
+    fn grid() -> Vec<(f64, Kind)> {
+        let mut keys = vec![(0.0, Kind::Start)];
+        keys.extend((1..6).map(|i| (f64::from(i) / 30.0, Kind::Grid)));
+        keys.push((0.2, Kind::End));
+        keys
+    }
+
+    #[test]
+    fn refinement_adds_keys_where_s_bends_and_spends_its_budget() {
+        let speed: SpeedCurve = "ease-in".parse().unwrap();
+        let mut budget = 1000;
+        let refined = refine_profile(grid(), &speed, 0.0, 0.2, &mut budget);
+        let added = refined.len() - grid().len();
+        assert!(added > 20, "{added} keys added");
+        assert_eq!(budget, 1000 - added, "each key added is counted");
+        // Sorted, the old keys kept, and every interval's midpoint within the tolerance.
+        assert!(refined.windows(2).all(|w| w[0].0 < w[1].0));
+        assert!(grid().iter().all(|k| refined.contains(k)));
+        let s = |t: f64| speed.eval(t / 0.2);
+        for w in refined.windows(2) {
+            let (a, b) = (w[0].0, w[1].0);
+            let mid = 0.5 * (a + b);
+            let off = (s(mid) - 0.5 * (s(a) + s(b))).abs();
+            assert!(off <= LINEAR_TOLERANCE, "[{a}, {b}]: {off:e}");
+        }
+        // The first interval, where S bends most (S'' = π²/4 at τ = 0), is halved most.
+        let first = refined.iter().filter(|k| k.0 < 1.0 / 30.0).count();
+        let last = refined.iter().filter(|k| k.0 > 5.0 / 30.0).count();
+        assert!(
+            first > last,
+            "{first} keys in the first frame, {last} in the last"
+        );
+    }
+
+    #[test]
+    fn refinement_stops_when_the_budget_is_spent() {
+        let speed: SpeedCurve = "ease-in-out".parse().unwrap();
+        for start in [0, 1, 5] {
+            let mut budget = start;
+            let refined = refine_profile(grid(), &speed, 0.0, 0.2, &mut budget);
+            assert_eq!(refined.len(), grid().len() + start, "budget {start}");
+            assert_eq!(budget, 0);
+            assert!(refined.windows(2).all(|w| w[0].0 < w[1].0));
+        }
+    }
+
+    #[test]
+    fn constant_speed_and_straight_s_add_nothing() {
+        let mut budget = 10;
+        let keys = refine_profile(grid(), &SpeedCurve::Constant, 0.0, 0.2, &mut budget);
+        assert_eq!((keys, budget), (grid(), 10));
+        // A long clip of a gentle curve: every 30 fps interval is within the tolerance.
+        let mut long: Vec<(f64, Kind)> = vec![(0.0, Kind::Start)];
+        long.extend((1..300).map(|i| (f64::from(i) / 30.0, Kind::Grid)));
+        long.push((10.0, Kind::End));
+        let speed: SpeedCurve = "ease-in-out".parse().unwrap();
+        let keys = refine_profile(long.clone(), &speed, 0.0, 10.0, &mut budget);
+        assert_eq!((keys, budget), (long, 10));
+    }
 }

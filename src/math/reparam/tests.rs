@@ -247,3 +247,234 @@ fn baking_twice_changes_nothing_beyond_f32_noise() {
         );
     }
 }
+
+/// Samples per key interval when a tolerance is measured between keys.
+const DENSE: usize = 50;
+
+/// The largest distance, relative to the path length, between `baked` and the true motion
+/// `P(u(S(τ)·L))` along `source`'s path, at its keys and `DENSE` instants inside each key
+/// interval (times as stored, `f32`).
+fn true_motion_error(source: &Track, baked: &Track, speed: &SpeedCurve) -> f64 {
+    let path = source.path();
+    let table = ArclenTable::new(&path, Method::Gauss, 1e-12);
+    let length = table.length();
+    let (t0, t1) = (f64::from(baked.start()), f64::from(baked.end()));
+    let times = baked.times();
+    let mut worst: f64 = 0.0;
+    for pair in times.windows(2) {
+        let (a, b) = (f64::from(pair[0]), f64::from(pair[1]));
+        for j in 0..=DENSE {
+            let t = (a + (b - a) * j as f64 / DENSE as f64) as f32;
+            let tau = (f64::from(t) - t0) / (t1 - t0);
+            let want = path.eval(table.inv_arclen(speed.eval(tau) * length));
+            let got = baked.sample(t).as_dvec3();
+            worst = worst.max((got - want).length() / length);
+        }
+    }
+    worst
+}
+
+/// Curves whose acceleration is smooth, and those whose acceleration jumps where a phase ends.
+const SMOOTH: [&str; 6] = [
+    "ease-in",
+    "ease-out",
+    "ease-in-out",
+    "smoothstep",
+    "smootherstep",
+    "cubic-bezier:0.42,0,0.58,1",
+];
+const PIECEWISE: [&str; 2] = ["trapezoid:0.2,0.7", "sine-ramp:0.3,0.8"];
+
+/// Rounding of positions and times to `f32` on top of a tolerance.
+const F32_SLACK: f64 = 1e-6;
+
+fn bake(source: &Track, speed: &str, interp: OutputInterpolation, fps: f64, d: f64) -> Track {
+    let opts = ReparamOptions {
+        timing: Timing::Duration(d),
+        fps,
+        ..options(speed, interp)
+    };
+    reparameterize(source, &opts).unwrap().track
+}
+
+/// The README's LINEAR tolerance, measured at 50 instants in every key interval of short and
+/// long eased clips at the default 30 fps: the distance travelled (here on paths without curves,
+/// where it is the distance from the true motion) is within 2.5e-4 of `S(τ)` under the smooth
+/// curves, and 3.9e-4 under the two whose acceleration jumps (3.86e-4 measured: the midpoint
+/// test of the refinement does not see the largest stray, which sits next to the jump). Without
+/// the refinement a 0.2 s ease-in strays by 9e-3.
+#[test]
+fn linear_output_follows_s_within_its_tolerance_between_keys() {
+    let line = Track::linear(vec![0.0, 0.3], vec![Vec3::ZERO, Vec3::new(3.0, 4.0, 0.0)]).unwrap();
+    for (name, source) in [("line", line), ("polyline", uneven_polyline())] {
+        for duration in [0.2, 1.0] {
+            for (curves, tol) in [(&SMOOTH[..], LINEAR_TOLERANCE), (&PIECEWISE[..], 3.9e-4)] {
+                for &speed in curves {
+                    let baked = bake(&source, speed, OutputInterpolation::Linear, 30.0, duration);
+                    let e = true_motion_error(&source, &baked, &speed.parse().unwrap());
+                    assert!(
+                        e <= tol + F32_SLACK,
+                        "{name} {duration} s {speed}: off S(τ) by {e:e} > {tol:e}"
+                    );
+                    // The grid alone (7 or 31 keys) is refined.
+                    assert!(baked.len() > 31 * duration as usize + 7, "{}", baked.len());
+                }
+            }
+        }
+    }
+    // On a curved path, the distance travelled along it (of the closest point) is what S(τ)
+    // is about.
+    let source = cubic_circle(7);
+    for &speed in SMOOTH.iter().chain(&PIECEWISE) {
+        let baked = bake(&source, speed, OutputInterpolation::Linear, 30.0, 0.2);
+        let speed: SpeedCurve = speed.parse().unwrap();
+        let d = deviation(&source, &baked, &speed, DENSE).unwrap();
+        assert!(
+            d.profile <= LINEAR_TOLERANCE + F32_SLACK,
+            "loop {speed:?}: {:e}",
+            d.profile
+        );
+    }
+}
+
+/// LINEAR chords of a curved path: keys are added until every chord is within 2.5e-4 of the
+/// length of the true motion, measured at 50 instants in every key interval; at 2 fps around
+/// a loop of radius 2 the grid's chords alone are off by 6e-3.
+#[test]
+fn linear_chords_stay_within_their_tolerance_of_a_curved_path() {
+    let source = cubic_circle(7);
+    for fps in [2.0, 30.0] {
+        for speed in ["constant", "ease-in-out"] {
+            let baked = bake(&source, speed, OutputInterpolation::Linear, fps, 6.0);
+            let e = true_motion_error(&source, &baked, &speed.parse().unwrap());
+            assert!(
+                e <= LINEAR_TOLERANCE + F32_SLACK,
+                "{fps} fps {speed}: {e:e}"
+            );
+            let grid = (6.0 * fps) as usize + 1;
+            if fps == 2.0 {
+                assert!(baked.len() > 3 * grid, "{fps} fps: {} keys", baked.len());
+            }
+        }
+    }
+}
+
+/// The README's CUBICSPLINE tolerance, measured at 50 instants in every key interval: within
+/// 2.6e-5 of the path length of the true motion at 30 fps (2.52e-5 measured, on a loop of 16
+/// segments: the refinement tests interval midpoints only), and 3e-5 at lower key rates on an
+/// unevenly timed loop (2.91e-5 measured at 10, 4 and 2 fps).
+#[test]
+fn cubic_output_stays_within_its_tolerance_of_the_true_motion_between_keys() {
+    let line = Track::linear(vec![0.0, 0.3], vec![Vec3::ZERO, Vec3::new(3.0, 4.0, 0.0)]).unwrap();
+    let sources = [
+        ("line", line),
+        ("polyline", uneven_polyline()),
+        ("uneven loop", cubic_circle(7)),
+        ("loop 16", cubic_circle(16)),
+    ];
+    for (name, source) in &sources {
+        for &speed in SMOOTH.iter().chain(&PIECEWISE).chain(&["constant"]) {
+            let baked = bake(source, speed, OutputInterpolation::Cubic, 30.0, 0.2);
+            let e = true_motion_error(source, &baked, &speed.parse().unwrap());
+            assert!(e <= 2.6e-5, "{name} {speed}: off the true motion by {e:e}");
+        }
+    }
+    for fps in [10.0, 4.0, 2.0] {
+        let baked = bake(
+            &sources[2].1,
+            "constant",
+            OutputInterpolation::Cubic,
+            fps,
+            1.0,
+        );
+        let e = true_motion_error(&sources[2].1, &baked, &SpeedCurve::Constant);
+        assert!(e <= 3e-5, "uneven loop at {fps} fps: {e:e}");
+        assert!(
+            e > CUBIC_TOLERANCE,
+            "the measured stray is still there: {e:e}"
+        );
+    }
+}
+
+/// Refinement halves a key interval at most 12 times: a curve whose speed is infinite at the
+/// start (`S ≈ √τ` there) would need 15 halvings of the first frame to meet the tolerance, and
+/// gets 12: the first key after the start is 1/4096 of a frame in. With an infinite speed
+/// cubic output stays finite.
+#[test]
+fn refinement_stops_after_twelve_halvings() {
+    let source = Track::linear(vec![0.0, 1.0], vec![Vec3::ZERO, Vec3::new(0.0, 0.0, 6.0)]).unwrap();
+    let frame = 1.0 / 30.0;
+    for interp in [OutputInterpolation::Linear, OutputInterpolation::Cubic] {
+        let baked = bake(&source, "cubic-bezier:0,1,0,1", interp, 30.0, 1.0);
+        let times = baked.times();
+        let first = f64::from(times[1]);
+        assert!(
+            (first - frame / 4096.0).abs() < 1e-3 * frame / 4096.0,
+            "{interp:?}: first key at {first} s, {} frames",
+            first / frame
+        );
+        let finest = times
+            .windows(2)
+            .map(|w| f64::from(w[1] - w[0]))
+            .fold(f64::INFINITY, f64::min);
+        assert!(finest >= 0.999 * frame / 4096.0, "{interp:?}: {finest}");
+        assert!(baked.outputs().iter().all(|v| v.is_finite()), "{interp:?}");
+    }
+}
+
+/// Constant speed along a straight path needs no refinement: the grid and the end alone.
+#[test]
+fn constant_speed_on_a_line_adds_no_keys() {
+    let source = uneven_polyline();
+    for interp in [OutputInterpolation::Linear, OutputInterpolation::Cubic] {
+        let baked = bake(&source, "constant", interp, 30.0, 2.0);
+        assert_eq!(baked.len(), 61, "{interp:?}");
+    }
+}
+
+/// Paths that span less than 1024 `f32` steps of their coordinates are skipped as
+/// `BelowPrecision`, from a track's keys and from a path alone; one just above is baked.
+#[test]
+fn rounding_noise_is_skipped_as_below_precision() {
+    let o = ReparamOptions::default();
+    // At 10,000 an f32 step is 2⁻¹⁰ (0.00098 units); the threshold is
+    // 1024·f32::EPSILON·10⁴ = 1.22 units.
+    let at = |dx: f32| {
+        Track::linear(
+            vec![0.0, 1.0, 2.0],
+            vec![
+                Vec3::new(1e4, 5.0, 0.0),
+                Vec3::new(1e4 + dx, 5.0, 0.0),
+                Vec3::new(1e4, 5.0, 0.0),
+            ],
+        )
+        .unwrap()
+    };
+    for dx in [0.0009765625, 0.5, 1.2] {
+        assert_eq!(
+            reparameterize(&at(dx), &o),
+            Err(Skip::BelowPrecision),
+            "{dx}"
+        );
+    }
+    for dx in [1.25, 2.0] {
+        assert!(reparameterize(&at(dx), &o).is_ok(), "{dx}");
+    }
+    let noise = Path::polyline(&[
+        glam::DVec3::new(1e4, 0.0, 0.0),
+        glam::DVec3::new(1e4 + 0.25, 0.0, 0.0),
+    ]);
+    assert_eq!(
+        reparameterize_path(&noise, &[], 0.0, &o),
+        Err(Skip::BelowPrecision)
+    );
+    let motion = Path::polyline(&[
+        glam::DVec3::new(1e4, 0.0, 0.0),
+        glam::DVec3::new(1e4 + 2.0, 0.0, 0.0),
+    ]);
+    assert!(reparameterize_path(&motion, &[], 0.0, &o).is_ok());
+    assert_eq!(
+        Skip::BelowPrecision.to_string(),
+        "the path spans only f32 rounding noise (under 1024 ulps of its coordinates)"
+    );
+}
