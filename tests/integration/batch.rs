@@ -610,7 +610,10 @@ fn a_terminal_gets_a_progress_bar_unless_quiet() {
         .output()
         .is_err()
     {
-        eprintln!("SKIPPED: `script` (util-linux) is not installed, so no terminal to test on");
+        crate::util::missing(
+            "ARCBAKE_REQUIRE_SCRIPT",
+            "`script` (util-linux), which gives the bake a terminal,",
+        );
         return;
     }
     let dir = scratch("batch_terminal");

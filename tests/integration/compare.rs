@@ -519,7 +519,7 @@ fn skinned_corpus_files_compare_with_their_own_skins() {
     for file in ["CesiumMan.glb", "Fox.glb"] {
         let input = dir.join(file);
         if !input.is_file() {
-            eprintln!("NOTE: {file} is not in the corpus; skipping it");
+            crate::util::missing("ARCBAKE_REQUIRE_CORPUS", &format!("{file} of the corpus"));
             continue;
         }
         let output = out.join(file);

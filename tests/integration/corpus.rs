@@ -1,45 +1,221 @@
 //! Every file of the shared corpus (real exports from Khronos samples and Bevy) bakes, re-reads
 //! and follows the requested profile, with everything else unchanged.
 
+use std::collections::BTreeMap;
+
 use arcbake::SpeedCurve;
 
-use crate::util::{Expect, check_bake, corpus, gltf_files, out_dir, run_ok};
+use crate::util::{Expect, check_bake, corpus, file_report, gltf_files, out_dir, run_ok};
 
-fn bake_all(tag: &str, ext: &str, flags: &[&str], expect: &Expect) -> usize {
-    let Some(dir) = corpus() else { return 0 };
+/// What a corpus file must give, whatever the speed curve and output interpolation: how many
+/// translation channels are baked, why each of the others is left as it was (the report's
+/// `reason`), and the `.baked` copies that `--keep-original` adds, by name.
+struct Want {
+    file: &'static str,
+    baked: usize,
+    skipped: &'static [(&'static str, usize)],
+    copies: &'static [&'static str],
+}
+
+/// Every file of the corpus. 13 translation channels move; the others are rotations, scales
+/// and weights, STEP, still, or only f32 rounding noise (motion-capture bones that do not
+/// really move: `below-precision`).
+const CORPUS: [Want; 14] = [
+    Want {
+        file: "AnimatedCube/AnimatedCube.gltf",
+        baked: 0,
+        skipped: &[("not-translation", 1)],
+        copies: &[],
+    },
+    Want {
+        file: "AnimatedMorphCube.glb",
+        baked: 0,
+        skipped: &[("not-translation", 1)],
+        copies: &[],
+    },
+    Want {
+        file: "AnimatedTriangle.gltf",
+        baked: 0,
+        skipped: &[("not-translation", 1)],
+        copies: &[],
+    },
+    Want {
+        file: "BoxAnimated.glb",
+        baked: 1,
+        skipped: &[("not-translation", 1)],
+        copies: &["animation_0.baked"],
+    },
+    Want {
+        file: "CesiumMan.glb",
+        baked: 1,
+        skipped: &[("below-precision", 18), ("not-translation", 38)],
+        copies: &["animation_0.baked"],
+    },
+    Want {
+        file: "Fox.glb",
+        baked: 3,
+        skipped: &[("not-translation", 60)],
+        copies: &["Survey.baked", "Walk.baked", "Run.baked"],
+    },
+    Want {
+        file: "InterpolationTest.glb",
+        baked: 2,
+        skipped: &[("not-translation", 6), ("step", 1)],
+        copies: &["CubicSpline Translation.baked", "Linear Translation.baked"],
+    },
+    Want {
+        file: "RecursiveSkeletons.glb",
+        baked: 0,
+        skipped: &[("not-translation", 840)],
+        copies: &[],
+    },
+    Want {
+        file: "RiggedFigure.glb",
+        baked: 0,
+        skipped: &[
+            ("below-precision", 3),
+            ("not-translation", 38),
+            ("zero-length", 16),
+        ],
+        copies: &[],
+    },
+    Want {
+        file: "RiggedSimple.glb",
+        baked: 0,
+        skipped: &[("below-precision", 1), ("not-translation", 2)],
+        copies: &[],
+    },
+    Want {
+        file: "SimpleMorph.gltf",
+        baked: 0,
+        skipped: &[("not-translation", 1)],
+        copies: &[],
+    },
+    Want {
+        file: "SimpleSkin.gltf",
+        baked: 0,
+        skipped: &[("not-translation", 1)],
+        copies: &[],
+    },
+    Want {
+        file: "bevy_FoxRootMotion.glb",
+        baked: 4,
+        skipped: &[
+            ("below-precision", 1),
+            ("not-translation", 150),
+            ("step", 70),
+        ],
+        copies: &["Walk.baked", "Survey.baked", "Run.baked"],
+    },
+    Want {
+        file: "bevy_animations.gltf",
+        baked: 2,
+        skipped: &[("not-translation", 4)],
+        copies: &["MoveThemAll.baked"],
+    },
+];
+
+/// Channels baked over the whole corpus.
+const CORPUS_BAKED: usize = 13;
+
+/// Bakes every corpus file with `flags`, checks each output against its source as a user would
+/// ([`check_bake`]), and asserts what each must give ([`CORPUS`]): the channels baked (in the
+/// report and in the output), the reasons for the others, and with `--keep-original` the copies
+/// present. Returns the channels baked in all, or `None` when the corpus is absent (and not
+/// required: see [`corpus`]).
+fn bake_all(tag: &str, ext: &str, flags: &[&str], expect: &Expect) -> Option<usize> {
+    let dir = corpus()?;
     let out = out_dir(&format!("corpus_{tag}"));
+    let files = gltf_files(&dir);
+    let names: Vec<String> = files
+        .iter()
+        .map(|f| {
+            let rel = f.strip_prefix(&dir).unwrap();
+            rel.to_string_lossy().replace('\\', "/")
+        })
+        .collect();
+    let listed: Vec<&str> = CORPUS.iter().map(|w| w.file).collect();
+    let mut sorted = listed.clone();
+    sorted.sort();
+    assert_eq!(names, sorted, "the corpus holds the files listed in CORPUS");
     let mut baked = 0;
-    for input in gltf_files(&dir) {
+    for (input, name) in files.iter().zip(&names) {
+        let want = CORPUS.iter().find(|w| w.file == name).expect("listed");
         let stem = input.file_stem().unwrap().to_string_lossy().into_owned();
         let output = out.join(format!("{stem}.{ext}"));
+        let report = out.join(format!("{stem}.report.json"));
         let mut args = vec![
             "bake".to_string(),
             input.display().to_string(),
             "-o".into(),
             output.display().to_string(),
             "-q".into(),
+            "--report".into(),
+            report.display().to_string(),
         ];
         args.extend(flags.iter().map(|s| s.to_string()));
         run_ok(&args);
-        let c = check_bake(&input, &output, expect);
+        let v = file_report(&report);
+        std::fs::remove_file(&report).unwrap();
+        let mut reasons: BTreeMap<String, usize> = BTreeMap::new();
+        let mut reported = 0;
+        for c in v["channels"].as_array().unwrap() {
+            if c["status"] == "baked" {
+                reported += 1;
+            } else {
+                *reasons
+                    .entry(c["reason"].as_str().unwrap().to_string())
+                    .or_default() += 1;
+            }
+        }
+        let want_reasons: BTreeMap<String, usize> = want
+            .skipped
+            .iter()
+            .map(|&(r, n)| (r.to_string(), n))
+            .collect();
+        assert_eq!(
+            reported, want.baked,
+            "{tag}: {name}: channels reported baked"
+        );
+        assert_eq!(
+            reasons, want_reasons,
+            "{tag}: {name}: channels left as they were"
+        );
+        let c = check_bake(input, &output, expect);
         eprintln!(
             "{tag}: {stem}: {} channels baked, worst profile error {:.2e}, worst path deviation {:.2e}",
             c.baked, c.worst_profile, c.worst_path
         );
+        assert_eq!(
+            c.baked, want.baked,
+            "{tag}: {name}: channels that moved in the output"
+        );
+        // The output's relative URIs lead back to the corpus.
+        let access = arcbake::Access::for_file(&output).allow(input.parent());
+        let result = arcbake::load_with(&output, &access).unwrap();
+        let copies: Vec<String> = result.json()["animations"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .filter_map(|a| a["name"].as_str())
+            .filter(|n| n.ends_with(".baked"))
+            .map(String::from)
+            .collect();
+        let want_copies: &[&str] = if expect.keep_original {
+            want.copies
+        } else {
+            &[]
+        };
+        assert_eq!(copies, want_copies, "{tag}: {name}: the .baked copies");
         baked += c.baked;
     }
-    baked
+    Some(baked)
 }
 
 #[test]
 fn corpus_constant_speed_linear_glb() {
     let n = bake_all("constant_linear", "glb", &[], &Expect::default());
-    // 13 translation channels of the corpus move; the others are STEP, still, or only f32
-    // rounding noise (motion-capture bones), which are skipped.
-    assert!(
-        n == 0 || n >= 13,
-        "expected the corpus's moving translation channels to bake, got {n}"
-    );
+    assert!(n.is_none_or(|n| n == CORPUS_BAKED), "{n:?} channels baked");
 }
 
 #[test]
@@ -49,12 +225,13 @@ fn corpus_ease_in_out_cubic_gltf() {
         cubic: true,
         ..Expect::default()
     };
-    bake_all(
+    let n = bake_all(
         "ease_cubic",
         "gltf",
         &["--speed", "ease-in-out", "--interpolation", "cubic"],
         &expect,
     );
+    assert!(n.is_none_or(|n| n == CORPUS_BAKED), "{n:?} channels baked");
 }
 
 #[test]
@@ -64,12 +241,13 @@ fn corpus_keep_original_embedded() {
         keep_original: true,
         ..Expect::default()
     };
-    bake_all(
+    let n = bake_all(
         "keep_original",
         "gltf",
         &["--speed", "smoothstep", "--keep-original", "--embed"],
         &expect,
     );
+    assert!(n.is_none_or(|n| n == CORPUS_BAKED), "{n:?} channels baked");
 }
 
 #[test]
@@ -152,7 +330,10 @@ fn the_corpus_bakes_as_one_batch_and_passes_the_gate() {
     );
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
-    assert!(v["totals"]["channels_baked"].as_u64().unwrap() >= 13);
+    assert_eq!(
+        v["totals"]["channels_baked"].as_u64(),
+        Some(CORPUS_BAKED as u64)
+    );
     // The baked tree's images are the corpus's: reading them from there is allowed on purpose.
     let gate = run_ok([
         "check",

@@ -57,9 +57,15 @@ fn validator_negative_cases_never_crash_nor_get_worse() {
     let Some(dir) = corpus() else { return };
     let invalid = dir.join("invalid");
     if !invalid.is_dir() {
-        eprintln!("NOTE: no invalid/ folder in the corpus; skipping");
+        crate::util::missing(
+            "ARCBAKE_REQUIRE_CORPUS",
+            &format!("the validator's negative cases ({})", invalid.display()),
+        );
         return;
     }
+    let validator = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tools/node_modules/gltf-validator")
+        .is_dir();
     let out = scratch("invalid_corpus");
     let (mut baked, mut refused) = (0, 0);
     let mut compared = 0;
@@ -104,5 +110,8 @@ fn validator_negative_cases_never_crash_nor_get_worse() {
     eprintln!(
         "invalid corpus: {baked} baked, {refused} refused, {compared} compared with the validator"
     );
-    assert!(baked + refused > 0);
+    assert!(baked > 0 && refused > 0, "{baked} baked, {refused} refused");
+    if validator {
+        assert_eq!(compared, baked, "every output compared with its input");
+    }
 }

@@ -190,23 +190,77 @@ fn seeds() -> Vec<(String, Vec<u8>)> {
         "samplers": [Builder::sampler(t, p, "LINEAR")] }));
     out.push(("holds.glb".into(), b.glb_bytes()));
     if let Some(dir) = corpus() {
-        for f in [
-            "AnimatedTriangle.gltf",
-            "BoxAnimated.glb",
-            "InterpolationTest.glb",
-            "SimpleSkin.gltf",
-        ] {
-            if let Ok(bytes) = std::fs::read(dir.join(f)) {
-                out.push((f.to_string(), bytes));
-            }
+        for f in CORPUS_SEEDS {
+            let bytes = std::fs::read(dir.join(f))
+                .unwrap_or_else(|e| panic!("{f} of the corpus at {}: {e}", dir.display()));
+            out.push((f.to_string(), bytes));
         }
     }
     out
 }
 
+/// The corpus files that seed mutations too, when the corpus is there.
+const CORPUS_SEEDS: [&str; 4] = [
+    "AnimatedTriangle.gltf",
+    "BoxAnimated.glb",
+    "InterpolationTest.glb",
+    "SimpleSkin.gltf",
+];
+
+/// Seeds from the project itself: the three samples, the embedded one, and the holds.
+const OWN_SEEDS: usize = 5;
+
+const CASES_PER_SEED: usize = 800;
+
+/// The mutated inputs of one seed, in order: the generator depends on the seed's name and
+/// bytes alone.
+fn inputs_of(name: &str, bytes: &[u8]) -> impl Iterator<Item = Vec<u8>> {
+    let mut rng = Rng(0x5EED ^ (name.len() as u64) << 32 ^ bytes.len() as u64);
+    let bytes = bytes.to_vec();
+    (0..CASES_PER_SEED).map(move |_| mutate(&bytes, &mut rng))
+}
+
+/// FNV-1a over every input (each prefixed by its length): a fingerprint of what is tested.
+fn fingerprint(inputs: impl Iterator<Item = Vec<u8>>) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for input in inputs {
+        for b in (input.len() as u64).to_le_bytes().iter().chain(&input) {
+            h ^= u64::from(*b);
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    h
+}
+
+/// The same seed gives the same inputs, run after run: twice in one run, and the same as the
+/// inputs this test was written against (the fingerprint of those of `uneven_linear.gltf`,
+/// which is in the repository). A generator that drew on time or addresses, or a change to the
+/// mutations, fails here.
+#[test]
+fn a_seed_gives_the_same_inputs() {
+    for (name, bytes) in seeds() {
+        let once = fingerprint(inputs_of(&name, &bytes));
+        let again = fingerprint(inputs_of(&name, &bytes));
+        assert_eq!(once, again, "{name}");
+        let first: Vec<Vec<u8>> = inputs_of(&name, &bytes).take(50).collect();
+        assert!(
+            first.iter().filter(|i| **i != bytes).count() > 40,
+            "{name}: the inputs are mutated"
+        );
+    }
+    let sample = std::fs::read(samples().join("uneven_linear.gltf")).unwrap();
+    assert_eq!(
+        fingerprint(inputs_of("uneven_linear.gltf", &sample)),
+        PINNED,
+        "the inputs of uneven_linear.gltf changed"
+    );
+}
+
+/// `fingerprint` of the 800 inputs made from `samples/uneven_linear.gltf`.
+const PINNED: u64 = 7_187_463_275_490_173_281;
+
 #[test]
 fn thousands_of_damaged_files_fail_cleanly() {
-    const CASES_PER_SEED: usize = 800;
     // The watchdog: the start time (ms) of the running case and its number.
     let current = Arc::new((AtomicU64::new(0), AtomicU64::new(0)));
     let epoch = Instant::now();
@@ -229,11 +283,17 @@ fn thousands_of_damaged_files_fail_cleanly() {
     let mut case = 0u64;
     let prev_hook = std::panic::take_hook();
     std::panic::set_hook(Box::new(|_| {}));
-    for (name, bytes) in seeds() {
-        let mut rng = Rng(0x5EED ^ (name.len() as u64) << 32 ^ bytes.len() as u64);
-        for _ in 0..CASES_PER_SEED {
+    let seeds = seeds();
+    let expected_seeds = OWN_SEEDS
+        + if corpus().is_some() {
+            CORPUS_SEEDS.len()
+        } else {
+            0
+        };
+    assert_eq!(seeds.len(), expected_seeds);
+    for (name, bytes) in seeds {
+        for input in inputs_of(&name, &bytes) {
             case += 1;
-            let input = mutate(&bytes, &mut rng);
             current.1.store(case, Ordering::SeqCst);
             current
                 .0
@@ -266,5 +326,9 @@ fn thousands_of_damaged_files_fail_cleanly() {
             keep.display()
         );
     }
-    assert!(case >= 2000);
+    assert_eq!(
+        case,
+        (expected_seeds * CASES_PER_SEED) as u64,
+        "every case ran"
+    );
 }

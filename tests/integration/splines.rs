@@ -730,12 +730,19 @@ fn catmull_rom_matches_three_js() {
         String::from_utf8_lossy(&out.stderr)
     );
     let three: Vec<Vec<[f64; 3]>> = serde_json::from_slice(&out.stdout).unwrap();
+    // Every case and every point is compared: three.js answering fewer would not pass unseen.
+    assert_eq!(three.len(), cases.len(), "three.js curves");
     let mut worst: f64 = 0.0;
-    for ((pts, closed, curve, alpha, tension, t), theirs) in cases.iter().zip(&three) {
+    let mut compared = 0;
+    for (i, (pts, closed, curve, alpha, tension, t)) in cases.iter().enumerate() {
+        let theirs = &three[i];
+        assert_eq!(theirs.len(), t.len(), "case {i}: three.js points");
         let points: Vec<DVec3> = pts.iter().map(|p| DVec3::from(*p)).collect();
         let ours = arcbake::catmull_rom(&points, *closed, *alpha, *tension);
         let scale = points.iter().map(|p| p.length()).fold(1.0, f64::max);
-        for (&t, p) in t.iter().zip(theirs) {
+        for (j, &t) in t.iter().enumerate() {
+            let p = &theirs[j];
+            compared += 1;
             let q = ours.eval(t * ours.end());
             let err = (q - DVec3::from(*p)).length() / scale;
             worst = worst.max(err);
@@ -745,8 +752,13 @@ fn catmull_rom_matches_three_js() {
             );
         }
     }
+    assert_eq!(
+        compared,
+        5 * 2 * 4 * 98,
+        "every point of every curve compared"
+    );
     eprintln!(
-        "catmull-rom vs three.js: {} curves, worst relative difference {worst:e}",
+        "catmull-rom vs three.js: {} curves, {compared} points, worst relative difference {worst:e}",
         cases.len()
     );
 }

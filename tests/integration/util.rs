@@ -105,6 +105,16 @@ pub(crate) fn corpus() -> Option<PathBuf> {
     None
 }
 
+/// A tool or folder a test needs is missing. Where `scripts/test` found it, it set `var`
+/// (`ARCBAKE_REQUIRE_CORPUS`, `ARCBAKE_REQUIRE_NODE_TOOLS`, `ARCBAKE_REQUIRE_SCRIPT`, …) to `1`,
+/// and the test fails naming `what`; else it prints a note, and the caller skips.
+pub(crate) fn missing(var: &str, what: &str) {
+    if std::env::var(var).as_deref() == Ok("1") {
+        panic!("{what} is required ({var}=1) but missing");
+    }
+    eprintln!("NOTE: {what} is missing; skipping");
+}
+
 /// Every `.gltf`/`.glb` under `dir` (recursively), sorted, except `invalid/`.
 pub(crate) fn gltf_files(dir: &Path) -> Vec<PathBuf> {
     let mut out = Vec::new();
