@@ -11,24 +11,27 @@ use crate::math::quadrature::{GL8, integrate};
 /// query costs one 8-point rule over the part of a panel it ends in.
 struct Reference {
     path: Path,
-    /// Per segment, the arc length from the path start to each of its 4097 panel boundaries.
+    panels: usize,
+    /// Per segment, the arc length from the path start to each of its panel boundaries.
     cumulative: Vec<Vec<f64>>,
 }
 
-const REFERENCE_PANELS: usize = 4096;
-
 impl Reference {
     fn new(path: &Path) -> Self {
+        Reference::with_panels(path, 4096)
+    }
+
+    fn with_panels(path: &Path, panels: usize) -> Self {
         let mut start = 0.0;
         let cumulative = path
             .segments()
             .iter()
             .map(|c| {
                 let q = c.hodograph();
-                let m = REFERENCE_PANELS as f64;
-                let mut row = Vec::with_capacity(REFERENCE_PANELS + 1);
+                let m = panels as f64;
+                let mut row = Vec::with_capacity(panels + 1);
                 row.push(start);
-                for i in 0..REFERENCE_PANELS {
+                for i in 0..panels {
                     let (a, b) = (i as f64 / m, (i + 1) as f64 / m);
                     start += integrate(&GL8, a, b, |v| q.speed(v));
                     row.push(start);
@@ -38,6 +41,7 @@ impl Reference {
             .collect();
         Reference {
             path: path.clone(),
+            panels,
             cumulative,
         }
     }
@@ -52,8 +56,9 @@ impl Reference {
 
     fn arclen(&self, u: f64) -> f64 {
         let (k, x) = self.path.locate(u);
-        let i = ((x * REFERENCE_PANELS as f64).floor() as usize).min(REFERENCE_PANELS - 1);
-        let a = i as f64 / REFERENCE_PANELS as f64;
+        let m = self.panels;
+        let i = ((x * m as f64).floor() as usize).min(m - 1);
+        let a = i as f64 / m as f64;
         let q = self.path.segments()[k].hodograph();
         self.cumulative[k][i] + integrate(&GL8, a, x, |v| q.speed(v))
     }
@@ -463,4 +468,126 @@ fn negative_nan_and_past_the_end_input_is_clamped() {
     let mut hint = 0;
     assert_eq!(g.inv_arclen_hinted(2.0 * g.length(), &mut hint), (n, 0.0));
     assert_eq!(hint, g.panels() - 1);
+}
+
+/// The keyed path of `cargo bench --bench arclen`: Hermite segments through pseudo-random
+/// points with pseudo-random tangents; every 17th segment has a nearly zero tangent at one end.
+fn wandering(segments: usize) -> Path {
+    let mut state = 0x2545_F491_4F6C_DD1Du64;
+    let mut rnd = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    let mut p = DVec3::ZERO;
+    let mut m = DVec3::new(1.0, 0.0, 0.0);
+    let mut out = Vec::with_capacity(segments);
+    for i in 0..segments {
+        let q = p + DVec3::new(1.0 + rnd(), rnd(), 0.5 * rnd());
+        let mut n = DVec3::new(1.0 + 0.5 * rnd(), rnd(), rnd());
+        if i % 17 == 5 {
+            n *= 1e-4;
+        }
+        out.push(Cubic::hermite(p, m, q, n));
+        p = q;
+        m = n;
+    }
+    Path::new(out)
+}
+
+/// The per-frame path of the bench: a smooth Lissajous curve as exact CUBICSPLINE keys at 30
+/// keys per second.
+fn per_frame(keys: usize) -> Path {
+    let p = |t: f64| {
+        DVec3::new(
+            3.0 * (0.7 * t).sin(),
+            2.0 * (1.1 * t).sin(),
+            1.5 * (0.3 * t).cos(),
+        )
+    };
+    let d = |t: f64| {
+        DVec3::new(
+            2.1 * (0.7 * t).cos(),
+            2.2 * (1.1 * t).cos(),
+            -0.45 * (0.3 * t).sin(),
+        )
+    };
+    let h = 1.0 / 30.0;
+    Path::new(
+        (0..keys)
+            .map(|i| {
+                let (a, b) = (i as f64 * h, (i + 1) as f64 * h);
+                Cubic::hermite(p(a), d(a) * h, p(b), d(b) * h)
+            })
+            .collect(),
+    )
+}
+
+/// The worst `|s_ref(u(s)) − s| / L` over `per_segment` lengths per segment of the path,
+/// evenly spaced in length (the bench's samples and the lengths between them).
+fn worst_inverse_error(
+    reference: &Reference,
+    method: Method,
+    accuracy: f64,
+    per_segment: usize,
+) -> f64 {
+    let path = &reference.path;
+    let table = ArclenTable::new(path, method, accuracy);
+    let (lt, l) = (table.length(), reference.length());
+    let n = path.segment_count() * per_segment;
+    let mut us = Vec::new();
+    let fractions: Vec<f64> = (0..=n).map(|i| i as f64 / n as f64).collect();
+    let targets: Vec<f64> = fractions.iter().map(|f| f * lt).collect();
+    table.inv_arclen_all(&targets, &mut us);
+    fractions
+        .iter()
+        .zip(&us)
+        .map(|(f, &u)| (reference.arclen(u) - f * l).abs() / l)
+        .fold(0.0, f64::max)
+}
+
+/// The README's "worst arc-length error / L" column (`cargo bench --bench arclen`), measured
+/// at 50 lengths in every segment (between the bench's 30) against the independent reference:
+/// each method reaches the number the README gives, and the Gauss table its accuracy.
+#[test]
+fn bench_paths_reach_the_readme_error_column() {
+    let keyed = Reference::new(&wandering(200));
+    for (label, method, accuracy, readme) in [
+        ("gauss 1e-6", Method::Gauss, 1e-6, 5.2e-7),
+        ("gauss 1e-9", Method::Gauss, 1e-9, 5.1e-10),
+        ("uniform 64", Method::Uniform { steps: 64 }, 0.0, 5.0e-6),
+        ("uniform 256", Method::Uniform { steps: 256 }, 0.0, 3.2e-7),
+    ] {
+        let e = worst_inverse_error(&keyed, method, accuracy, 50);
+        assert!(e <= readme, "keyed, {label}: {e:e} > {readme:e}");
+        // Not far below it either: the column says what the method gives.
+        assert!(e >= 0.8 * readme, "keyed, {label}: {e:e} ≪ {readme:e}");
+    }
+    // Adaptive chords at 1e-6 are held by their entry budget (64 a segment plus 4096), and their
+    // inverse is first-order: they stall at 5.5e-4, far from the accuracy asked for.
+    let ArclenTable::Chord(chords) = ArclenTable::new(&keyed.path, Method::Adaptive, 1e-6) else {
+        unreachable!()
+    };
+    assert!(chords.entries() >= 200 * 64 + 4096, "{}", chords.entries());
+    let e = worst_inverse_error(&keyed, Method::Adaptive, 1e-6, 50);
+    assert!(
+        (5.0e-4..=5.6e-4).contains(&e),
+        "keyed, adaptive 1e-6: {e:e}"
+    );
+    // The stress case: one sample per segment of the keyed path.
+    let e = worst_inverse_error(&keyed, Method::Gauss, 1e-6, 1);
+    assert!((4.0e-7..=5.2e-7).contains(&e), "wiggly, gauss 1e-6: {e:e}");
+    let frame = Reference::with_panels(&per_frame(6000), 32);
+    for (label, method, accuracy, readme) in [
+        ("gauss 1e-6", Method::Gauss, 1e-6, 4.7e-9),
+        ("uniform 4", Method::Uniform { steps: 4 }, 0.0, 3.6e-8),
+        ("uniform 16", Method::Uniform { steps: 16 }, 0.0, 2.3e-9),
+    ] {
+        let e = worst_inverse_error(&frame, method, accuracy, 50);
+        assert!(
+            (0.8 * readme..=readme).contains(&e),
+            "per-frame, {label}: {e:e} against {readme:e}"
+        );
+    }
 }
