@@ -478,3 +478,65 @@ fn rounding_noise_is_skipped_as_below_precision() {
         "the path spans only f32 rounding noise (under 1024 ulps of its coordinates)"
     );
 }
+
+/// The report's "before" statistics are the source's own: speeds 0.5 and 2 over 2 s and 1 s.
+#[test]
+fn speed_before_is_the_sources() {
+    let source = uneven_polyline();
+    let out = reparameterize(&source, &ReparamOptions::default()).unwrap();
+    let want = source.speed_stats();
+    let got = out.speed_before;
+    for (name, a, b) in [
+        ("min", got.min, want.min),
+        ("mean", got.mean, want.mean),
+        ("max", got.max, want.max),
+        ("cv", got.cv, want.cv),
+    ] {
+        assert!((a - b).abs() < 1e-9, "{name}: {a} vs {b}");
+    }
+    assert!(
+        (got.min - 0.5).abs() < 1e-9 && (got.max - 2.0).abs() < 1e-9,
+        "{got:?}"
+    );
+    assert_eq!(out.key_lengths, vec![0.0, 1.0, 3.0]);
+    // A path alone has no timing to measure.
+    let path = source.path();
+    let along = reparameterize_path(&path, &[1], 0.0, &ReparamOptions::default()).unwrap();
+    assert_eq!(along.speed_before, SpeedStats::default());
+    assert_eq!(along.track.end(), 2.0, "one second per segment");
+}
+
+/// Keys that share one time have no duration to keep, but a duration asked for gives them one.
+#[test]
+fn an_instant_track_bakes_with_a_duration_asked_for() {
+    let instant = Track::linear(vec![1.0, 1.0], vec![Vec3::ZERO, Vec3::X]).unwrap();
+    let keep = ReparamOptions::default();
+    assert_eq!(reparameterize(&instant, &keep), Err(Skip::ZeroDuration));
+    let timed = ReparamOptions {
+        timing: Timing::Duration(2.0),
+        ..ReparamOptions::default()
+    };
+    let out = reparameterize(&instant, &timed).unwrap();
+    assert_eq!((out.track.start(), out.track.end()), (1.0, 3.0));
+    assert_eq!(out.track.len(), 61);
+}
+
+#[test]
+fn collapse_messages_name_what_was_asked() {
+    let message = |timing| {
+        ReparamOptions {
+            timing,
+            ..ReparamOptions::default()
+        }
+        .collapse_message()
+    };
+    assert_eq!(
+        message(Timing::Duration(1e-30)),
+        "the duration asked for (1e-30 s) makes the motion last less than 1e-3 of a frame at \
+         30 fps, so its keys would collapse into one"
+    );
+    assert!(
+        message(Timing::Velocity(1e30)).starts_with("the velocity asked for (1e30 units/s) makes")
+    );
+    assert!(message(Timing::Keep).starts_with("the timing asked for makes"));
+}
