@@ -263,6 +263,26 @@ mod tests {
         );
     }
 
+    /// The clip's start and duration place τ: the same clip from t = 5 s gets the same keys,
+    /// 5 s later, and the same keys in τ over twice the time the same number.
+    #[test]
+    fn refinement_measures_tau_from_the_clip_start() {
+        let speed: SpeedCurve = "ease-in".parse().unwrap();
+        let (mut b0, mut b5) = (1000, 1000);
+        let at0 = refine_profile(grid(), &speed, 0.0, 0.2, &mut b0);
+        let shifted: Vec<(f64, Kind)> = grid().iter().map(|&(t, k)| (t + 5.0, k)).collect();
+        let at5 = refine_profile(shifted, &speed, 5.0, 0.2, &mut b5);
+        assert_eq!(at0.len(), at5.len());
+        for (a, b) in at0.iter().zip(&at5) {
+            assert!((b.0 - 5.0 - a.0).abs() < 1e-5, "{a:?} vs {b:?}");
+        }
+        // Twice as long with the keys twice as far apart: the same τ, the same keys added.
+        let mut b = 1000;
+        let slower: Vec<(f64, Kind)> = grid().iter().map(|&(t, k)| (2.0 * t, k)).collect();
+        let longer = refine_profile(slower, &speed, 0.0, 0.4, &mut b);
+        assert_eq!(longer.len(), at0.len());
+    }
+
     #[test]
     fn refinement_stops_when_the_budget_is_spent() {
         let speed: SpeedCurve = "ease-in-out".parse().unwrap();

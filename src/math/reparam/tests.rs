@@ -338,8 +338,8 @@ fn linear_output_follows_s_within_its_tolerance_between_keys() {
 }
 
 /// LINEAR chords of a curved path: keys are added until every chord is within 2.5e-4 of the
-/// length of the true motion, measured at 50 instants in every key interval; at 2 fps around
-/// a loop of radius 2 the grid's chords alone are off by 6e-3.
+/// length of the true motion, measured at 50 instants in every key interval, and no more than
+/// that takes; at 2 fps around a loop of radius 2 the grid's chords alone are off by 5e-3.
 #[test]
 fn linear_chords_stay_within_their_tolerance_of_a_curved_path() {
     let source = cubic_circle(7);
@@ -351,10 +351,11 @@ fn linear_chords_stay_within_their_tolerance_of_a_curved_path() {
                 e <= LINEAR_TOLERANCE + F32_SLACK,
                 "{fps} fps {speed}: {e:e}"
             );
-            let grid = (6.0 * fps) as usize + 1;
-            if fps == 2.0 {
-                assert!(baked.len() > 3 * grid, "{fps} fps: {} keys", baked.len());
-            }
+            // A chord of 1/n of a circle is off it by π/(4n²) of the length at its middle: 48
+            // chords are 3.4e-4 off, 96 are 8.5e-5. So the 12 intervals of the 2 fps grid are
+            // halved three times, and the 180 of 30 fps (2.4e-5) not at all.
+            let want = if fps == 2.0 { 97 } else { 181 };
+            assert_eq!(baked.len(), want, "{fps} fps {speed}");
         }
     }
 }
