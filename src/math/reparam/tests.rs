@@ -461,6 +461,13 @@ fn rounding_noise_is_skipped_as_below_precision() {
     for dx in [1.25, 2.0] {
         assert!(reparameterize(&at(dx), &o).is_ok(), "{dx}");
     }
+    // Exactly 1024 steps (at 8192 a step is 2⁻¹⁰, so 1 unit) is motion, not noise.
+    let edge = Track::linear(
+        vec![0.0, 1.0],
+        vec![Vec3::new(-8192.0, 0.0, 0.0), Vec3::new(-8191.0, 0.0, 0.0)],
+    )
+    .unwrap();
+    assert!(reparameterize(&edge, &o).is_ok());
     let noise = Path::polyline(&[
         glam::DVec3::new(1e4, 0.0, 0.0),
         glam::DVec3::new(1e4 + 0.25, 0.0, 0.0),
