@@ -423,6 +423,44 @@ fn refinement_stops_after_twelve_halvings() {
     }
 }
 
+/// A path whose segments do not join (the library takes any segments) jumps where they meet:
+/// no chord across the jump comes within the tolerance, and refinement stops after 12
+/// halvings there, for LINEAR and CUBICSPLINE output alike.
+#[test]
+fn refinement_of_a_jump_stops_after_twelve_halvings() {
+    use crate::math::curve::cubic::Cubic;
+    use glam::DVec3;
+    let arc = |c: DVec3| {
+        Cubic::hermite(
+            c + DVec3::X,
+            DVec3::new(0.0, 1.5, 0.0),
+            c + DVec3::Y,
+            DVec3::new(-1.5, 0.0, 0.0),
+        )
+    };
+    let path = Path::new(vec![arc(DVec3::ZERO), arc(DVec3::new(5.0, 5.0, 0.0))]);
+    let frame = 1.0 / 30.0;
+    for interpolation in [OutputInterpolation::Linear, OutputInterpolation::Cubic] {
+        let o = ReparamOptions {
+            interpolation,
+            timing: Timing::Duration(1.0),
+            ..ReparamOptions::default()
+        };
+        let baked = reparameterize_path(&path, &[], 0.0, &o).unwrap().track;
+        let finest = baked
+            .times()
+            .windows(2)
+            .map(|w| f64::from(w[1] - w[0]))
+            .fold(f64::INFINITY, f64::min);
+        let want = frame / 4096.0;
+        assert!(
+            (finest - want).abs() < 0.01 * want,
+            "{interpolation:?}: finest interval {finest} s, {} frames",
+            finest / frame
+        );
+    }
+}
+
 /// Constant speed along a straight path needs no refinement: the grid and the end alone.
 #[test]
 fn constant_speed_on_a_line_adds_no_keys() {
