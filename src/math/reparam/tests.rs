@@ -461,6 +461,32 @@ fn refinement_of_a_jump_stops_after_twelve_halvings() {
     }
 }
 
+/// Late in a long timeline `f32` time has few steps in a frame (at 100,000 s one step is
+/// 1/128 s): refinement stops where the middle of a key interval rounds onto its ends, and the
+/// keys stay strictly increasing.
+#[test]
+fn refinement_stops_at_the_resolution_of_f32_time() {
+    let source = Track::linear(
+        vec![100_000.0, 100_000.1],
+        vec![Vec3::ZERO, Vec3::new(0.0, 3.0, 4.0)],
+    )
+    .unwrap();
+    let step = 1.0 / 128.0;
+    for interp in [OutputInterpolation::Linear, OutputInterpolation::Cubic] {
+        for speed in ["ease-in-out", "cubic-bezier:0,1,0,1"] {
+            let opts = options(speed, interp);
+            let out = reparameterize(&source, &opts).unwrap();
+            let times = out.track.times();
+            assert!(
+                times.windows(2).all(|w| w[1] - w[0] >= step),
+                "{interp:?} {speed}: {times:?}"
+            );
+            // Every f32 step of the clip that the curve needs has its key.
+            assert!(times.len() >= 8, "{interp:?} {speed}: {times:?}");
+        }
+    }
+}
+
 /// Constant speed along a straight path needs no refinement: the grid and the end alone.
 #[test]
 fn constant_speed_on_a_line_adds_no_keys() {
