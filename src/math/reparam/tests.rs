@@ -485,6 +485,26 @@ fn refinement_stops_at_the_resolution_of_f32_time() {
             assert!(times.len() >= 8, "{interp:?} {speed}: {times:?}");
         }
     }
+    // The same for the chords of a curved path (a loop of radius 2 in 0.25 s).
+    let loop_ = cubic_circle(7);
+    let late = Track::cubic(
+        loop_.times().iter().map(|t| 100_000.0 + t).collect(),
+        loop_.values().to_vec(),
+        loop_.in_tangents().to_vec(),
+        loop_.out_tangents().to_vec(),
+    )
+    .unwrap();
+    let opts = ReparamOptions {
+        timing: Timing::Duration(0.25),
+        ..ReparamOptions::default()
+    };
+    let out = reparameterize(&late, &opts).unwrap();
+    let times = out.track.times();
+    assert!(
+        times.windows(2).all(|w| w[1] - w[0] >= step),
+        "loop: {times:?}"
+    );
+    assert_eq!(times.len(), 33, "every f32 step of the 0.25 s: {times:?}");
 }
 
 /// Constant speed along a straight path needs no refinement: the grid and the end alone.
