@@ -507,6 +507,35 @@ fn refinement_stops_at_the_resolution_of_f32_time() {
     assert_eq!(times.len(), 33, "every f32 step of the 0.25 s: {times:?}");
 }
 
+/// Refinement adds at most as many keys as the grid has plus 1024 (`REFINE_EXTRA`): 1000 jumps
+/// back and forth
+/// would take 12 halvings each, and the output stops at the budget, within [`key_bound`].
+#[test]
+fn refinement_stops_at_its_budget() {
+    use crate::math::curve::cubic::Cubic;
+    use glam::DVec3;
+    let arcs: Vec<Cubic> = (0..1000)
+        .map(|i| {
+            let c = DVec3::new(5.0 * f64::from(i % 2), 0.0, 0.0);
+            Cubic::hermite(
+                c + DVec3::X,
+                DVec3::new(0.0, 1.5, 0.0),
+                c + DVec3::Y,
+                DVec3::new(-1.5, 0.0, 0.0),
+            )
+        })
+        .collect();
+    let path = Path::new(arcs);
+    let o = ReparamOptions {
+        timing: Timing::Duration(1.0),
+        ..ReparamOptions::default()
+    };
+    let baked = reparameterize_path(&path, &[], 0.0, &o).unwrap().track;
+    // 31 keys on the grid (0, 1/30, …, 1 s), and 31 + 1024 added.
+    assert_eq!(baked.len(), 31 + 31 + REFINE_EXTRA);
+    assert!(baked.len() <= key_bound(1.0, 30.0, 1001, true));
+}
+
 /// Constant speed along a straight path needs no refinement: the grid and the end alone.
 #[test]
 fn constant_speed_on_a_line_adds_no_keys() {
