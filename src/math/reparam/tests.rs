@@ -508,8 +508,8 @@ fn refinement_stops_at_the_resolution_of_f32_time() {
 }
 
 /// Refinement adds at most as many keys as the grid has plus 1024 (`REFINE_EXTRA`): 1000 jumps
-/// back and forth
-/// would take 12 halvings each, and the output stops at the budget, within [`key_bound`].
+/// back and forth would take 12 halvings each, and the output stops at the budget, within
+/// [`key_bound`].
 #[test]
 fn refinement_stops_at_its_budget() {
     use crate::math::curve::cubic::Cubic;
