@@ -430,15 +430,20 @@ fn refinement_stops_after_twelve_halvings() {
 fn refinement_of_a_jump_stops_after_twelve_halvings() {
     use crate::math::curve::cubic::Cubic;
     use glam::DVec3;
-    let arc = |c: DVec3| {
+    let arc = |c: DVec3, r: f64| {
         Cubic::hermite(
-            c + DVec3::X,
-            DVec3::new(0.0, 1.5, 0.0),
-            c + DVec3::Y,
-            DVec3::new(-1.5, 0.0, 0.0),
+            c + r * DVec3::X,
+            DVec3::new(0.0, 1.5 * r, 0.0),
+            c + r * DVec3::Y,
+            DVec3::new(-1.5 * r, 0.0, 0.0),
         )
     };
-    let path = Path::new(vec![arc(DVec3::ZERO), arc(DVec3::new(5.0, 5.0, 0.0))]);
+    // The jump is reached after 1/2.3 of the length: at 0.435 s, between grid keys, so that
+    // the halvings around it go both ways.
+    let path = Path::new(vec![
+        arc(DVec3::ZERO, 1.0),
+        arc(DVec3::new(5.0, 5.0, 0.0), 1.3),
+    ]);
     let frame = 1.0 / 30.0;
     for interpolation in [OutputInterpolation::Linear, OutputInterpolation::Cubic] {
         let o = ReparamOptions {
