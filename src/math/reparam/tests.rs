@@ -210,6 +210,14 @@ fn skips_what_is_not_a_path() {
     assert_eq!(reparameterize(&still, &o), Err(Skip::ZeroLength));
     let instant = Track::linear(vec![1.0, 1.0], vec![Vec3::ZERO, Vec3::X]).unwrap();
     assert_eq!(reparameterize(&instant, &o), Err(Skip::ZeroDuration));
+    // A path alone is measured: one that does not move has zero length, at the origin or not.
+    for p in [glam::DVec3::ZERO, glam::DVec3::ONE] {
+        let still = Path::polyline(&[p, p, p]);
+        assert_eq!(
+            reparameterize_path(&still, &[], 0.0, &o),
+            Err(Skip::ZeroLength)
+        );
+    }
 }
 
 /// Baking an already constant-speed track again gives the same motion (under an easing
