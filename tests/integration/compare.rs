@@ -524,7 +524,7 @@ fn skinned_corpus_files_compare_with_their_own_skins() {
     ] {
         let input = dir.join(file);
         if !input.is_file() {
-            eprintln!("NOTE: {file} is not in the corpus; skipping it");
+            crate::util::missing("ARCBAKE_REQUIRE_CORPUS", &format!("{file} of the corpus"));
             continue;
         }
         let output = out.join(file);

@@ -210,6 +210,14 @@ fn skips_what_is_not_a_path() {
     assert_eq!(reparameterize(&still, &o), Err(Skip::ZeroLength));
     let instant = Track::linear(vec![1.0, 1.0], vec![Vec3::ZERO, Vec3::X]).unwrap();
     assert_eq!(reparameterize(&instant, &o), Err(Skip::ZeroDuration));
+    // A path alone is measured: one that does not move has zero length, at the origin or not.
+    for p in [glam::DVec3::ZERO, glam::DVec3::ONE] {
+        let still = Path::polyline(&[p, p, p]);
+        assert_eq!(
+            reparameterize_path(&still, &[], 0.0, &o),
+            Err(Skip::ZeroLength)
+        );
+    }
 }
 
 /// Baking an already constant-speed track again gives the same motion (under an easing
@@ -288,6 +296,118 @@ fn the_warp_is_the_schedule_the_keys_were_placed_with() {
     }
 }
 
+/// Samples per key interval when a tolerance is measured between keys.
+const DENSE: usize = 50;
+
+/// The largest distance, relative to the path length, between `baked` and the true motion
+/// `P(u(S(τ)·L))` along `source`'s path, at its keys and `DENSE` instants inside each key
+/// interval (times as stored, `f32`).
+fn true_motion_error(source: &Track, baked: &Track, speed: &SpeedCurve) -> f64 {
+    let path = source.path();
+    let table = ArclenTable::new(&path, Method::Gauss, 1e-12);
+    let length = table.length();
+    let (t0, t1) = (f64::from(baked.start()), f64::from(baked.end()));
+    let times = baked.times();
+    let mut worst: f64 = 0.0;
+    for pair in times.windows(2) {
+        let (a, b) = (f64::from(pair[0]), f64::from(pair[1]));
+        for j in 0..=DENSE {
+            let t = (a + (b - a) * j as f64 / DENSE as f64) as f32;
+            let tau = (f64::from(t) - t0) / (t1 - t0);
+            let want = path.eval(table.inv_arclen(speed.eval(tau) * length));
+            let got = baked.sample(t).as_dvec3();
+            worst = worst.max((got - want).length() / length);
+        }
+    }
+    worst
+}
+
+/// Curves whose acceleration is smooth, and those whose acceleration jumps where a phase ends.
+const SMOOTH: [&str; 6] = [
+    "ease-in",
+    "ease-out",
+    "ease-in-out",
+    "smoothstep",
+    "smootherstep",
+    "cubic-bezier:0.42,0,0.58,1",
+];
+const PIECEWISE: [&str; 2] = ["trapezoid:0.2,0.7", "sine-ramp:0.3,0.8"];
+
+/// Rounding of positions and times to `f32` on top of a tolerance.
+const F32_SLACK: f64 = 1e-6;
+
+fn bake(source: &Track, speed: &str, interp: OutputInterpolation, fps: f64, d: f64) -> Track {
+    let opts = ReparamOptions {
+        timing: Timing::Duration(d),
+        fps,
+        ..options(speed, interp)
+    };
+    reparameterize(source, &opts).unwrap().track
+}
+
+/// The README's LINEAR tolerance, measured at 50 instants in every key interval of short and
+/// long eased clips at the default 30 fps: the distance travelled (here on paths without curves,
+/// where it is the distance from the true motion) is within 2.5e-4 of `S(τ)` under the smooth
+/// curves, and 3.9e-4 under the two whose acceleration jumps (3.86e-4 measured: the midpoint
+/// test of the refinement does not see the largest stray, which sits next to the jump). Without
+/// the refinement a 0.2 s ease-in strays by 9e-3.
+#[test]
+fn linear_output_follows_s_within_its_tolerance_between_keys() {
+    let line = Track::linear(vec![0.0, 0.3], vec![Vec3::ZERO, Vec3::new(3.0, 4.0, 0.0)]).unwrap();
+    for (name, source) in [("line", line), ("polyline", uneven_polyline())] {
+        for duration in [0.2, 1.0] {
+            for (curves, tol) in [(&SMOOTH[..], LINEAR_TOLERANCE), (&PIECEWISE[..], 3.9e-4)] {
+                for &speed in curves {
+                    let baked = bake(&source, speed, OutputInterpolation::Linear, 30.0, duration);
+                    let e = true_motion_error(&source, &baked, &speed.parse().unwrap());
+                    assert!(
+                        e <= tol + F32_SLACK,
+                        "{name} {duration} s {speed}: off S(τ) by {e:e} > {tol:e}"
+                    );
+                    // The grid alone (7 or 31 keys) is refined.
+                    assert!(baked.len() > 31 * duration as usize + 7, "{}", baked.len());
+                }
+            }
+        }
+    }
+    // On a curved path, the distance travelled along it (of the closest point) is what S(τ)
+    // is about.
+    let source = cubic_circle(7);
+    for &speed in SMOOTH.iter().chain(&PIECEWISE) {
+        let baked = bake(&source, speed, OutputInterpolation::Linear, 30.0, 0.2);
+        let speed: SpeedCurve = speed.parse().unwrap();
+        let d = deviation(&source, &baked, &speed, DENSE).unwrap();
+        assert!(
+            d.profile <= LINEAR_TOLERANCE + F32_SLACK,
+            "loop {speed:?}: {:e}",
+            d.profile
+        );
+    }
+}
+
+/// LINEAR chords of a curved path: keys are added until every chord is within 2.5e-4 of the
+/// length of the true motion, measured at 50 instants in every key interval, and no more than
+/// that takes; at 2 fps around a loop of radius 2 the grid's chords alone are off by 5e-3.
+#[test]
+fn linear_chords_stay_within_their_tolerance_of_a_curved_path() {
+    let source = cubic_circle(7);
+    for fps in [2.0, 30.0] {
+        for speed in ["constant", "ease-in-out"] {
+            let baked = bake(&source, speed, OutputInterpolation::Linear, fps, 6.0);
+            let e = true_motion_error(&source, &baked, &speed.parse().unwrap());
+            assert!(
+                e <= LINEAR_TOLERANCE + F32_SLACK,
+                "{fps} fps {speed}: {e:e}"
+            );
+            // A chord of 1/n of a circle is off it by π/(4n²) of the length at its middle: 48
+            // chords are 3.4e-4 off, 96 are 8.5e-5. So the 12 intervals of the 2 fps grid are
+            // halved three times, and the 180 of 30 fps (2.4e-5) not at all.
+            let want = if fps == 2.0 { 97 } else { 181 };
+            assert_eq!(baked.len(), want, "{fps} fps {speed}");
+        }
+    }
+}
+
 #[test]
 fn corners_closer_than_a_frame_keep_their_keys() {
     // A zig-zag of 6 corners baked into 1e-4 s: corner keys microseconds apart.
@@ -314,6 +434,43 @@ fn corners_closer_than_a_frame_keep_their_keys() {
         assert!(
             d.path < 1e-6 && d.profile < 1e-3,
             "{interpolation:?}: {d:?}"
+        );
+    }
+}
+
+/// The README's CUBICSPLINE tolerance, measured at 50 instants in every key interval: within
+/// 2.6e-5 of the path length of the true motion at 30 fps (2.52e-5 measured, on a loop of 16
+/// segments: the refinement tests interval midpoints only), and 3e-5 at lower key rates on an
+/// unevenly timed loop (2.91e-5 measured at 10, 4 and 2 fps).
+#[test]
+fn cubic_output_stays_within_its_tolerance_of_the_true_motion_between_keys() {
+    let line = Track::linear(vec![0.0, 0.3], vec![Vec3::ZERO, Vec3::new(3.0, 4.0, 0.0)]).unwrap();
+    let sources = [
+        ("line", line),
+        ("polyline", uneven_polyline()),
+        ("uneven loop", cubic_circle(7)),
+        ("loop 16", cubic_circle(16)),
+    ];
+    for (name, source) in &sources {
+        for &speed in SMOOTH.iter().chain(&PIECEWISE).chain(&["constant"]) {
+            let baked = bake(source, speed, OutputInterpolation::Cubic, 30.0, 0.2);
+            let e = true_motion_error(source, &baked, &speed.parse().unwrap());
+            assert!(e <= 2.6e-5, "{name} {speed}: off the true motion by {e:e}");
+        }
+    }
+    for fps in [10.0, 4.0, 2.0] {
+        let baked = bake(
+            &sources[2].1,
+            "constant",
+            OutputInterpolation::Cubic,
+            fps,
+            1.0,
+        );
+        let e = true_motion_error(&sources[2].1, &baked, &SpeedCurve::Constant);
+        assert!(e <= 3e-5, "uneven loop at {fps} fps: {e:e}");
+        assert!(
+            e > CUBIC_TOLERANCE,
+            "the measured stray is still there: {e:e}"
         );
     }
 }
@@ -354,4 +511,273 @@ fn corners_that_would_share_an_f32_time_refuse_the_channel() {
     let t = &out.track;
     assert_eq!((t.end(), *t.values().last().unwrap()), (2.0, end));
     assert_eq!(t.values()[t.len() - 2], Vec3::new(1.0, 1.0, 0.0));
+}
+/// Refinement halves a key interval at most 12 times: a curve whose speed is infinite at the
+/// start (`S ≈ √τ` there) would need 15 halvings of the first frame to meet the tolerance, and
+/// gets 12: the first key after the start is 1/4096 of a frame in. With an infinite speed
+/// cubic output stays finite.
+#[test]
+fn refinement_stops_after_twelve_halvings() {
+    let source = Track::linear(vec![0.0, 1.0], vec![Vec3::ZERO, Vec3::new(0.0, 0.0, 6.0)]).unwrap();
+    let frame = 1.0 / 30.0;
+    for interp in [OutputInterpolation::Linear, OutputInterpolation::Cubic] {
+        let baked = bake(&source, "cubic-bezier:0,1,0,1", interp, 30.0, 1.0);
+        let times = baked.times();
+        let first = f64::from(times[1]);
+        assert!(
+            (first - frame / 4096.0).abs() < 1e-3 * frame / 4096.0,
+            "{interp:?}: first key at {first} s, {} frames",
+            first / frame
+        );
+        let finest = times
+            .windows(2)
+            .map(|w| f64::from(w[1] - w[0]))
+            .fold(f64::INFINITY, f64::min);
+        assert!(finest >= 0.999 * frame / 4096.0, "{interp:?}: {finest}");
+        assert!(baked.outputs().iter().all(|v| v.is_finite()), "{interp:?}");
+    }
+}
+
+/// A path whose segments do not join (the library takes any segments) jumps where they meet:
+/// no chord across the jump comes within the tolerance, and refinement stops after 12
+/// halvings there, for LINEAR and CUBICSPLINE output alike.
+#[test]
+fn refinement_of_a_jump_stops_after_twelve_halvings() {
+    use crate::math::curve::cubic::Cubic;
+    use glam::DVec3;
+    let arc = |c: DVec3, r: f64| {
+        Cubic::hermite(
+            c + r * DVec3::X,
+            DVec3::new(0.0, 1.5 * r, 0.0),
+            c + r * DVec3::Y,
+            DVec3::new(-1.5 * r, 0.0, 0.0),
+        )
+    };
+    // The jump is reached after 1/2.3 of the length: at 0.435 s, between grid keys, so that
+    // the halvings around it go both ways.
+    let path = Path::new(vec![
+        arc(DVec3::ZERO, 1.0),
+        arc(DVec3::new(5.0, 5.0, 0.0), 1.3),
+    ]);
+    let frame = 1.0 / 30.0;
+    for interpolation in [OutputInterpolation::Linear, OutputInterpolation::Cubic] {
+        let o = ReparamOptions {
+            interpolation,
+            timing: Timing::Duration(1.0),
+            ..ReparamOptions::default()
+        };
+        let baked = reparameterize_path(&path, &[], 0.0, &o).unwrap().track;
+        let finest = baked
+            .times()
+            .windows(2)
+            .map(|w| f64::from(w[1] - w[0]))
+            .fold(f64::INFINITY, f64::min);
+        let want = frame / 4096.0;
+        assert!(
+            (finest - want).abs() < 0.01 * want,
+            "{interpolation:?}: finest interval {finest} s, {} frames",
+            finest / frame
+        );
+    }
+}
+
+/// Late in a long timeline `f32` time has few steps in a frame (at 100,000 s one step is
+/// 1/128 s): refinement stops where the middle of a key interval rounds onto its ends, and the
+/// keys stay strictly increasing.
+#[test]
+fn refinement_stops_at_the_resolution_of_f32_time() {
+    let source = Track::linear(
+        vec![100_000.0, 100_000.1],
+        vec![Vec3::ZERO, Vec3::new(0.0, 3.0, 4.0)],
+    )
+    .unwrap();
+    let step = 1.0 / 128.0;
+    for interp in [OutputInterpolation::Linear, OutputInterpolation::Cubic] {
+        for speed in ["ease-in-out", "cubic-bezier:0,1,0,1"] {
+            let opts = options(speed, interp);
+            let out = reparameterize(&source, &opts).unwrap();
+            let times = out.track.times();
+            assert!(
+                times.windows(2).all(|w| w[1] - w[0] >= step),
+                "{interp:?} {speed}: {times:?}"
+            );
+            // Every f32 step of the clip that the curve needs has its key.
+            assert!(times.len() >= 8, "{interp:?} {speed}: {times:?}");
+        }
+    }
+    // The same for the chords of a curved path (a loop of radius 2 in 0.25 s).
+    let loop_ = cubic_circle(7);
+    let late = Track::cubic(
+        loop_.times().iter().map(|t| 100_000.0 + t).collect(),
+        loop_.values().to_vec(),
+        loop_.in_tangents().to_vec(),
+        loop_.out_tangents().to_vec(),
+    )
+    .unwrap();
+    let opts = ReparamOptions {
+        timing: Timing::Duration(0.25),
+        ..ReparamOptions::default()
+    };
+    let out = reparameterize(&late, &opts).unwrap();
+    let times = out.track.times();
+    assert!(
+        times.windows(2).all(|w| w[1] - w[0] >= step),
+        "loop: {times:?}"
+    );
+    assert_eq!(times.len(), 33, "every f32 step of the 0.25 s: {times:?}");
+}
+
+/// Refinement adds at most as many keys as the grid has plus 1024 (`REFINE_EXTRA`): 1000 jumps
+/// back and forth would take 12 halvings each, and the output stops at the budget, within
+/// [`key_bound`].
+#[test]
+fn refinement_stops_at_its_budget() {
+    use crate::math::curve::cubic::Cubic;
+    use glam::DVec3;
+    let arcs: Vec<Cubic> = (0..1000)
+        .map(|i| {
+            let c = DVec3::new(5.0 * f64::from(i % 2), 0.0, 0.0);
+            Cubic::hermite(
+                c + DVec3::X,
+                DVec3::new(0.0, 1.5, 0.0),
+                c + DVec3::Y,
+                DVec3::new(-1.5, 0.0, 0.0),
+            )
+        })
+        .collect();
+    let path = Path::new(arcs);
+    let o = ReparamOptions {
+        timing: Timing::Duration(1.0),
+        ..ReparamOptions::default()
+    };
+    let baked = reparameterize_path(&path, &[], 0.0, &o).unwrap().track;
+    // 31 keys on the grid (0, 1/30, …, 1 s), and 31 + 1024 added.
+    assert_eq!(baked.len(), 31 + 31 + REFINE_EXTRA);
+    assert!(baked.len() <= key_bound(1.0, 30.0, 1001, true));
+}
+
+/// Constant speed along a straight path needs no refinement: the grid and the end alone.
+#[test]
+fn constant_speed_on_a_line_adds_no_keys() {
+    let source = uneven_polyline();
+    for interp in [OutputInterpolation::Linear, OutputInterpolation::Cubic] {
+        let baked = bake(&source, "constant", interp, 30.0, 2.0);
+        assert_eq!(baked.len(), 61, "{interp:?}");
+    }
+}
+
+/// Paths that span less than 1024 `f32` steps of their coordinates are skipped as
+/// `BelowPrecision`, from a track's keys and from a path alone; one just above is baked.
+#[test]
+fn rounding_noise_is_skipped_as_below_precision() {
+    let o = ReparamOptions::default();
+    // At 10,000 an f32 step is 2⁻¹⁰ (0.00098 units); the threshold is
+    // 1024·f32::EPSILON·10⁴ = 1.22 units.
+    let at = |dx: f32| {
+        Track::linear(
+            vec![0.0, 1.0, 2.0],
+            vec![
+                Vec3::new(1e4, 5.0, 0.0),
+                Vec3::new(1e4 + dx, 5.0, 0.0),
+                Vec3::new(1e4, 5.0, 0.0),
+            ],
+        )
+        .unwrap()
+    };
+    for dx in [0.0009765625, 0.5, 1.2] {
+        assert_eq!(
+            reparameterize(&at(dx), &o),
+            Err(Skip::BelowPrecision),
+            "{dx}"
+        );
+    }
+    for dx in [1.25, 2.0] {
+        assert!(reparameterize(&at(dx), &o).is_ok(), "{dx}");
+    }
+    // Exactly 1024 steps (at 8192 a step is 2⁻¹⁰, so 1 unit) is motion, not noise.
+    let edge = Track::linear(
+        vec![0.0, 1.0],
+        vec![Vec3::new(-8192.0, 0.0, 0.0), Vec3::new(-8191.0, 0.0, 0.0)],
+    )
+    .unwrap();
+    assert!(reparameterize(&edge, &o).is_ok());
+    let noise = Path::polyline(&[
+        glam::DVec3::new(1e4, 0.0, 0.0),
+        glam::DVec3::new(1e4 + 0.25, 0.0, 0.0),
+    ]);
+    assert_eq!(
+        reparameterize_path(&noise, &[], 0.0, &o),
+        Err(Skip::BelowPrecision)
+    );
+    let motion = Path::polyline(&[
+        glam::DVec3::new(1e4, 0.0, 0.0),
+        glam::DVec3::new(1e4 + 2.0, 0.0, 0.0),
+    ]);
+    assert!(reparameterize_path(&motion, &[], 0.0, &o).is_ok());
+    assert_eq!(
+        Skip::BelowPrecision.to_string(),
+        "the path spans only f32 rounding noise (under 1024 ulps of its coordinates)"
+    );
+}
+
+/// The report's "before" statistics are the source's own: speeds 0.5 and 2 over 2 s and 1 s.
+#[test]
+fn speed_before_is_the_sources() {
+    let source = uneven_polyline();
+    let out = reparameterize(&source, &ReparamOptions::default()).unwrap();
+    let want = source.speed_stats();
+    let got = out.speed_before;
+    for (name, a, b) in [
+        ("min", got.min, want.min),
+        ("mean", got.mean, want.mean),
+        ("max", got.max, want.max),
+        ("cv", got.cv, want.cv),
+    ] {
+        assert!((a - b).abs() < 1e-9, "{name}: {a} vs {b}");
+    }
+    assert!(
+        (got.min - 0.5).abs() < 1e-9 && (got.max - 2.0).abs() < 1e-9,
+        "{got:?}"
+    );
+    assert_eq!(out.key_lengths, vec![0.0, 1.0, 3.0]);
+    // A path alone has no timing to measure.
+    let path = source.path();
+    let along = reparameterize_path(&path, &[1], 0.0, &ReparamOptions::default()).unwrap();
+    assert_eq!(along.speed_before, SpeedStats::default());
+    assert_eq!(along.track.end(), 2.0, "one second per segment");
+}
+
+/// Keys that share one time have no duration to keep, but a duration asked for gives them one.
+#[test]
+fn an_instant_track_bakes_with_a_duration_asked_for() {
+    let instant = Track::linear(vec![1.0, 1.0], vec![Vec3::ZERO, Vec3::X]).unwrap();
+    let keep = ReparamOptions::default();
+    assert_eq!(reparameterize(&instant, &keep), Err(Skip::ZeroDuration));
+    let timed = ReparamOptions {
+        timing: Timing::Duration(2.0),
+        ..ReparamOptions::default()
+    };
+    let out = reparameterize(&instant, &timed).unwrap();
+    assert_eq!((out.track.start(), out.track.end()), (1.0, 3.0));
+    assert_eq!(out.track.len(), 61);
+}
+
+#[test]
+fn collapse_messages_name_what_was_asked() {
+    let message = |timing| {
+        ReparamOptions {
+            timing,
+            ..ReparamOptions::default()
+        }
+        .collapse_message()
+    };
+    assert_eq!(
+        message(Timing::Duration(1e-30)),
+        "the duration asked for (1e-30 s) makes the motion last less than 1e-3 of a frame at \
+         30 fps, so its keys would collapse into one"
+    );
+    assert!(
+        message(Timing::Velocity(1e30)).starts_with("the velocity asked for (1e30 units/s) makes")
+    );
+    assert!(message(Timing::Keep).starts_with("the timing asked for makes"));
 }
