@@ -511,6 +511,26 @@ impl Track {
 }
 
 impl Track {
+    /// The keys `first..=last` (`first <= last < len`) as a track of their own, with the same
+    /// interpolation and tangents.
+    pub fn keys_between(&self, first: usize, last: usize) -> Track {
+        let r = first..last + 1;
+        let tangents = |t: &Vec<Vec3>| {
+            if t.is_empty() {
+                Vec::new()
+            } else {
+                t[r.clone()].to_vec()
+            }
+        };
+        Track {
+            interpolation: self.interpolation,
+            times: self.times[r.clone()].to_vec(),
+            values: self.values[r.clone()].to_vec(),
+            in_tangents: tangents(&self.in_tangents),
+            out_tangents: tangents(&self.out_tangents),
+        }
+    }
+
     /// How far the track's speed is from the speed that `speed` asks for, relative to the mean
     /// speed: `sqrt(1/T ∫ (v(t) − v*(t))² dt) / (L/T)` over `[t0, t1]`, where `T = t1 − t0`, `L`
     /// is `length` (the path's arc length) and `v*(t) = (L/T)·S'(τ)` with `τ = (t − t0)/T`.

@@ -29,8 +29,15 @@ use crate::math::speed::SpeedCurve;
 ///
 /// Accuracy: `w` is exact up to the arc-length inversion (half the bake's `accuracy × L`), and
 /// [`TimeWarp::inverse`] up to the speed curve's inverse (a few ulps of `S`).
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct TimeWarp {
+    /// The warps of the moving stretches, in time order, disjoint in new and in source time.
+    pieces: Vec<Piece>,
+}
+
+/// The warp of one motion along one path.
+#[derive(Clone, Debug)]
+struct Piece {
     t0: f64,
     duration: f64,
     speed: SpeedCurve,
@@ -44,7 +51,7 @@ pub struct TimeWarp {
     frames: Vec<(f64, f64, f64, f64)>,
 }
 
-impl PartialEq for TimeWarp {
+impl PartialEq for Piece {
     /// Warps are equal when they are made of the same motion (the table is a function of it).
     fn eq(&self, other: &Self) -> bool {
         self.t0 == other.t0
@@ -75,8 +82,150 @@ impl TimeWarp {
         times: Vec<f64>,
         frame: f64,
     ) -> Self {
+        TimeWarp {
+            pieces: vec![Piece::new(
+                path, table, speed, t0, duration, length, times, frame,
+            )],
+        }
+    }
+
+    /// The warp of several motions one after the other (`warps` in time order, each ending, in
+    /// new and in source time, no later than the next starts). Between two of them `w` is
+    /// linear from the end of one to the start of the next: the identity across a hold that
+    /// kept its times, a shift across one that kept its duration.
+    pub(crate) fn joined(warps: Vec<TimeWarp>) -> Self {
+        TimeWarp {
+            pieces: warps.into_iter().flat_map(|w| w.pieces).collect(),
+        }
+    }
+
+    /// The gaps between pieces: `(a, b, w(a), w(b))` in new and source time.
+    fn gaps(&self) -> impl Iterator<Item = (f64, f64, f64, f64)> + '_ {
+        self.pieces.windows(2).map(|p| {
+            let (a, b) = (p[0].span().1, p[1].span().0);
+            (a, b, p[0].source_span().1, p[1].source_span().0)
+        })
+    }
+
+    /// The piece whose span (in new time, or in source time with `source`) holds `t`, or the
+    /// last one starting before it (the first one before them all).
+    fn piece(&self, t: f64, source: bool) -> &Piece {
+        let start = |p: &Piece| if source { p.source_span().0 } else { p.span().0 };
+        let i = self.pieces.partition_point(|p| start(p) <= t);
+        &self.pieces[i.saturating_sub(1)]
+    }
+
+    /// The new-time intervals `(start, end)` over which the warp crosses a hold of the source
+    /// the bake passed in no time (one frame each, centred on the time the bake passes it,
+    /// merged where they overlap). Holds that keep their time (between pieces) have none.
+    pub fn hold_frames(&self) -> Vec<(f64, f64)> {
+        self.pieces.iter().flat_map(Piece::hold_frames).collect()
+    }
+
+    /// The new motion's start and end times, seconds.
+    pub fn span(&self) -> (f64, f64) {
+        let n = self.pieces.len();
+        (self.pieces[0].span().0, self.pieces[n - 1].span().1)
+    }
+
+    /// The source motion's start and end times, seconds.
+    pub fn source_span(&self) -> (f64, f64) {
+        let n = self.pieces.len();
+        (
+            self.pieces[0].source_span().0,
+            self.pieces[n - 1].source_span().1,
+        )
+    }
+
+    /// `w(t)`: the source time at which the source was where the new motion is at time `t`
+    /// (across a hold passed in no time, see [`TimeWarp::hold_frames`], linear over the hold's
+    /// frame; across a hold that keeps its time, linear over it).
+    pub fn eval(&self, t: f64) -> f64 {
+        if let Some((a, b, wa, wb)) = self.gaps().find(|g| g.0 < t && t < g.1) {
+            return wa + (t - a) / (b - a) * (wb - wa);
+        }
+        self.piece(t, false).eval(t)
+    }
+
+    /// `w⁻¹(t_source)`: the new time at which the new motion is where the source was at
+    /// `t_source` (the first such time where the source jumps; a hold passed in no time maps
+    /// every time to the one new time it is passed at, but for the hold frames: see
+    /// [`TimeWarp::hold_frames`]).
+    pub fn inverse(&self, source_time: f64) -> f64 {
+        if let Some((a, b, wa, wb)) = self
+            .gaps()
+            .find(|g| g.2 < source_time && source_time < g.3)
+        {
+            return a + (source_time - wa) / (wb - wa) * (b - a);
+        }
+        self.piece(source_time, true).inverse(source_time)
+    }
+
+    /// `dw/dt` at `t`, taken on `side` where `w` bends (at the new time of a source key, or
+    /// where a hold starts or ends): `1` outside the motion. Where the exact rate is infinite
+    /// (the source stands still, or `S'` is) the secant over a millionth of the duration on
+    /// that side stands in.
+    pub fn rate(&self, t: f64, side: Side) -> f64 {
+        let inside = |g: &(f64, f64, f64, f64)| match side {
+            Side::Before => g.0 < t && t <= g.1,
+            Side::After => g.0 <= t && t < g.1,
+        };
+        if let Some((a, b, wa, wb)) = self.gaps().find(inside) {
+            return if b > a { (wb - wa) / (b - a) } else { 1.0 };
+        }
+        self.piece(t, false).rate(t, side)
+    }
+
+    /// The new times where `w` bends: the new time of every interior source key, the ends of
+    /// the hold frames and of the holds that keep their time (between them `w` is smooth; for
+    /// a LINEAR source at constant speed, linear).
+    pub fn bends(&self) -> Vec<f64> {
+        let mut out: Vec<f64> = self.pieces.iter().flat_map(Piece::bends).collect();
+        out.extend(self.gaps().flat_map(|g| [g.0, g.1]));
+        out.sort_by(f64::total_cmp);
+        out.dedup();
+        out
+    }
+
+    /// The holds of the source: `(start, end)` source times of every stretch of positive
+    /// duration over which the source does not move (consecutive stretches merged), whether
+    /// the warp passes them in no new time or keeps them.
+    pub fn holds(&self) -> Vec<(f64, f64)> {
+        let mut out: Vec<(f64, f64)> = self.pieces.iter().flat_map(Piece::holds).collect();
+        out.extend(self.gaps().filter(|g| g.3 > g.2).map(|g| (g.2, g.3)));
+        out.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut merged: Vec<(f64, f64)> = Vec::with_capacity(out.len());
+        for h in out {
+            match merged.last_mut() {
+                Some(last) if last.1 >= h.0 => last.1 = last.1.max(h.1),
+                _ => merged.push(h),
+            }
+        }
+        merged
+    }
+}
+
+impl Piece {
+    /// The warp of a motion along `path` (arc lengths from `table`, of total `length > 0`) from
+    /// `t0` for `duration > 0` seconds under `speed`, whose source reached the path's key `k` at
+    /// `times[k]` (one time per key: segments + 1, never decreasing); holds are crossed over
+    /// `frame` seconds.
+    #[allow(
+        clippy::too_many_arguments,
+        reason = "the motion's parameters, each one number or part"
+    )]
+    fn new(
+        path: Path,
+        table: ArclenTable,
+        speed: SpeedCurve,
+        t0: f64,
+        duration: f64,
+        length: f64,
+        times: Vec<f64>,
+        frame: f64,
+    ) -> Self {
         debug_assert_eq!(times.len(), path.segment_count() + 1);
-        let mut warp = TimeWarp {
+        let mut warp = Piece {
             t0,
             duration,
             speed,
@@ -107,17 +256,17 @@ impl TimeWarp {
 
     /// The new-time intervals `(start, end)` over which the warp crosses a hold of the source
     /// (one frame each, centred on the time the bake passes it, merged where they overlap).
-    pub fn hold_frames(&self) -> Vec<(f64, f64)> {
+    fn hold_frames(&self) -> Vec<(f64, f64)> {
         self.frames.iter().map(|f| (f.0, f.1)).collect()
     }
 
     /// The new motion's start and end times, seconds.
-    pub fn span(&self) -> (f64, f64) {
+    fn span(&self) -> (f64, f64) {
         (self.t0, self.t0 + self.duration)
     }
 
     /// The source motion's start and end times, seconds.
-    pub fn source_span(&self) -> (f64, f64) {
+    fn source_span(&self) -> (f64, f64) {
         (self.times[0], self.times[self.times.len() - 1])
     }
 
@@ -130,7 +279,7 @@ impl TimeWarp {
 
     /// `w(t)`: the source time at which the source was where the new motion is at time `t`
     /// (across a hold, see [`TimeWarp::hold_frames`], linear over the hold's frame).
-    pub fn eval(&self, t: f64) -> f64 {
+    fn eval(&self, t: f64) -> f64 {
         if let Some(&(a, b, wa, wb)) = self.frames.iter().find(|f| f.0 < t && t < f.1) {
             return wa + (t - a) / (b - a) * (wb - wa);
         }
@@ -155,7 +304,7 @@ impl TimeWarp {
     /// `t_source` (the first such time where the source jumps; a hold's every time maps to the
     /// one new time the hold is passed at, but for the hold frames: see
     /// [`TimeWarp::hold_frames`]).
-    pub fn inverse(&self, source_time: f64) -> f64 {
+    fn inverse(&self, source_time: f64) -> f64 {
         if let Some(&(a, b, wa, wb)) = self
             .frames
             .iter()
@@ -185,7 +334,7 @@ impl TimeWarp {
     /// `dw/dt` at `t`, taken on `side` where `w` bends (at the new time of a source key): `1`
     /// outside the motion. Where the exact rate is infinite (the source stands still, or
     /// `S'` is) the secant over a millionth of the duration on that side stands in.
-    pub fn rate(&self, t: f64, side: Side) -> f64 {
+    fn rate(&self, t: f64, side: Side) -> f64 {
         let t1 = self.t0 + self.duration;
         let outside = match side {
             Side::Before => t <= self.t0 || t > t1,
@@ -224,7 +373,7 @@ impl TimeWarp {
     /// The new times where `w` bends: the new time of every interior source key, and the ends of
     /// the hold frames (between them `w` is smooth; for a LINEAR source at constant speed,
     /// linear).
-    pub fn bends(&self) -> Vec<f64> {
+    fn bends(&self) -> Vec<f64> {
         let n = self.times.len();
         let mut out: Vec<f64> = (1..n.saturating_sub(1))
             .map(|k| {
@@ -241,7 +390,7 @@ impl TimeWarp {
     /// The holds of the source: `(start, end)` source times of every stretch of positive
     /// duration over which the source does not move (consecutive stretches merged). The warp
     /// passes each in no new time.
-    pub fn holds(&self) -> Vec<(f64, f64)> {
+    fn holds(&self) -> Vec<(f64, f64)> {
         let mut out: Vec<(f64, f64)> = Vec::new();
         for (k, seg) in self.path.segments().iter().enumerate() {
             let (a, b) = (self.times[k], self.times[k + 1]);

@@ -152,7 +152,7 @@ pub fn check(asset: &Asset, speed: Option<&SpeedCurve>, max_cv: f64) -> Result<V
             } else if let Some((_, cv)) = cv_of.iter().find(|(c, _)| *c == curve) {
                 *cv
             } else {
-                let cv = track.speed_deviation(&curve, length);
+                let cv = moving_deviation(&track, &curve);
                 cv_of.push((curve.clone(), cv));
                 cv
             };
@@ -178,4 +178,18 @@ pub fn check(asset: &Asset, speed: Option<&SpeedCurve>, max_cv: f64) -> Result<V
     })
     .map_err(|kind| crate::error::Error::new(asset.path(), kind))?;
     Ok(out.into_iter().flatten().collect())
+}
+
+/// The speed deviation ([`Track::speed_deviation`](crate::Track::speed_deviation)) of each
+/// moving stretch of `track` between its holds, each measured over its own time and length
+/// against `curve`: the largest. Holds (stretches that do not move) are not measured.
+fn moving_deviation(track: &crate::math::track::Track, curve: &SpeedCurve) -> f64 {
+    crate::math::reparam::moving_stretches(track)
+        .into_iter()
+        .map(|(a, b)| {
+            let part = track.keys_between(a, b);
+            let length = ArclenTable::new(&part.path(), Method::Gauss, DEFAULT_ACCURACY).length();
+            part.speed_deviation(curve, length)
+        })
+        .fold(0.0, f64::max)
 }

@@ -30,7 +30,9 @@ pub struct Record {
     pub interpolation: String,
     /// How keys were placed: `grid` (t0, t0 + 1/fps, …, t1, plus corners and refinement).
     pub keys: String,
-    /// What happened to stationary stretches of the source: `drop` (passed without stopping).
+    /// What happened to stationary stretches of the source, as `--holds` takes it: `pin` (each
+    /// kept at its times), `keep` (each kept for its duration) or `drop` (passed without
+    /// stopping).
     pub holds: String,
     /// How the time span was changed beyond `--duration`/`--velocity`: `none`.
     pub retime: String,
@@ -63,7 +65,7 @@ impl Record {
             }
             .to_string(),
             keys: "grid".to_string(),
-            holds: "drop".to_string(),
+            holds: options.holds.name().to_string(),
             retime: "none".to_string(),
             t0: f64::from(result.track.start()),
             t1: f64::from(result.track.end()),

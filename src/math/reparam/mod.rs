@@ -9,6 +9,7 @@
 //! Example: a LINEAR track with keys at 0, 1, 3 s over 1 + 3 units (speeds 1, 1.5 m/s) comes
 //! back at constant speed: 4 units over 3 s, 1.33 m/s throughout, with its corner at 0.75 s.
 
+mod holds;
 mod keys;
 mod motion;
 
@@ -22,6 +23,8 @@ use crate::math::track::{Interpolation, SpeedStats, Track, TrackError};
 use crate::math::warp::TimeWarp;
 use crate::text::short_number;
 
+pub use holds::Holds;
+pub(crate) use holds::moving_stretches;
 pub use keys::key_bound;
 use keys::{Kind, refine_profile};
 use motion::{CubicKey, Motion, Sample, fix_infinite_rates};
@@ -96,6 +99,8 @@ pub struct ReparamOptions {
     pub accuracy: f64,
     /// How the arc-length table is built.
     pub method: Method,
+    /// What happens to the source's holds (stretches that do not move).
+    pub holds: Holds,
 }
 
 impl ReparamOptions {
@@ -172,6 +177,7 @@ impl Default for ReparamOptions {
             timing: Timing::Keep,
             accuracy: DEFAULT_ACCURACY,
             method: Method::Gauss,
+            holds: Holds::default(),
         }
     }
 }
@@ -257,8 +263,12 @@ pub struct Reparameterized {
 /// The result starts at the source's first key time and value and ends at its last value, at
 /// the source's last key time (or as `options.timing` says); it passes through every corner of
 /// the path (for LINEAR sources every key that is not on a straight line through its
-/// neighbours). A stationary stretch (hold) has no length, so it takes no time: the motion
-/// passes it at the curve's speed. A jump (two keys at one time) becomes part of the path.
+/// neighbours). A stationary stretch (hold) is kept as `options.holds` says ([`Holds`]): with
+/// `Pin` at its own (scaled) times, with `Keep` for its duration, each moving stretch between
+/// holds resampled on its own, and the hold written as two keys at one position; with `Drop`
+/// it has no length, so it takes no time: the motion passes it at the curve's speed. Holds are
+/// dropped, whatever `options.holds` says, when a moving stretch between two holds takes no
+/// time. A jump (two keys at one time) becomes part of the path.
 ///
 /// Accuracy: at every key, the arc length travelled is `S(τ)·L` within `options.accuracy × L`
 /// (before rounding positions to `f32`). Between keys LINEAR output follows chords; CUBICSPLINE
@@ -285,6 +295,13 @@ pub fn reparameterize(track: &Track, options: &ReparamOptions) -> Result<Reparam
     }
     if options.timing == Timing::Keep && track.start() == track.end() {
         return Err(Skip::ZeroDuration);
+    }
+    if let Some(out) = holds::by_stretch(track, options) {
+        let mut out = out?;
+        out.speed_before = track
+            .speed_stats_with(|k, _| out.key_lengths[k + 1] - out.key_lengths[k])
+            .unwrap_or_default();
+        return Ok(out);
     }
     let path = track.path();
     let corners = track.corner_keys(&path);

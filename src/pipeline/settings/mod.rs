@@ -20,7 +20,7 @@ use crate::gltf::{Resources, SaveOptions};
 use crate::math::arclen::{DEFAULT_ACCURACY, Method};
 use crate::math::frame::Axis;
 use crate::math::frame::along::{Orient, OrientOptions};
-use crate::math::reparam::{DEFAULT_FPS, OutputInterpolation, ReparamOptions, Timing};
+use crate::math::reparam::{DEFAULT_FPS, Holds, OutputInterpolation, ReparamOptions, Timing};
 use crate::math::speed::SpeedCurve;
 use crate::ops::bake::{BakeOptions, Retime};
 use crate::ops::estimate::DEFAULT_MAX_OUTPUT;
@@ -46,6 +46,27 @@ const RETIMES: &[(&str, &str, Retime)] = &[
         "so do all its descendants' channels (a descendant's translation is re-timed, not \
          reparameterized, unless --node names it)",
         Retime::Subtree,
+    ),
+];
+
+/// The values of `holds`: the name, what it does with a hold (for `--help`), and the mode.
+const HOLDS: &[(&str, &str, Holds)] = &[
+    (
+        "pin",
+        "every hold keeps its start and end times; each moving stretch is baked over its own \
+         time, the speed curve applied to it",
+        Holds::Pin,
+    ),
+    (
+        "keep",
+        "every hold keeps its duration; the moving time is shared by length over the moving \
+         stretches, so holds shift",
+        Holds::Keep,
+    ),
+    (
+        "drop",
+        "holds take no time: the motion passes them without stopping",
+        Holds::Drop,
     ),
 ];
 
@@ -159,6 +180,19 @@ declare::settings! {
         shown: Some(retime_name(Retime::default()).to_string()),
         layer: replace,
         check: |name: &str, v: &String| checks::one_of(name, v, RETIMES),
+    }
+
+    /// What happens where the source stands still (a hold: equal consecutive keys).
+    ///
+    /// With a new duration or velocity, pinned holds scale with the whole timeline; kept holds
+    /// keep their durations and the moving stretches share what is left.
+    holds: String {
+        flag: choice("MODE", HOLDS),
+        heading: "Motion",
+        default: Some(Holds::default().name().to_string()),
+        shown: Some(Holds::default().name().to_string()),
+        layer: replace,
+        check: |name: &str, v: &String| checks::one_of(name, v, HOLDS),
     }
 
     /// New duration in seconds, start time kept.
@@ -446,6 +480,13 @@ impl Settings {
             method: match &self.method {
                 Some(m) => parse_method(m).map_err(setting("method"))?,
                 None => defaults.method,
+            },
+            holds: match &self.holds {
+                Some(name) => HOLDS
+                    .iter()
+                    .find(|c| c.0 == name)
+                    .map_or(Holds::default(), |c| c.2),
+                None => defaults.holds,
             },
         };
         let follow: Vec<FollowSpec> = self
