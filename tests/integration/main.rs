@@ -10,6 +10,7 @@
 //!   page in headless Chromium.
 //! - `samples`: the shipped samples bake and match the generator that wrote them.
 //! - `corpus`: every file of the shared corpus bakes, re-reads and follows S(τ).
+//! - `holds`: a walker that stops and turns meanwhile, under `--holds pin`, `keep` and `drop`.
 //! - `hardening`: valid files from many exporters bake; broken ones are refused cleanly.
 //! - `invalid`: the validator's own negative cases never crash arcbake nor get worse.
 //! - `mutation`: thousands of damaged files end in a value or a clean error, deterministically.
@@ -42,6 +43,7 @@ mod compare;
 mod corpus;
 mod first_hour;
 mod hardening;
+mod holds;
 mod invalid;
 mod mutation;
 mod orient;

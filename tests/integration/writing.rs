@@ -423,8 +423,8 @@ fn holds_and_repeated_times_bake_to_a_valid_file() {
     b.write_glb(&input);
     let out = out_dir("writing_holds");
     for (name, flags) in [
-        ("linear.glb", vec![]),
-        ("cubic.glb", vec!["--interpolation", "cubic"]),
+        ("linear.glb", vec!["--holds", "drop"]),
+        ("cubic.glb", vec!["--holds", "drop", "--interpolation", "cubic"]),
     ] {
         let o = out.join(name);
         let mut args = vec![
@@ -455,5 +455,32 @@ fn holds_and_repeated_times_bake_to_a_valid_file() {
             "the hold is gone: {:?}",
             track.speed_stats()
         );
+    }
+    // Pinned (the default), the hold stays from 1 to 2 s, and the jump after it stays a jump.
+    for (name, flags) in [
+        ("pinned.glb", vec![]),
+        ("pinned_cubic.glb", vec!["--interpolation", "cubic"]),
+    ] {
+        let o = out.join(name);
+        let mut args = vec![
+            "bake",
+            input.to_str().unwrap(),
+            "-o",
+            o.to_str().unwrap(),
+            "-q",
+        ];
+        args.extend(flags);
+        run_ok(&args);
+        let baked = arcbake::load(&o).unwrap();
+        let track = baked.track(&baked.channels().unwrap()[0]).unwrap();
+        assert!(track.times().windows(2).all(|w| w[1] > w[0]));
+        for t in [1.0, 1.25, 1.5, 2.0] {
+            assert!(
+                (track.sample(t) - glam::Vec3::new(2.0, 0.0, 0.0)).length() < 1e-6,
+                "{name}: at {t} s the hold is left: {}",
+                track.sample(t)
+            );
+        }
+        assert!(track.sample(0.5).x > 0.5 && track.sample(2.5).y > 0.5);
     }
 }
