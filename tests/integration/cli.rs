@@ -174,6 +174,8 @@ fn report_describes_every_channel() {
         report.to_str().unwrap(),
         "--speed",
         "ease-in-out",
+        "--holds",
+        "drop",
         "-v",
     ]);
     assert!(r.stderr.contains("baked    Patrol / Mover"), "{}", r.stderr);
@@ -184,8 +186,8 @@ fn report_describes_every_channel() {
         "{}",
         r.stderr
     );
-    // The patrol stops (a hold the bake passes in no time) and turns meanwhile: the turn is
-    // made over one frame, and a warning says so.
+    // The patrol stops (a hold the bake, with `--holds drop`, passes in no time) and turns
+    // meanwhile: the turn is made over one frame, and a warning says so.
     assert!(
         r.stderr.contains("warning: ")
             && r.stderr

@@ -68,7 +68,7 @@ fn each_baked_sampler_records_how_it_was_baked() {
         assert_eq!(r["fps"], 24.0);
         assert_eq!(r["interpolation"], "cubic");
         assert_eq!(r["keys"], "grid");
-        assert_eq!(r["holds"], "drop");
+        assert_eq!(r["holds"], "pin");
         assert_eq!(r["retime"], "none");
         assert!(r["t1"].as_f64().unwrap() > r["t0"].as_f64().unwrap());
         assert!(r["length"].as_f64().unwrap() > 0.0);
@@ -198,7 +198,7 @@ fn inspect_shows_the_record() {
     assert!(text.contains("baked with:"), "{text}");
     assert!(
         text.contains(
-            "speed trapezoid:0.2,0.8, 60 fps, linear, keys grid, holds drop, retime none"
+            "speed trapezoid:0.2,0.8, 60 fps, linear, keys grid, holds pin, retime none"
         ),
         "{text}"
     );

@@ -165,7 +165,11 @@ fn holds_vanish_and_jumps_become_path() {
         ],
     )
     .unwrap();
-    let out = reparameterize(&source, &ReparamOptions::default()).unwrap();
+    let dropped = ReparamOptions {
+        holds: Holds::Drop,
+        ..ReparamOptions::default()
+    };
+    let out = reparameterize(&source, &dropped).unwrap();
     assert!((out.length - 3.0).abs() < 1e-12);
     // Straight line at constant speed: 3 units in 4 s.
     for i in 0..=40 {

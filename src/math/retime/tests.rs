@@ -1,7 +1,7 @@
 use glam::{Quat, Vec3};
 
 use super::*;
-use crate::math::reparam::{ReparamOptions, Timing, reparameterize};
+use crate::math::reparam::{Holds, ReparamOptions, Timing, reparameterize};
 use crate::math::speed::SpeedCurve;
 use crate::math::track::Track;
 
@@ -182,9 +182,11 @@ fn keys_inside_a_dropped_hold_happen_over_one_frame_and_none_is_lost() {
         vec![Vec3::ZERO, Vec3::X, Vec3::X, Vec3::X * 2.0],
     )
     .unwrap();
-    let w = reparameterize(&track, &ReparamOptions::default())
-        .unwrap()
-        .warp;
+    let dropped = ReparamOptions {
+        holds: Holds::Drop,
+        ..ReparamOptions::default()
+    };
+    let w = reparameterize(&track, &dropped).unwrap().warp;
     let source = spin(31, 1.0);
     let r = retime(&source, ValueKind::Rotation, &w, 10_000);
     assert!(increasing(&r.keys));
