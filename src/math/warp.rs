@@ -20,12 +20,15 @@ use crate::math::speed::SpeedCurve;
 /// `t − t1 + t1_source` after it, so keys of other channels outside the motion keep their
 /// spacing.
 ///
-/// Holds (source stretches of zero length, [`TimeWarp::holds`]) take no new time in the bake:
-/// the exact warp jumps over them. So that what other channels do during a hold (a turn while
-/// standing still) is not lost, the warp crosses each hold over one frame centred on the time
-/// the hold is passed ([`TimeWarp::hold_frames`]): linearly from its value at the frame's start
-/// to its value at the frame's end. A jump of the source (two keys at one time) is a stretch of
-/// new time over which `w` stands still.
+/// Holds (source stretches of zero length, [`TimeWarp::holds`]) that keep their time in the
+/// bake (`--holds pin` or `keep`) lie between the warps of the moving stretches, each resampled
+/// on its own: across such a hold `w` is linear from the end of one stretch to the start of the
+/// next, the identity when the hold kept its times, a shift when it kept its duration. Holds
+/// that take no new time (`--holds drop`) are jumped over by the exact warp; so that what other
+/// channels do during such a hold (a turn while standing still) is not lost, the warp crosses
+/// each over one frame centred on the time the hold is passed ([`TimeWarp::hold_frames`]):
+/// linearly from its value at the frame's start to its value at the frame's end. A jump of the
+/// source (two keys at one time) is a stretch of new time over which `w` stands still.
 ///
 /// Accuracy: `w` is exact up to the arc-length inversion (half the bake's `accuracy × L`), and
 /// [`TimeWarp::inverse`] up to the speed curve's inverse (a few ulps of `S`).
