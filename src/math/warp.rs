@@ -113,7 +113,13 @@ impl TimeWarp {
     /// The piece whose span (in new time, or in source time with `source`) holds `t`, or the
     /// last one starting before it (the first one before them all).
     fn piece(&self, t: f64, source: bool) -> &Piece {
-        let start = |p: &Piece| if source { p.source_span().0 } else { p.span().0 };
+        let start = |p: &Piece| {
+            if source {
+                p.source_span().0
+            } else {
+                p.span().0
+            }
+        };
         let i = self.pieces.partition_point(|p| start(p) <= t);
         &self.pieces[i.saturating_sub(1)]
     }
@@ -155,10 +161,7 @@ impl TimeWarp {
     /// every time to the one new time it is passed at, but for the hold frames: see
     /// [`TimeWarp::hold_frames`]).
     pub fn inverse(&self, source_time: f64) -> f64 {
-        if let Some((a, b, wa, wb)) = self
-            .gaps()
-            .find(|g| g.2 < source_time && source_time < g.3)
-        {
+        if let Some((a, b, wa, wb)) = self.gaps().find(|g| g.2 < source_time && source_time < g.3) {
             return a + (source_time - wa) / (wb - wa) * (b - a);
         }
         self.piece(source_time, true).inverse(source_time)

@@ -124,7 +124,7 @@ fn a_folder_with_broken_files_bakes_the_rest_and_exits_1() {
     let patrol = arcbake::load(out.join("vehicles/cars/patrol.gltf")).unwrap();
     let ch = patrol.channels().unwrap();
     assert!(
-        patrol.track(&ch[0]).unwrap().speed_stats().cv < 1e-3,
+        crate::util::moving_cv(&patrol.track(&ch[0]).unwrap()) < 1e-3,
         "baked to constant speed"
     );
 

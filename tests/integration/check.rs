@@ -17,7 +17,7 @@ fn unbaked_motion_fails_and_baked_motion_passes() {
         .find(|l| l.starts_with("FAIL"))
         .expect("a FAIL line");
     assert!(
-        fail.contains("uneven_linear.gltf: Patrol / Mover: speed cv 1.0"),
+        fail.contains("uneven_linear.gltf: Patrol / Mover: speed cv 1.1667"),
         "{fail}"
     );
     assert!(fail.contains("> 0.01"), "{fail}");

@@ -249,9 +249,28 @@ fn dropped_hold_is_passed_without_stopping() {
 }
 
 #[test]
+fn kept_holds_longer_than_the_duration_are_refused() {
+    let input = walker("holds_keep_short");
+    let out = input.with_file_name("out.gltf");
+    let r = run([
+        "bake",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--holds",
+        "keep",
+        "--duration",
+        "0.5",
+    ]);
+    assert_ne!(r.code, 0, "{}", r.stderr);
+    assert!(r.stderr.contains("--holds keep"), "{}", r.stderr);
+    assert!(!out.exists());
+}
+
+#[test]
 fn an_unknown_holds_mode_is_a_usage_error() {
     let input = walker("holds_usage");
-    let out = scratch("holds_usage").join("out.gltf");
+    let out = input.with_file_name("out.gltf");
     let r = run([
         "bake",
         input.to_str().unwrap(),

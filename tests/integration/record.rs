@@ -197,9 +197,7 @@ fn inspect_shows_the_record() {
     let text = run_ok(["inspect", o]).stdout;
     assert!(text.contains("baked with:"), "{text}");
     assert!(
-        text.contains(
-            "speed trapezoid:0.2,0.8, 60 fps, linear, keys grid, holds pin, retime none"
-        ),
+        text.contains("speed trapezoid:0.2,0.8, 60 fps, linear, keys grid, holds pin, retime none"),
         "{text}"
     );
     let v: Value = serde_json::from_str(&run_ok(["inspect", o, "--json"]).stdout).unwrap();

@@ -309,7 +309,7 @@ pub(crate) fn check_bake(input: &Path, output: &Path, expect: &Expect) -> Checke
             "{}: end position",
             ca.place()
         );
-        let d = arcbake::deviation(source, &baked, &expect.speed, 8).expect("a path with duration");
+        let d = moving_deviation(source, &baked, &expect.speed);
         // Rounding positions to f32 alone can cause `quantization`; it is far below the
         // tolerance for real motion (paths under 1024 ulps are skipped as noise).
         let tol = if expect.cubic { 1e-4 } else { 1e-3 } + d.quantization;
@@ -549,4 +549,78 @@ pub(crate) fn file_report(path: &Path) -> Value {
     let files = v["files"].as_array().expect("files");
     assert_eq!(files.len(), 1, "one file in the report");
     files[0].clone()
+}
+
+/// The moving stretches of `track` between its holds (two or more equal consecutive keys over a
+/// positive time, with nil tangents for CUBICSPLINE), as `(first, last)` keys.
+pub(crate) fn moving_stretches(track: &arcbake::Track) -> Vec<(usize, usize)> {
+    let (t, v) = (track.times(), track.values());
+    let cubic = track.interpolation() == arcbake::Interpolation::CubicSpline;
+    let still = |k: usize| {
+        v[k] == v[k + 1]
+            && (!cubic
+                || (track.out_tangents()[k] == glam::Vec3::ZERO
+                    && track.in_tangents()[k + 1] == glam::Vec3::ZERO))
+    };
+    let mut out = Vec::new();
+    let mut k = 0;
+    let mut from = 0;
+    while k + 1 < t.len() {
+        if still(k) {
+            let a = k;
+            while k + 1 < t.len() && still(k) {
+                k += 1;
+            }
+            if t[k] > t[a] {
+                if a > from {
+                    out.push((from, a));
+                }
+                from = k;
+            }
+        } else {
+            k += 1;
+        }
+    }
+    if from + 1 < t.len() {
+        out.push((from, t.len() - 1));
+    }
+    out
+}
+
+/// The largest coefficient of variation of the speed of `track`'s moving stretches (its holds
+/// are not motion).
+pub(crate) fn moving_cv(track: &arcbake::Track) -> f64 {
+    moving_stretches(track)
+        .into_iter()
+        .map(|(a, b)| track.keys_between(a, b).speed_stats().cv)
+        .fold(0.0, f64::max)
+}
+
+/// The deviation of `baked` from `source` under `speed`, measured on each moving stretch on its
+/// own when the bake kept the source's holds (as many stretches in both), on the whole track
+/// when it dropped them: the worst of each measure.
+fn moving_deviation(
+    source: &arcbake::Track,
+    baked: &arcbake::Track,
+    speed: &arcbake::SpeedCurve,
+) -> arcbake::Deviation {
+    let (from, to) = (moving_stretches(source), moving_stretches(baked));
+    if from.len() < 2 || from.len() != to.len() {
+        return arcbake::deviation(source, baked, speed, 8).expect("a path with duration");
+    }
+    let mut worst = arcbake::Deviation::default();
+    for (&(a, b), &(c, d)) in from.iter().zip(&to) {
+        let part = arcbake::deviation(
+            &source.keys_between(a, b),
+            &baked.keys_between(c, d),
+            speed,
+            8,
+        )
+        .expect("a stretch with duration");
+        worst.profile = worst.profile.max(part.profile);
+        worst.path = worst.path.max(part.path);
+        worst.quantization = worst.quantization.max(part.quantization);
+        worst.samples += part.samples;
+    }
+    worst
 }

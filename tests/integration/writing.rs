@@ -364,7 +364,7 @@ fn in_place_and_deterministic() {
     assert_eq!(leftovers, 0);
     let baked = arcbake::load(&input).unwrap();
     let ch = &baked.channels().unwrap()[0];
-    assert!(baked.track(ch).unwrap().speed_stats().cv < 1e-3);
+    assert!(crate::util::moving_cv(&baked.track(ch).unwrap()) < 1e-3);
 }
 
 #[test]
@@ -424,7 +424,10 @@ fn holds_and_repeated_times_bake_to_a_valid_file() {
     let out = out_dir("writing_holds");
     for (name, flags) in [
         ("linear.glb", vec!["--holds", "drop"]),
-        ("cubic.glb", vec!["--holds", "drop", "--interpolation", "cubic"]),
+        (
+            "cubic.glb",
+            vec!["--holds", "drop", "--interpolation", "cubic"],
+        ),
     ] {
         let o = out.join(name);
         let mut args = vec![

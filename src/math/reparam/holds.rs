@@ -9,9 +9,7 @@
 
 use glam::Vec3;
 
-use super::{
-    OutputInterpolation, ReparamOptions, Reparameterized, Skip, Source, Timing, resample,
-};
+use super::{OutputInterpolation, ReparamOptions, Reparameterized, Skip, Source, Timing, resample};
 use crate::math::curve::path::Path;
 use crate::math::track::{SpeedStats, Track};
 use crate::math::warp::TimeWarp;
@@ -128,12 +126,31 @@ pub(super) fn by_stretch(
         Timing::Duration(d) => d,
         Timing::Velocity(v) => total_length / v,
     };
+    // The whole motion as one bake would find it: out of f32 time, none, collapsed, too long.
+    let end = (t0 + duration) as f32;
+    if !end.is_finite() || !duration.is_finite() {
+        return Some(Err(Skip::DurationOutOfRange));
+    }
+    let whole = f64::from(end) - t0;
+    if !(whole > 0.0) {
+        return Some(Err(Skip::ZeroDuration));
+    }
+    if whole < super::MERGE_FRACTION / options.fps {
+        return Some(Err(Skip::Collapsed));
+    }
+    if whole * options.fps + n as f64 > super::MAX_KEYS as f64 {
+        return Some(Err(Skip::TooManyKeys));
+    }
     // The new start and end time of every key that starts or ends a stretch or a hold.
     let mut new_time = vec![f64::NAN; n];
     match options.holds {
         Holds::Pin | Holds::Drop => {
             let scale = duration / source_duration;
-            for k in stretches.iter().flat_map(|&(a, b)| [a, b]).chain([0, n - 1]) {
+            for k in stretches
+                .iter()
+                .flat_map(|&(a, b)| [a, b])
+                .chain([0, n - 1])
+            {
                 new_time[k] = t0 + (times[k] - t0) * scale;
             }
         }
@@ -240,11 +257,23 @@ fn join(
             if j == m - 1 && (i < last_part || b < n - 1) {
                 tout = Vec3::ZERO;
             }
-            push(t.times()[j], t.values()[j], tin, tout, part.params[j] + a as f64);
+            push(
+                t.times()[j],
+                t.values()[j],
+                tin,
+                tout,
+                part.params[j] + a as f64,
+            );
         }
     }
     if stretches[last_part].1 < n - 1 {
-        push(span.1, track.values()[n - 1], Vec3::ZERO, Vec3::ZERO, path.end());
+        push(
+            span.1,
+            track.values()[n - 1],
+            Vec3::ZERO,
+            Vec3::ZERO,
+            path.end(),
+        );
     }
     let new_track = if cubic {
         Track::cubic(times, values, ins, outs)
@@ -275,7 +304,10 @@ fn join(
         .map(|p| f64::from(p.track.end()) - f64::from(p.track.start()))
         .sum();
     let speed_after = SpeedStats {
-        min: parts.iter().map(|p| p.speed_after.min).fold(f64::INFINITY, f64::min),
+        min: parts
+            .iter()
+            .map(|p| p.speed_after.min)
+            .fold(f64::INFINITY, f64::min),
         mean: length / moving,
         max: parts.iter().map(|p| p.speed_after.max).fold(0.0, f64::max),
         cv: parts.iter().map(|p| p.speed_after.cv).fold(0.0, f64::max),

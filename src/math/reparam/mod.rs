@@ -113,6 +113,10 @@ impl ReparamOptions {
         let timed = self.timing != Timing::Keep;
         let asked = self.asked();
         match skip {
+            Skip::Collapsed if timed && self.holds == Holds::Keep => Some(format!(
+                "{asked} leaves the motion no time once the kept holds (--holds keep) have \
+                 theirs, or makes it last less than 1e-3 of a frame"
+            )),
             Skip::Collapsed if timed => Some(self.collapse_message()),
             Skip::DurationOutOfRange if timed => Some(format!(
                 "{asked} puts the end of the motion out of the range of 32-bit float time"
