@@ -152,7 +152,7 @@ pub fn check(asset: &Asset, speed: Option<&SpeedCurve>, max_cv: f64) -> Result<V
             } else if let Some((_, cv)) = cv_of.iter().find(|(c, _)| *c == curve) {
                 *cv
             } else {
-                let cv = moving_deviation(&track, &curve);
+                let cv = moving_deviation(track, &curve);
                 cv_of.push((curve.clone(), cv));
                 cv
             };

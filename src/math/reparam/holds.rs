@@ -286,8 +286,8 @@ fn join(
     let mut key_lengths = vec![f64::NAN; n];
     let mut before = 0.0;
     for (part, &(a, b)) in parts.iter().zip(stretches) {
-        for k in a..=b {
-            key_lengths[k] = before + part.key_lengths[k - a];
+        for (l, own) in key_lengths[a..=b].iter_mut().zip(&part.key_lengths) {
+            *l = before + own;
         }
         before += part.length;
     }
