@@ -364,7 +364,7 @@ fn in_place_and_deterministic() {
     assert_eq!(leftovers, 0);
     let baked = arcbake::load(&input).unwrap();
     let ch = &baked.channels().unwrap()[0];
-    assert!(baked.track(ch).unwrap().speed_stats().cv < 1e-3);
+    assert!(crate::util::moving_cv(&baked.track(ch).unwrap()) < 1e-3);
 }
 
 #[test]
@@ -423,8 +423,11 @@ fn holds_and_repeated_times_bake_to_a_valid_file() {
     b.write_glb(&input);
     let out = out_dir("writing_holds");
     for (name, flags) in [
-        ("linear.glb", vec![]),
-        ("cubic.glb", vec!["--interpolation", "cubic"]),
+        ("linear.glb", vec!["--holds", "drop"]),
+        (
+            "cubic.glb",
+            vec!["--holds", "drop", "--interpolation", "cubic"],
+        ),
     ] {
         let o = out.join(name);
         let mut args = vec![
@@ -455,5 +458,32 @@ fn holds_and_repeated_times_bake_to_a_valid_file() {
             "the hold is gone: {:?}",
             track.speed_stats()
         );
+    }
+    // Pinned (the default), the hold stays from 1 to 2 s, and the jump after it stays a jump.
+    for (name, flags) in [
+        ("pinned.glb", vec![]),
+        ("pinned_cubic.glb", vec!["--interpolation", "cubic"]),
+    ] {
+        let o = out.join(name);
+        let mut args = vec![
+            "bake",
+            input.to_str().unwrap(),
+            "-o",
+            o.to_str().unwrap(),
+            "-q",
+        ];
+        args.extend(flags);
+        run_ok(&args);
+        let baked = arcbake::load(&o).unwrap();
+        let track = baked.track(&baked.channels().unwrap()[0]).unwrap();
+        assert!(track.times().windows(2).all(|w| w[1] > w[0]));
+        for t in [1.0, 1.25, 1.5, 2.0] {
+            assert!(
+                (track.sample(t) - glam::Vec3::new(2.0, 0.0, 0.0)).length() < 1e-6,
+                "{name}: at {t} s the hold is left: {}",
+                track.sample(t)
+            );
+        }
+        assert!(track.sample(0.5).x > 0.5 && track.sample(2.5).y > 0.5);
     }
 }
