@@ -17,9 +17,10 @@ struct Want {
     copies: &'static [&'static str],
 }
 
-/// Every file of the corpus. 13 translation channels move; the others are rotations, scales
-/// and weights, STEP, still, or only f32 rounding noise (motion-capture bones that do not
-/// really move: `below-precision`).
+/// Every file of the corpus. 5 translation channels move as paths of their own and are baked;
+/// the channels that move with them are re-timed (`retimed`, `--retime subtree`); the others
+/// are rotations, scales and weights, STEP, or translations of skin joints (`skin-joint`: part
+/// of a skeleton's pose, baked only when `--node` names the joint).
 const CORPUS: [Want; 14] = [
     Want {
         file: "AnimatedCube/AnimatedCube.gltf",
@@ -42,20 +43,20 @@ const CORPUS: [Want; 14] = [
     Want {
         file: "BoxAnimated.glb",
         baked: 1,
-        skipped: &[("not-translation", 1)],
+        skipped: &[("retimed", 1)],
         copies: &["animation_0.baked"],
     },
     Want {
         file: "CesiumMan.glb",
-        baked: 1,
-        skipped: &[("below-precision", 18), ("not-translation", 38)],
-        copies: &["animation_0.baked"],
+        baked: 0,
+        skipped: &[("not-translation", 38), ("skin-joint", 19)],
+        copies: &[],
     },
     Want {
         file: "Fox.glb",
-        baked: 3,
-        skipped: &[("not-translation", 60)],
-        copies: &["Survey.baked", "Walk.baked", "Run.baked"],
+        baked: 0,
+        skipped: &[("not-translation", 60), ("skin-joint", 3)],
+        copies: &[],
     },
     Want {
         file: "InterpolationTest.glb",
@@ -72,17 +73,13 @@ const CORPUS: [Want; 14] = [
     Want {
         file: "RiggedFigure.glb",
         baked: 0,
-        skipped: &[
-            ("below-precision", 3),
-            ("not-translation", 38),
-            ("zero-length", 16),
-        ],
+        skipped: &[("not-translation", 38), ("skin-joint", 19)],
         copies: &[],
     },
     Want {
         file: "RiggedSimple.glb",
         baked: 0,
-        skipped: &[("below-precision", 1), ("not-translation", 2)],
+        skipped: &[("not-translation", 2), ("skin-joint", 1)],
         copies: &[],
     },
     Want {
@@ -99,24 +96,20 @@ const CORPUS: [Want; 14] = [
     },
     Want {
         file: "bevy_FoxRootMotion.glb",
-        baked: 4,
-        skipped: &[
-            ("below-precision", 1),
-            ("not-translation", 150),
-            ("step", 70),
-        ],
-        copies: &["Walk.baked", "Survey.baked", "Run.baked"],
+        baked: 0,
+        skipped: &[("not-translation", 150), ("skin-joint", 72), ("step", 3)],
+        copies: &[],
     },
     Want {
         file: "bevy_animations.gltf",
         baked: 2,
-        skipped: &[("not-translation", 4)],
+        skipped: &[("not-translation", 2), ("retimed", 2)],
         copies: &["MoveThemAll.baked"],
     },
 ];
 
 /// Channels baked over the whole corpus.
-const CORPUS_BAKED: usize = 13;
+const CORPUS_BAKED: usize = 5;
 
 /// Bakes every corpus file with `flags`, checks each output against its source as a user would
 /// ([`check_bake`]), and asserts what each must give ([`CORPUS`]): the channels baked (in the
@@ -163,9 +156,9 @@ fn bake_all(tag: &str, ext: &str, flags: &[&str], expect: &Expect) -> Option<usi
             if c["status"] == "baked" {
                 reported += 1;
             } else {
-                *reasons
-                    .entry(c["reason"].as_str().unwrap().to_string())
-                    .or_default() += 1;
+                // A skipped channel by its reason; one re-timed with a baked node as `retimed`.
+                let why = c["reason"].as_str().or(c["status"].as_str()).unwrap();
+                *reasons.entry(why.to_string()).or_default() += 1;
             }
         }
         let want_reasons: BTreeMap<String, usize> = want
