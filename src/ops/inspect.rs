@@ -5,10 +5,11 @@ use serde::Serialize;
 use crate::error::{Error, Result};
 use crate::gltf::Asset;
 use crate::gltf::animation::{self, Target};
+use crate::gltf::scene;
 use crate::gltf::spline;
 use crate::gltf::tracks::tracks_by_source;
 use crate::math::arclen::{ArclenTable, DEFAULT_ACCURACY, Method};
-use crate::math::reparam::below_precision;
+use crate::math::reparam::{below_precision, hold_keys};
 use crate::math::track::SpeedStats;
 use crate::ops::follow::{self, BindingInfo};
 use crate::ops::record::Record;
@@ -44,6 +45,12 @@ pub struct PathInfo {
     /// (a bone that does not really move), whose length and speed mean nothing; `bake` skips
     /// such a channel as `below-precision`.
     pub noise: bool,
+    /// Whether its node is a joint of a skin: `bake` leaves such a translation as it is
+    /// (`skin-joint`) unless `--node` names the joint.
+    pub skin_joint: bool,
+    /// The holds of the path: `(start, end)` times, seconds, of every stretch where it stands
+    /// still for a positive time (what `--holds` pins, keeps or drops).
+    pub holds: Vec<(f32, f32)>,
 }
 
 /// A spline node, as `arcbake inspect` lists it.
@@ -125,9 +132,19 @@ fn motion_paths(asset: &Asset) -> Result<Vec<PathInfo>> {
         .iter()
         .filter(|c| c.target == Target::Translation)
         .collect();
+    let joints = scene::skin_joints(&asset.doc);
     let mut out: Vec<Option<PathInfo>> = vec![None; translation.len()];
     // Samplers that read the same data are measured once.
     tracks_by_source(asset, &translation, |track, users| {
+        let times: Vec<f64> = track.times().iter().map(|&t| f64::from(t)).collect();
+        let holds: Vec<(f32, f32)> = if track.is_still() {
+            Vec::new()
+        } else {
+            hold_keys(&track.path(), &times)
+                .into_iter()
+                .map(|(a, b)| (track.times()[a], track.times()[b]))
+                .collect()
+        };
         let length = if track.is_still() {
             0.0
         } else {
@@ -150,6 +167,10 @@ fn motion_paths(asset: &Asset) -> Result<Vec<PathInfo>> {
                 speed,
                 record: Record::of(asset, ch),
                 noise: !track.is_still() && below_precision(track.values()),
+                skin_joint: ch
+                    .node
+                    .is_some_and(|n| joints.get(n).copied().unwrap_or(false)),
+                holds: holds.clone(),
             });
         }
         Ok(())

@@ -299,3 +299,28 @@ fn the_library_pins_holds_by_default() {
     }
     assert!((baked.length - 8.0).abs() < 1e-9);
 }
+
+/// `inspect` shows where a path stands still, so a user knows what `--holds` will act on.
+#[test]
+fn inspect_lists_the_holds_of_a_path() {
+    let input = walker("holds_inspect");
+    let r = crate::util::run_ok(["inspect", input.to_str().unwrap()]);
+    assert!(
+        r.stdout.contains("holds (kept in place by --holds pin"),
+        "{}",
+        r.stdout
+    );
+    assert!(r.stdout.contains("1.500–2.500 s"), "{}", r.stdout);
+    let r = crate::util::run_ok(["inspect", input.to_str().unwrap(), "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let translation = v["paths"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|p| {
+            p["interpolation"] == "LINEAR" && p["holds"].as_array().is_some_and(|h| !h.is_empty())
+        })
+        .unwrap_or_else(|| panic!("a path with holds: {v}"));
+    assert_eq!(translation["holds"], serde_json::json!([[1.5, 2.5]]));
+    assert_eq!(translation["skin_joint"], false);
+}

@@ -789,3 +789,22 @@ fn an_oriented_rover_faces_its_path_and_its_wheel_still_follows() {
         assert!((forward - DVec3::X).length() < 1e-4, "{forward}");
     }
 }
+
+/// `inspect` says which translations are skin joints', which `bake` leaves alone by default.
+#[test]
+fn inspect_names_the_skin_joints() {
+    let dir = scratch("retime_inspect_joints");
+    rig().write_gltf(&dir, "rig");
+    let input = dir.join("rig.gltf");
+    let r = run_ok(["inspect", input.to_str().unwrap()]);
+    assert!(
+        r.stdout.contains(
+            "skin joints (1 translation channel, not baked unless --node names the joint):"
+        ),
+        "{}",
+        r.stdout
+    );
+    let section = &r.stdout[r.stdout.find("skin joints").unwrap()..];
+    assert!(section.contains("Hips"), "{}", r.stdout);
+    assert!(!section.contains("Armature"), "{}", r.stdout);
+}

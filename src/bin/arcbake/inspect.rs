@@ -110,9 +110,54 @@ fn print_one(out: &mut impl Write, path: &Path, inspection: &Inspection) -> std:
     } else {
         print_table(out, paths)?;
     }
+    print_holds_and_joints(out, paths)?;
     print_records(out, paths)?;
     print_splines(out, inspection)?;
     print_bindings(out, inspection)
+}
+
+/// The holds of each path that has some, and the paths on skin joints (which `bake` leaves as
+/// they are unless `--node` names the joint).
+fn print_holds_and_joints(
+    out: &mut impl Write,
+    paths: &[arcbake::PathInfo],
+) -> std::io::Result<()> {
+    let place = |p: &arcbake::PathInfo| {
+        format!(
+            "{} / {}",
+            label(p.animation_name.as_deref(), Some(p.animation)),
+            label(p.node_name.as_deref(), p.node)
+        )
+    };
+    let held: Vec<_> = paths.iter().filter(|p| !p.holds.is_empty()).collect();
+    if !held.is_empty() {
+        writeln!(out, "\nholds (kept in place by --holds pin, the default):")?;
+        for p in held {
+            let spans: Vec<String> = p
+                .holds
+                .iter()
+                .map(|&(a, b)| format!("{}–{} s", fixed(a.into(), 3), fixed(b.into(), 3)))
+                .collect();
+            writeln!(out, "  {}: {}", place(p), spans.join(", "))?;
+        }
+    }
+    let joints: Vec<String> = paths.iter().filter(|p| p.skin_joint).map(place).collect();
+    if !joints.is_empty() {
+        writeln!(
+            out,
+            "\nskin joints ({} translation {}, not baked unless --node names the joint):",
+            joints.len(),
+            if joints.len() == 1 {
+                "channel"
+            } else {
+                "channels"
+            }
+        )?;
+        for j in joints {
+            writeln!(out, "  {j}")?;
+        }
+    }
+    Ok(())
 }
 
 /// How the baked paths were baked, from their samplers' records.

@@ -24,7 +24,7 @@ use crate::math::warp::TimeWarp;
 use crate::text::short_number;
 
 pub use holds::Holds;
-pub(crate) use holds::moving_stretches;
+pub(crate) use holds::{hold_keys, moving_stretches};
 pub use keys::key_bound;
 use keys::{Kind, refine_profile};
 use motion::{CubicKey, Motion, Sample, fix_infinite_rates};
