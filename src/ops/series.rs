@@ -4,6 +4,7 @@
 use glam::{DVec2, DVec3};
 
 use crate::math::arclen::{ArclenTable, Method};
+use crate::math::reparam::hold_keys;
 use crate::math::speed::SpeedCurve;
 use crate::math::track::Track;
 
@@ -70,6 +71,70 @@ pub(crate) fn target(speed: &SpeedCurve, t0: f64, t1: f64) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// The holds of `track` (stretches where it stands still for a positive time), as `(start,
+/// end)` times.
+pub(crate) fn holds(track: &Track) -> Vec<(f64, f64)> {
+    if track.is_still() {
+        return Vec::new();
+    }
+    let times: Vec<f64> = track.times().iter().map(|&t| f64::from(t)).collect();
+    hold_keys(&track.path(), &times)
+        .into_iter()
+        .map(|(a, b)| (times[a], times[b]))
+        .collect()
+}
+
+/// The target `(t, s / L)` of the baked `track` under `speed`: `S(τ)` over its whole time when
+/// it has no hold, else over each moving stretch between its holds (as `--holds pin` and
+/// `keep` bake), from the fraction of the length reached at the stretch's start to the one at
+/// its end, flat across every hold.
+pub(crate) fn target_of(speed: &SpeedCurve, track: &Track) -> Vec<(f64, f64)> {
+    let (t0, t1) = (f64::from(track.start()), f64::from(track.end()));
+    let times: Vec<f64> = track.times().iter().map(|&t| f64::from(t)).collect();
+    let path = track.path();
+    let held = if track.is_still() {
+        Vec::new()
+    } else {
+        hold_keys(&path, &times)
+    };
+    if held.is_empty() {
+        return target(speed, t0, t1);
+    }
+    let table = ArclenTable::new(&path, Method::Gauss, 1e-6);
+    let length = table.length().max(f64::MIN_POSITIVE);
+    let mut stretches = Vec::new();
+    let mut from = 0;
+    for &(a, b) in &held {
+        if a > from {
+            stretches.push((from, a));
+        }
+        from = b;
+    }
+    if from < times.len() - 1 {
+        stretches.push((from, times.len() - 1));
+    }
+    let per = (SAMPLES / stretches.len().max(1)).max(16);
+    let mut out = Vec::with_capacity(per * stretches.len() + 2);
+    if held[0].0 == 0 {
+        out.push((t0, 0.0));
+    }
+    for (ka, kb) in stretches {
+        let (ta, tb) = (times[ka], times[kb]);
+        let (fa, fb) = (
+            table.arclen_at_key(ka) / length,
+            table.arclen_at_key(kb) / length,
+        );
+        for i in 0..per {
+            let tau = i as f64 / (per - 1) as f64;
+            out.push((ta + (tb - ta) * tau, fa + (fb - fa) * speed.eval(tau)));
+        }
+    }
+    if held[held.len() - 1].1 == times.len() - 1 {
+        out.push((t1, 1.0));
+    }
+    out
+}
+
 /// The plane that best fits `points` (least squares): its centre and two axes, the directions
 /// of largest and second-largest spread (Jacobi eigenvectors of the covariance).
 pub(crate) fn best_plane(points: &[DVec3]) -> (DVec3, DVec3, DVec3) {
@@ -132,6 +197,39 @@ pub(crate) fn project(p: DVec3, plane: (DVec3, DVec3, DVec3)) -> DVec2 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_target_of_a_track_with_a_hold_is_flat_across_it_and_eased_on_each_side() {
+        use glam::Vec3;
+        // 2 units in 0–1 s, a hold 1–2 s, 2 units in 2–3 s.
+        let track = Track::linear(
+            vec![0.0, 1.0, 2.0, 3.0],
+            vec![Vec3::ZERO, Vec3::X * 2.0, Vec3::X * 2.0, Vec3::X * 4.0],
+        )
+        .unwrap();
+        assert_eq!(super::holds(&track), vec![(1.0, 2.0)]);
+        let eased = target_of(&SpeedCurve::EaseInOut, &track);
+        let at = |t: f64| {
+            eased
+                .iter()
+                .min_by(|a, b| (a.0 - t).abs().total_cmp(&(b.0 - t).abs()))
+                .unwrap()
+                .1
+        };
+        assert!((at(0.0) - 0.0).abs() < 1e-9);
+        assert!((at(0.5) - 0.25).abs() < 0.02, "{}", at(0.5));
+        assert!((at(1.0) - 0.5).abs() < 1e-9);
+        assert!((at(1.5) - 0.5).abs() < 1e-9, "{}", at(1.5));
+        assert!((at(2.5) - 0.75).abs() < 0.02, "{}", at(2.5));
+        assert!((at(3.0) - 1.0).abs() < 1e-9);
+        // No hold: S(τ) over the whole time.
+        let plain = Track::linear(vec![0.0, 2.0], vec![Vec3::ZERO, Vec3::X]).unwrap();
+        assert!(super::holds(&plain).is_empty());
+        assert_eq!(
+            target_of(&SpeedCurve::Constant, &plain),
+            target(&SpeedCurve::Constant, 0.0, 2.0)
+        );
+    }
     use glam::Vec3;
 
     #[test]

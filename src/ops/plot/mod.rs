@@ -166,7 +166,8 @@ pub(crate) fn stage(
             } else {
                 title
             };
-            let target = series::target(speed, f64::from(a.start()), f64::from(a.end()));
+            let target = series::target_of(speed, &a);
+            let holds = series::holds(&a);
             let mut points = after.path.clone();
             if let Some(b) = &before {
                 points.extend(&b.path);
@@ -178,6 +179,7 @@ pub(crate) fn stage(
                 after,
                 target,
                 headings,
+                holds,
             }
         })
         .collect();

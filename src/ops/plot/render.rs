@@ -43,6 +43,8 @@ pub(crate) struct ChannelPicture {
     pub plane: (DVec3, DVec3, DVec3),
     /// `(position, unit heading)` of the baked node where it is oriented along its path.
     pub headings: Vec<(DVec3, DVec3)>,
+    /// `(start, end)` times of the baked track's holds, shaded on the speed panel.
+    pub holds: Vec<(f64, f64)>,
 }
 
 fn register_font() -> Result<(), String> {
@@ -140,6 +142,7 @@ fn speed_panel<DB: DrawingBackend>(
         .chain(pic.before.iter().flat_map(|b| b.speed.iter()));
     let x = range(all.clone().map(|p| p.0));
     let y = range(all.map(|p| p.1).chain([0.0]));
+    let (y0, y1) = (y.start, y.end);
     let mut c = chart(area, format!("speed: {}", pic.title), x, y)?;
     c.configure_mesh()
         .x_desc("time (s)")
@@ -147,6 +150,17 @@ fn speed_panel<DB: DrawingBackend>(
         .label_style((FONT, 11))
         .draw()
         .map_err(err)?;
+    if !pic.holds.is_empty() {
+        let shade = BLACK.mix(0.08).filled();
+        c.draw_series(
+            pic.holds
+                .iter()
+                .map(|&(a, b)| Rectangle::new([(a, y0), (b, y1)], shade)),
+        )
+        .map_err(err)?
+        .label("hold")
+        .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 18, y + 5)], shade));
+    }
     if let Some(b) = &pic.before {
         c.draw_series(LineSeries::new(b.speed.iter().copied(), style(BEFORE, 2)))
             .map_err(err)?
