@@ -82,10 +82,14 @@ impl CheckReport {
 ///
 /// # Errors
 ///
-/// A message for problems of the inputs themselves (missing input, malformed config, no files);
-/// a file that cannot be read is an error in its [`FileCheck`].
+/// A message for problems of the inputs themselves (missing input, malformed config, no files)
+/// and [`ErrorKind::Setting`] of the run for an invalid setting of `options.settings` (its
+/// `table:` file cannot be read or is not a table); a file that cannot be read is an error in
+/// its [`FileCheck`].
 pub fn check_files(options: &CheckOptions) -> Result<CheckReport, Error> {
     let started = Instant::now();
+    // The command line's own settings (a `table:` curve read), checked once for the run.
+    options.settings.options().map_err(Error::of_run)?;
     let found = discover_with(
         &options.inputs,
         options.config.as_deref(),

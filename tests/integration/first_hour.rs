@@ -250,22 +250,37 @@ fn a_bad_config_value_is_one_usage_error_with_its_line_and_column() {
 fn a_bad_speed_table_on_the_command_line_is_one_usage_error() {
     let dir = config_tree("first_hour_table", "");
     let table = dir.join("assets/bad.json");
-    let r = run([
-        "bake",
-        dir.join("assets").to_str().unwrap(),
-        "--out-dir",
-        dir.join("baked").to_str().unwrap(),
-        "--speed",
-        &format!("table:{}", table.display()),
-    ]);
-    assert_eq!(r.code, 2, "{}", r.stderr);
-    assert_eq!(r.stderr.matches("error:").count(), 1, "{}", r.stderr);
-    assert!(
-        r.stderr.contains("bad.json") && r.stderr.contains("key 2 is below key 1"),
-        "{}",
-        r.stderr
-    );
-    assert!(!dir.join("baked").exists());
+    let speed = format!("table:{}", table.display());
+    let assets = dir.join("assets");
+    let baked = dir.join("baked");
+    for args in [
+        vec![
+            "bake",
+            assets.to_str().unwrap(),
+            "--out-dir",
+            baked.to_str().unwrap(),
+            "--speed",
+            &speed,
+        ],
+        vec!["check", assets.to_str().unwrap(), "--speed", &speed],
+    ] {
+        let r = run(&args);
+        assert_eq!(r.code, 2, "{}: {}", args[0], r.stderr);
+        assert_eq!(
+            r.stderr.matches("error:").count(),
+            1,
+            "{}: {}",
+            args[0],
+            r.stderr
+        );
+        assert!(
+            r.stderr.contains("bad.json") && r.stderr.contains("key 2 is below key 1"),
+            "{}: {}",
+            args[0],
+            r.stderr
+        );
+    }
+    assert!(!baked.exists());
 }
 
 #[test]
