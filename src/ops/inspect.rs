@@ -9,10 +9,11 @@ use crate::gltf::scene;
 use crate::gltf::spline;
 use crate::gltf::tracks::tracks_by_source;
 use crate::math::arclen::{ArclenTable, DEFAULT_ACCURACY, Method};
-use crate::math::reparam::{below_precision, hold_keys};
+use crate::math::reparam::below_precision;
 use crate::math::track::SpeedStats;
 use crate::ops::follow::{self, BindingInfo};
 use crate::ops::record::Record;
+use crate::ops::series;
 
 /// One motion path (a translation channel) as `arcbake inspect` shows it.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -136,15 +137,11 @@ fn motion_paths(asset: &Asset) -> Result<Vec<PathInfo>> {
     let mut out: Vec<Option<PathInfo>> = vec![None; translation.len()];
     // Samplers that read the same data are measured once.
     tracks_by_source(asset, &translation, |track, users| {
-        let times: Vec<f64> = track.times().iter().map(|&t| f64::from(t)).collect();
-        let holds: Vec<(f32, f32)> = if track.is_still() {
-            Vec::new()
-        } else {
-            hold_keys(&track.path(), &times)
-                .into_iter()
-                .map(|(a, b)| (track.times()[a], track.times()[b]))
-                .collect()
-        };
+        // Key times are f32, so the round trip through f64 is exact.
+        let holds: Vec<(f32, f32)> = series::holds(track)
+            .into_iter()
+            .map(|(a, b)| (a as f32, b as f32))
+            .collect();
         let length = if track.is_still() {
             0.0
         } else {

@@ -4,7 +4,7 @@
 use glam::{DVec2, DVec3};
 
 use crate::math::arclen::{ArclenTable, Method};
-use crate::math::reparam::hold_keys;
+use crate::math::reparam::{hold_keys, moving_stretches};
 use crate::math::speed::SpeedCurve;
 use crate::math::track::Track;
 
@@ -90,36 +90,21 @@ pub(crate) fn holds(track: &Track) -> Vec<(f64, f64)> {
 /// its end, flat across every hold.
 pub(crate) fn target_of(speed: &SpeedCurve, track: &Track) -> Vec<(f64, f64)> {
     let (t0, t1) = (f64::from(track.start()), f64::from(track.end()));
-    let times: Vec<f64> = track.times().iter().map(|&t| f64::from(t)).collect();
-    let path = track.path();
-    let held = if track.is_still() {
-        Vec::new()
-    } else {
-        hold_keys(&path, &times)
-    };
-    if held.is_empty() {
+    let held = holds(track);
+    let (Some(first), Some(last)) = (held.first(), held.last()) else {
         return target(speed, t0, t1);
-    }
-    let table = ArclenTable::new(&path, Method::Gauss, 1e-6);
+    };
+    let times = track.times();
+    let table = ArclenTable::new(&track.path(), Method::Gauss, 1e-6);
     let length = table.length().max(f64::MIN_POSITIVE);
-    let mut stretches = Vec::new();
-    let mut from = 0;
-    for &(a, b) in &held {
-        if a > from {
-            stretches.push((from, a));
-        }
-        from = b;
-    }
-    if from < times.len() - 1 {
-        stretches.push((from, times.len() - 1));
-    }
+    let stretches = moving_stretches(track);
     let per = (SAMPLES / stretches.len().max(1)).max(16);
     let mut out = Vec::with_capacity(per * stretches.len() + 2);
-    if held[0].0 == 0 {
+    if first.0 == t0 {
         out.push((t0, 0.0));
     }
     for (ka, kb) in stretches {
-        let (ta, tb) = (times[ka], times[kb]);
+        let (ta, tb) = (f64::from(times[ka]), f64::from(times[kb]));
         let (fa, fb) = (
             table.arclen_at_key(ka) / length,
             table.arclen_at_key(kb) / length,
@@ -129,7 +114,7 @@ pub(crate) fn target_of(speed: &SpeedCurve, track: &Track) -> Vec<(f64, f64)> {
             out.push((ta + (tb - ta) * tau, fa + (fb - fa) * speed.eval(tau)));
         }
     }
-    if held[held.len() - 1].1 == times.len() - 1 {
+    if last.1 == t1 {
         out.push((t1, 1.0));
     }
     out
