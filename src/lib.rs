@@ -55,9 +55,9 @@ pub use math::frame::up::{BLEND_ANGLE, frames as up_frames};
 pub use math::frame::{Axis, Frame, rotations, tangents};
 pub use math::measure::{Deviation, deviation, deviation_along};
 pub use math::reparam::{
-    CUBIC_TOLERANCE, DEFAULT_FPS, Holds, LINEAR_TOLERANCE, MAX_KEYS, OutputInterpolation,
-    PRECISION_ULPS, REFINE_EXTRA, ReparamOptions, Reparameterized, Skip, Timing, key_bound,
-    reparameterize, reparameterize_path,
+    CUBIC_TOLERANCE, DEFAULT_FIT_TOLERANCE, DEFAULT_FPS, DEFAULT_SPACING_ACCURACY, Holds, KeyMode,
+    LINEAR_TOLERANCE, MAX_KEYS, OutputInterpolation, PRECISION_ULPS, REFINE_EXTRA, ReparamOptions,
+    Reparameterized, Skip, Timing, key_bound, reparameterize, reparameterize_path,
 };
 pub use math::retime::{Keys, ROTATION_TOLERANCE, Retimed, VALUE_TOLERANCE, ValueKind, retime};
 pub use math::speed::{CubicBezier, SpeedCurve, SpeedError, SpeedTable, TableError};

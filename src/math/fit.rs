@@ -19,8 +19,12 @@ const SEARCH_POINTS: usize = 16;
 /// Instants inside every final interval at which the error is verified.
 pub const VERIFY_POINTS: usize = 64;
 
-/// Bisection steps of the search for the farthest reach of one key.
+/// Most bisection steps of the search for the farthest reach of one key.
 const BISECTIONS: usize = 24;
+
+/// The search for the farthest reach stops once the bracket is this fraction of the reach:
+/// a key at most this much closer than the farthest possible one.
+const REACH_PRECISION: f64 = 1e-3;
 
 /// How a fitted motion is played between its keys.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -30,6 +34,11 @@ pub enum Played {
     /// Cubic Hermite curves with the motion's velocity at the keys as tangents.
     Cubic,
 }
+
+/// A fit that would need more keys than it was allowed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("the fit needs more than {0} keys")]
+pub struct TooManyKeys(pub usize);
 
 /// The result of a fit.
 #[derive(Clone, Debug, PartialEq)]
@@ -49,6 +58,18 @@ pub struct Fitted {
 ///
 /// `tolerance` must be positive and `t0 < t1`; otherwise (or when `t0` and `t1` round to one
 /// `f32`) the result has the keys at `t0` and `t1` alone.
+///
+/// Cost: about `SEARCH_POINTS × 20` evaluations of `motion` per key written, plus
+/// [`VERIFY_POINTS`] per interval.
+///
+/// # Errors
+///
+/// [`TooManyKeys`] as soon as more than `max_keys` keys would be needed (a tolerance too fine
+/// for the motion, down to `f32` time steps).
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the motion, its range and the fit's three terms"
+)]
 pub fn fit(
     motion: &impl Fn(f64, Side) -> (DVec3, DVec3),
     breaks: &[f64],
@@ -56,7 +77,8 @@ pub fn fit(
     t1: f64,
     tolerance: f64,
     played: Played,
-) -> Fitted {
+    max_keys: usize,
+) -> Result<Fitted, TooManyKeys> {
     let (t0, t1) = (f32_time(t0), f32_time(t1));
     let mut stops: Vec<f64> = breaks
         .iter()
@@ -72,55 +94,94 @@ pub fn fit(
         if t1 > t0 {
             times.push(t1);
         }
-        return Fitted {
+        return Ok(Fitted {
             times,
             max_error: 0.0,
-        };
+        });
     }
     // Search to a little less than the tolerance, so the verification rarely has to split.
     let target = tolerance * 0.9;
+    // The last reach, as the first step of the next search: the motion changes slowly.
+    let mut last_step = None;
     for w in stops.windows(2) {
         let (a, b) = (w[0], w[1]);
         let mut from = a;
         while from < b {
-            let to = reach(motion, from, b, target, played);
+            let to = reach(motion, from, b, target, played, last_step);
+            last_step = Some(to - from);
             times.push(to);
+            if times.len() > max_keys {
+                return Err(TooManyKeys(max_keys));
+            }
             from = to;
         }
     }
-    verify(motion, &times, tolerance, played)
+    verify(motion, &times, tolerance, played, max_keys)
 }
 
-/// The farthest `f32` time in `(from, end]` whose interval from `from` is within `target`.
+/// The farthest `f32` time in `(from, end]` whose interval from `from` is within `target`
+/// (within [`REACH_PRECISION`] of the farthest), searched from a first step of `hint` seconds
+/// (the previous key's reach) or a 1024th of the range.
 fn reach(
     motion: &impl Fn(f64, Side) -> (DVec3, DVec3),
     from: f64,
     end: f64,
     target: f64,
     played: Played,
+    hint: Option<f64>,
 ) -> f64 {
     let ok = |to: f64| interval_error(motion, from, to, SEARCH_POINTS, played) <= target;
     if ok(end) {
         return end;
     }
-    // Doubling from a small first step, then bisection between the last success and failure.
-    let mut step = (end - from) / 1024.0;
+    let first = hint
+        .filter(|h| *h > 0.0)
+        .unwrap_or((end - from) / 1024.0)
+        .min(end - from);
+    // A bracket [good, bad]: good within the target (or `from`), bad beyond it (or `end`).
     let mut good = from;
     let mut bad = end;
-    loop {
-        let t = f32_time(from + step);
-        if t >= end {
-            break;
-        }
-        if ok(t) {
-            good = t;
+    let t = f32_time(from + first);
+    if t > from && t < end && ok(t) {
+        // Doubling until a step fails or reaches the end.
+        good = t;
+        let mut step = first;
+        loop {
             step *= 2.0;
-        } else {
+            let t = f32_time(from + step);
+            if t >= end {
+                break;
+            }
+            if ok(t) {
+                good = t;
+            } else {
+                bad = t;
+                break;
+            }
+        }
+    } else {
+        // Halving until a step is within the target.
+        let mut step = first;
+        if t > from && t < end {
             bad = t;
-            break;
+        }
+        loop {
+            step /= 2.0;
+            let t = f32_time(from + step);
+            if t <= from {
+                break;
+            }
+            if ok(t) {
+                good = t;
+                break;
+            }
+            bad = t;
         }
     }
     for _ in 0..BISECTIONS {
+        if bad - good <= REACH_PRECISION * (good - from) {
+            break;
+        }
         let mid = f32_time((good + bad) / 2.0);
         if mid <= good || mid >= bad {
             break;
@@ -147,7 +208,8 @@ fn verify(
     times: &[f64],
     tolerance: f64,
     played: Played,
-) -> Fitted {
+    max_keys: usize,
+) -> Result<Fitted, TooManyKeys> {
     let mut out = Vec::with_capacity(times.len());
     let mut max_error: f64 = 0.0;
     let mut stack: Vec<(f64, f64)> = Vec::new();
@@ -163,13 +225,16 @@ fn verify(
             } else {
                 max_error = max_error.max(e);
                 out.push(b);
+                if out.len() > max_keys {
+                    return Err(TooManyKeys(max_keys));
+                }
             }
         }
     }
-    Fitted {
+    Ok(Fitted {
         times: out,
         max_error,
-    }
+    })
 }
 
 /// The largest distance between the played and the exact motion at `points` evenly spaced
@@ -264,7 +329,7 @@ mod tests {
             }
         };
         for played in [Played::Linear, Played::Cubic] {
-            let f = fit(&motion, &[3.0], 0.0, 7.0, 1e-6, played);
+            let f = fit(&motion, &[3.0], 0.0, 7.0, 1e-6, played, usize::MAX).unwrap();
             assert_eq!(f.times, [0.0, 3.0, 7.0], "{played:?}");
             assert!(f.max_error < 1e-12);
         }
@@ -274,7 +339,7 @@ mod tests {
     fn a_circle_gets_near_the_fewest_chords() {
         let (r, tol) = (10.0, 1e-3);
         let motion = circle(r, 8.0);
-        let f = fit(&motion, &[], 0.0, 8.0, tol, Played::Linear);
+        let f = fit(&motion, &[], 0.0, 8.0, tol, Played::Linear, usize::MAX).unwrap();
         // The sagitta of a chord over angle θ is r(1 − cos(θ/2)): at least this many chords.
         let fewest = (TAU / (2.0 * (1.0 - tol / r).acos())).ceil() as usize;
         let chords = f.times.len() - 1;
@@ -291,8 +356,8 @@ mod tests {
     #[test]
     fn cubic_keys_are_far_fewer_than_linear_ones() {
         let motion = circle(10.0, 8.0);
-        let linear = fit(&motion, &[], 0.0, 8.0, 1e-4, Played::Linear);
-        let cubic = fit(&motion, &[], 0.0, 8.0, 1e-4, Played::Cubic);
+        let linear = fit(&motion, &[], 0.0, 8.0, 1e-4, Played::Linear, usize::MAX).unwrap();
+        let cubic = fit(&motion, &[], 0.0, 8.0, 1e-4, Played::Cubic, usize::MAX).unwrap();
         assert!(
             cubic.times.len() * 5 < linear.times.len(),
             "{} vs {}",
@@ -312,7 +377,7 @@ mod tests {
             )
         };
         for tol in [1e-2, 1e-3, 1e-5] {
-            let f = fit(&motion, &[], 0.0, 2.0, tol, Played::Linear);
+            let f = fit(&motion, &[], 0.0, 2.0, tol, Played::Linear, usize::MAX).unwrap();
             let dense = dense_error(&motion, &f, Played::Linear);
             assert!(dense <= tol * 1.001, "{tol}: {dense}");
             // Chords of length h stray by h²|x''|/8, so at least ∫ √(|x''| / 8 tol) dt of them.
@@ -339,11 +404,15 @@ mod tests {
     fn degenerate_ranges_give_their_ends() {
         let motion = circle(1.0, 1.0);
         assert_eq!(
-            fit(&motion, &[], 0.0, 1.0, 0.0, Played::Linear).times,
+            fit(&motion, &[], 0.0, 1.0, 0.0, Played::Linear, 8)
+                .unwrap()
+                .times,
             [0.0, 1.0]
         );
         assert_eq!(
-            fit(&motion, &[], 1.0, 1.0, 1e-3, Played::Linear).times,
+            fit(&motion, &[], 1.0, 1.0, 1e-3, Played::Linear, 8)
+                .unwrap()
+                .times,
             [1.0]
         );
         assert_eq!(
@@ -353,10 +422,24 @@ mod tests {
                 0.0,
                 1.0,
                 f64::NAN,
-                Played::Linear
+                Played::Linear,
+                8
             )
+            .unwrap()
             .times,
             [0.0, 1.0]
         );
+    }
+
+    #[test]
+    fn a_fit_over_its_key_limit_is_refused() {
+        let motion = circle(10.0, 8.0);
+        // About 700 chords are needed at 1e-4 (see the circle test): 100 are not enough.
+        assert_eq!(
+            fit(&motion, &[], 0.0, 8.0, 1e-4, Played::Linear, 100),
+            Err(TooManyKeys(100))
+        );
+        let f = fit(&motion, &[], 0.0, 8.0, 1e-4, Played::Linear, 10_000).unwrap();
+        assert!(f.times.len() > 100 && f.times.len() < 10_000);
     }
 }

@@ -9,7 +9,9 @@ use serde_json::Value;
 use crate::gltf::Asset;
 use crate::gltf::animation::ChannelInfo;
 use crate::gltf::sampler;
-use crate::math::reparam::{OutputInterpolation, ReparamOptions, Reparameterized};
+use crate::math::reparam::{
+    DEFAULT_FIT_TOLERANCE, KeyMode, OutputInterpolation, ReparamOptions, Reparameterized,
+};
 use crate::math::speed::{SpeedCurve, SpeedTable};
 use crate::ops::report::VERSION;
 
@@ -28,8 +30,12 @@ pub struct Record {
     pub fps: f64,
     /// `linear` or `cubic`, as `--interpolation` takes it.
     pub interpolation: String,
-    /// How keys were placed: `grid` (t0, t0 + 1/fps, …, t1, plus corners and refinement).
+    /// How keys were placed: `grid` (t0, t0 + 1/fps, …, t1, plus corners and refinement) or
+    /// `fit` (the fewest within [`Record::tolerance`]).
     pub keys: String,
+    /// With `fit`: the tolerance the keys were fitted to, scene units.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<f64>,
     /// What happened to stationary stretches of the source, as `--holds` takes it: `pin` (each
     /// kept at its times), `keep` (each kept for its duration) or `drop` (passed without
     /// stopping).
@@ -64,7 +70,19 @@ impl Record {
                 OutputInterpolation::Cubic => "cubic",
             }
             .to_string(),
-            keys: "grid".to_string(),
+            keys: match options.keys {
+                KeyMode::Grid => "grid",
+                KeyMode::Fit => "fit",
+            }
+            .to_string(),
+            tolerance: match options.keys {
+                KeyMode::Grid => None,
+                KeyMode::Fit => Some(
+                    options
+                        .tolerance
+                        .unwrap_or(DEFAULT_FIT_TOLERANCE * result.length),
+                ),
+            },
             holds: options.holds.name().to_string(),
             retime: "none".to_string(),
             t0: f64::from(result.track.start()),

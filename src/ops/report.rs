@@ -91,7 +91,7 @@ impl From<crate::math::reparam::Skip> for Reason {
             Skip::BelowPrecision => Reason::BelowPrecision,
             Skip::ZeroDuration => Reason::ZeroDuration,
             Skip::DurationOutOfRange => Reason::DurationOutOfRange,
-            Skip::TooManyKeys => Reason::TooManyKeys,
+            Skip::TooManyKeys | Skip::ToleranceTooFine => Reason::TooManyKeys,
             Skip::OutOfRange => Reason::OutOfRange,
             Skip::LengthOverflow => Reason::LengthOverflow,
             Skip::Collapsed => Reason::Collapsed,

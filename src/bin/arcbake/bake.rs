@@ -270,7 +270,7 @@ fn print_channels(err: &mut impl Write, report: &Report) -> std::io::Result<()> 
             Status::Baked => writeln!(
                 err,
                 "  baked    {anim} / {node}: {} → {}, {} → {} keys, length {}, speed cv {} → {}, \
-                 arc-length error {:.1e}",
+                 arc-length error {:.1e}{}",
                 c.interpolation_in,
                 c.interpolation_out.as_deref().unwrap_or("?"),
                 c.keys_in.unwrap_or(0),
@@ -279,6 +279,8 @@ fn print_channels(err: &mut impl Write, report: &Report) -> std::io::Result<()> 
                 fixed(c.speed_cv_before.unwrap_or(0.0), 4),
                 fixed(c.speed_cv_after.unwrap_or(0.0), 4),
                 c.arclen_error.unwrap_or(0.0),
+                c.max_error
+                    .map_or_else(String::new, |e| format!(", max error {e:.1e}")),
             )
             .and_then(|()| match &c.orientation {
                 Some(o) => writeln!(err, "    {}", o.summary()),

@@ -118,6 +118,15 @@ impl ArclenTable {
         }
     }
 
+    /// `u(s)` as [`ArclenTable::inv_arclen`], starting the search where `*hint` says and
+    /// leaving the found place there: for many lengths close to each other, in any order.
+    pub fn inv_arclen_near(&self, s: f64, hint: &mut usize) -> f64 {
+        match self {
+            ArclenTable::Chord(t) => t.inv_arclen(s),
+            ArclenTable::Gauss(t) => t.inv_arclen_hinted(s, hint).0,
+        }
+    }
+
     /// Inverts every length of `s` into `out` (cleared first). Fastest when `s` is
     /// non-decreasing, as resampling produces, but correct in any order.
     ///

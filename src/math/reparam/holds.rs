@@ -178,9 +178,15 @@ pub(super) fn by_stretch(
             }
         }
     }
+    // A fit's tolerance is of the whole path's length, not of each stretch's.
     let stretch_options = ReparamOptions {
         timing: Timing::Keep,
         holds: Holds::Drop,
+        tolerance: Some(
+            options
+                .tolerance
+                .unwrap_or(super::DEFAULT_FIT_TOLERANCE * total_length),
+        ),
         ..options.clone()
     };
     let mut parts = Vec::with_capacity(stretches.len());
@@ -324,6 +330,11 @@ fn join(
         key_lengths,
         length,
         params,
+        max_error: parts
+            .iter()
+            .map(|p| p.max_error)
+            .reduce(|a, b| Some(a?.max(b?)))
+            .flatten(),
         warp: TimeWarp::joined(parts.into_iter().map(|p| p.warp).collect()),
         track: new_track,
     })

@@ -27,12 +27,14 @@ impl Kind {
 
 /// The keys of a motion from `t0` to `t1` (`duration` apart, as stored) at `fps`, with one at
 /// the time each of `corners` (keys of the path, with their arc lengths in `table`, of total
-/// `length`) is reached under `speed`; near-duplicates merged ([`dedupe`]). Also returns the
-/// budget of keys the refinements may still add.
+/// `length`) is reached under `speed`, and one where each of `reach` (further source keys, for
+/// CUBICSPLINE output) is; near-duplicates merged ([`dedupe`]). Also returns the budget of keys
+/// the refinements may still add.
 ///
 /// Every corner is kept, however close to another corner or the ends (closer than a frame, or
 /// than 1e-3 of one): only keys that would share one `f32` time are merged, and only when they
-/// are within [`LINEAR_TOLERANCE`] of the path length of each other.
+/// are within [`LINEAR_TOLERANCE`] of the path length of each other. A `reach` key may give way
+/// to any key at its `f32` time.
 ///
 /// # Errors
 ///
@@ -48,6 +50,7 @@ pub(super) fn schedule(
     duration: f64,
     fps: f64,
     corners: &[usize],
+    reach: &[usize],
     table: &ArclenTable,
     length: f64,
     speed: &SpeedCurve,
@@ -63,33 +66,64 @@ pub(super) fn schedule(
         }
         keys.push((t, Kind::Grid));
     }
-    let mut corner_times = Vec::with_capacity(corners.len());
-    for &k in corners {
-        let sigma = table.arclen_at_key(k) / length;
-        if sigma <= 0.0 || sigma >= 1.0 {
-            continue;
-        }
-        let tau = speed.inverse(sigma);
-        corner_times.push((t0 + tau * duration, Kind::Corner(k)));
-    }
     keys.push((t1, Kind::End));
-    let candidates = corner_times.clone();
-    merge_sorted(&mut keys, corner_times);
+    let corner_times = reach_times(corners, t0, duration, table, length, speed);
+    let mut extra = corner_times.clone();
+    extra.extend(reach_times(reach, t0, duration, table, length, speed));
+    merge_sorted(&mut keys, extra);
     let keys = dedupe(keys, merge);
-    // A corner may only give way to a key at one f32 time with it that is at its place, within
-    // LINEAR_TOLERANCE of the length: what is cut is then below what the output is held to.
+    check_corners(&keys, corner_times, table, length)?;
+    // The keys refinement may add: as many again as the grid and corners, plus a few.
+    let budget = (keys.len() + REFINE_EXTRA).min(MAX_KEYS.saturating_sub(keys.len()));
+    Ok((keys, budget))
+}
+
+/// The time (from `t0`, over `duration`) at which the motion under `speed` reaches each of the
+/// source keys `keys` (arc lengths in `table`, of total `length`), as corner keys; keys at the
+/// ends of the path are left out.
+pub(super) fn reach_times(
+    keys: &[usize],
+    t0: f64,
+    duration: f64,
+    table: &ArclenTable,
+    length: f64,
+    speed: &SpeedCurve,
+) -> Vec<(f64, Kind)> {
+    keys.iter()
+        .filter_map(|&k| {
+            let sigma = table.arclen_at_key(k) / length;
+            if sigma <= 0.0 || sigma >= 1.0 {
+                return None;
+            }
+            let tau = speed.inverse(sigma);
+            Some((t0 + tau * duration, Kind::Corner(k)))
+        })
+        .collect()
+}
+
+/// Checks that every one of the `corners` (timed) is among the sorted `keys`, or shares its
+/// `f32` time with a key kept in its stead at its place: within [`LINEAR_TOLERANCE`] of the
+/// `length`, so that what is cut is below what the output is held to.
+///
+/// # Errors
+///
+/// [`Skip::CornersCollide`] otherwise.
+pub(super) fn check_corners(
+    keys: &[(f64, Kind)],
+    mut corners: Vec<(f64, Kind)>,
+    table: &ArclenTable,
+    length: f64,
+) -> Result<(), Skip> {
     let place = |kind: Kind| match kind {
         Kind::Start => 0.0,
         Kind::End => length,
         Kind::Corner(k) => table.arclen_at_key(k),
         Kind::Grid => f64::NAN,
     };
-    // A corner that is not kept shares its f32 time with the key kept in its stead: both lists
-    // are walked once, in time order.
-    let mut candidates = candidates;
-    candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
+    // Both lists are walked once, in time order.
+    corners.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut j = 0;
-    for (t, kind) in candidates {
+    for (t, kind) in corners {
         let t = t as f32;
         while j < keys.len() && (keys[j].0 as f32) < t {
             j += 1;
@@ -102,9 +136,7 @@ pub(super) fn schedule(
             _ => return Err(Skip::CornersCollide),
         }
     }
-    // The keys refinement may add: as many again as the grid and corners, plus a few.
-    let budget = (keys.len() + REFINE_EXTRA).min(MAX_KEYS.saturating_sub(keys.len()));
-    Ok((keys, budget))
+    Ok(())
 }
 
 /// Merges the (sorted) `extra` keys into the sorted `keys`.

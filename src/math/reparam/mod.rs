@@ -9,6 +9,7 @@
 //! Example: a LINEAR track with keys at 0, 1, 3 s over 1 + 3 units (speeds 1, 1.5 m/s) comes
 //! back at constant speed: 4 units over 3 s, 1.33 m/s throughout, with its corner at 0.75 s.
 
+mod fitted;
 mod holds;
 mod keys;
 mod motion;
@@ -16,7 +17,7 @@ mod motion;
 use glam::Vec3;
 
 use crate::math::arclen::{ArclenTable, DEFAULT_ACCURACY, Method};
-use crate::math::curve::cubic::Cubic;
+use crate::math::curve::cubic::{Cubic, Side};
 use crate::math::curve::path::Path;
 use crate::math::speed::SpeedCurve;
 use crate::math::track::{Interpolation, SpeedStats, Track, TrackError};
@@ -31,6 +32,14 @@ use motion::{CubicKey, Motion, Sample, fix_infinite_rates};
 
 /// Default output key rate, keys per second.
 pub const DEFAULT_FPS: f64 = 30.0;
+
+/// Default tolerance of [`KeyMode::Fit`], as a fraction of the path length.
+pub const DEFAULT_FIT_TOLERANCE: f64 = 1e-4;
+
+/// Default bound of the arc-length error at each key as a fraction of the mean key spacing
+/// (see [`ReparamOptions::spacing_accuracy`]): the spacing of consecutive keys then varies by
+/// at most twice this from the arc length's error alone.
+pub const DEFAULT_SPACING_ACCURACY: f64 = 1e-4;
 
 /// Grid keys closer than this fraction of a frame to a corner key (or to `t1`) are merged into
 /// it, so that already-baked input does not grow near-duplicate keys.
@@ -71,6 +80,18 @@ pub enum OutputInterpolation {
     Cubic,
 }
 
+/// How the new keys are chosen.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum KeyMode {
+    /// A grid at the key rate, plus a key where each corner is reached (and, for CUBICSPLINE
+    /// output, each source key), refined where the output would stray.
+    #[default]
+    Grid,
+    /// The fewest keys such that the motion a viewer plays is within the tolerance of the exact
+    /// motion at every time ([`crate::math::fit`]).
+    Fit,
+}
+
 /// When the new motion ends.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum Timing {
@@ -101,6 +122,16 @@ pub struct ReparamOptions {
     pub method: Method,
     /// What happens to the source's holds (stretches that do not move).
     pub holds: Holds,
+    /// How the keys are chosen.
+    pub keys: KeyMode,
+    /// With [`KeyMode::Fit`]: the largest distance (scene units) between the played and the exact
+    /// motion at any time; `None` is [`DEFAULT_FIT_TOLERANCE`] of the path length.
+    pub tolerance: Option<f64>,
+    /// When set, the arc-length accuracy is also at most this fraction of the mean spacing of
+    /// the grid's keys (the path length over `duration × fps`), so the spacing of many keys on
+    /// one path does not jitter with the table's error. `None` (as when `--accuracy` is given)
+    /// holds `accuracy` alone.
+    pub spacing_accuracy: Option<f64>,
 }
 
 impl ReparamOptions {
@@ -125,6 +156,17 @@ impl ReparamOptions {
                 "{asked} makes two corners of the path fall on one 32-bit float time, so one \
                  would be cut; ask for a longer motion"
             )),
+            Skip::ToleranceTooFine => Some(format!(
+                "{} needs more keys than the grid would write at {} fps (its 30 fps grid \
+                 refined, the most --max-output allows for); ask for a larger tolerance or \
+                 --keys grid",
+                match self.tolerance {
+                    Some(d) => format!("the tolerance asked for (--tolerance {})", short_number(d)),
+                    None =>
+                        "the default tolerance of --keys fit (1e-4 of the path length)".to_string(),
+                },
+                short_number(self.fps)
+            )),
             Skip::TooManyKeys if timed || self.fps != DEFAULT_FPS => Some(format!(
                 "{} makes the motion need more than 10,000,000 keys (the most one channel may \
                  have); ask for fewer keys per second or a shorter motion",
@@ -136,6 +178,26 @@ impl ReparamOptions {
             )),
             _ => None,
         }
+    }
+
+    /// The relative accuracy the arc-length table of `source` (along `path`) is built to:
+    /// `accuracy`, and with `spacing_accuracy` at most that fraction of the mean grid spacing
+    /// `L / (duration × fps)` (a velocity's duration taken from the path's length bound, at
+    /// least its length), never below 1e-12.
+    fn table_accuracy(&self, source: &Source<'_>, path: &Path) -> f64 {
+        let Some(fraction) = self.spacing_accuracy.filter(|f| *f > 0.0) else {
+            return self.accuracy;
+        };
+        let duration = match self.timing {
+            Timing::Keep => f64::from(source.end) - f64::from(source.start),
+            Timing::Duration(d) => d,
+            Timing::Velocity(v) => path.length_bound() / v,
+        };
+        let intervals = duration * self.fps;
+        if !(intervals > 1.0 && intervals.is_finite()) {
+            return self.accuracy;
+        }
+        self.accuracy.min((fraction / intervals).max(1e-12))
     }
 
     /// The timing asked for, naming its option: `--duration 1e-30 s`.
@@ -182,6 +244,9 @@ impl Default for ReparamOptions {
             accuracy: DEFAULT_ACCURACY,
             method: Method::Gauss,
             holds: Holds::default(),
+            keys: KeyMode::Grid,
+            tolerance: None,
+            spacing_accuracy: Some(DEFAULT_SPACING_ACCURACY),
         }
     }
 }
@@ -221,6 +286,10 @@ pub enum Skip {
     /// end of the floating-point range) that their differences overflow.
     #[error("the path's length overflows: its coordinates are too large to measure it")]
     LengthOverflow,
+    /// With [`KeyMode::Fit`], the motion would need more keys at the tolerance asked than the grid
+    /// would write (refined): the tolerance is too fine for it.
+    #[error("the tolerance asked for needs more keys than the grid would write")]
+    ToleranceTooFine,
     /// Two corners of the path (or a corner and an end) at different places would be reached
     /// at one `f32` time, so one of them would be cut.
     #[error(
@@ -260,6 +329,10 @@ pub struct Reparameterized {
     /// The path parameter `u` of every key of the new track (exactly the integer `k` at the
     /// key of corner `k`), for what follows the motion (its orientation).
     pub params: Vec<f64>,
+    /// With [`KeyMode::Fit`]: the largest distance (scene units) between the motion as played and
+    /// the exact motion, measured at [`crate::math::fit::VERIFY_POINTS`] instants in every key
+    /// interval (before positions are rounded to `f32`). `None` for the grid.
+    pub max_error: Option<f64>,
 }
 
 /// Resamples `track` along its own path by arc length under `options.speed`.
@@ -371,7 +444,7 @@ struct Source<'a> {
 fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameterized, Skip> {
     let path = source.path;
     let n = path.segment_count() + 1;
-    let table = ArclenTable::new(path, options.method, options.accuracy);
+    let table = ArclenTable::new(path, options.method, options.table_accuracy(source, path));
     let length = table.length();
     if !length.is_finite() {
         return Err(Skip::LengthOverflow);
@@ -385,19 +458,6 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
     }
     let span = Span::new(source, options, length, n)?;
     let speed = &options.speed;
-    let (mut keys, mut budget) = keys::schedule(
-        span.t0,
-        span.t1,
-        span.duration,
-        options.fps,
-        source.corners,
-        &table,
-        length,
-        speed,
-    )?;
-    if options.interpolation == OutputInterpolation::Linear {
-        keys = refine_profile(keys, speed, span.t0, span.duration, &mut budget);
-    }
     let motion = Motion {
         path,
         table: &table,
@@ -406,10 +466,43 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
         duration: span.duration,
         length,
     };
+    let cubic = options.interpolation == OutputInterpolation::Cubic;
+    // CUBICSPLINE output gets a key where each source key of a curved stretch is reached: the
+    // path is C1 but not C2 there, so no one Hermite curve fits across it.
+    let reach = if cubic {
+        smooth_joins(path, source.corners)
+    } else {
+        Vec::new()
+    };
+    let (keys, max_error, mut budget) = match options.keys {
+        KeyMode::Grid => {
+            let (mut keys, mut budget) = keys::schedule(
+                span.t0,
+                span.t1,
+                span.duration,
+                options.fps,
+                source.corners,
+                &reach,
+                &table,
+                length,
+                speed,
+            )?;
+            if !cubic {
+                keys = refine_profile(keys, speed, span.t0, span.duration, &mut budget);
+            }
+            (keys, None, budget)
+        }
+        KeyMode::Fit => {
+            let (keys, error) =
+                fitted::fit_keys(&motion, source.corners, &reach, &span, options, n)?;
+            (keys, Some(error), 0)
+        }
+    };
     let (samples, mut residual) = place(&motion, &keys, &vertices);
+    let refine = options.keys == KeyMode::Grid;
     let (new_track, refined, params) = match options.interpolation {
-        OutputInterpolation::Linear => linear_track(&motion, samples, &mut budget),
-        OutputInterpolation::Cubic => cubic_track(&motion, samples, &mut budget),
+        OutputInterpolation::Linear => linear_track(&motion, samples, &mut budget, refine),
+        OutputInterpolation::Cubic => cubic_track(&motion, samples, &mut budget, refine),
     }
     // Keys are strictly increasing and counted per interpolation by construction; a value or
     // tangent can still overflow f32 on a path near the ends of its range.
@@ -441,11 +534,22 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
             1.0 / options.fps,
         ),
         params,
+        max_error,
     })
 }
 
+/// The interior keys of `path` that are not `corners` but join a curved segment: where a
+/// spline is C1 but not C2.
+fn smooth_joins(path: &Path, corners: &[usize]) -> Vec<usize> {
+    let segments = path.segments();
+    (1..segments.len())
+        .filter(|&k| !(segments[k - 1].is_line() && segments[k].is_line()))
+        .filter(|k| corners.binary_search(k).is_err())
+        .collect()
+}
+
 /// When the new motion starts and ends, as stored (time is `f32` in glTF).
-struct Span {
+pub(super) struct Span {
     t0: f64,
     t1: f64,
     duration: f64,
@@ -538,8 +642,9 @@ fn linear_track(
     motion: &Motion<'_>,
     samples: Vec<Sample>,
     budget: &mut usize,
+    refine: bool,
 ) -> Result<(Track, Option<f64>, Vec<f64>), TrackError> {
-    let (samples, residual) = if motion.path.segments().iter().all(Cubic::is_line) {
+    let (samples, residual) = if !refine || motion.path.segments().iter().all(Cubic::is_line) {
         (samples, None)
     } else {
         let (refined, r) = motion.refine_linear(samples, budget);
@@ -558,10 +663,28 @@ fn cubic_track(
     motion: &Motion<'_>,
     samples: Vec<Sample>,
     budget: &mut usize,
+    refine: bool,
 ) -> Result<(Track, Option<f64>, Vec<f64>), TrackError> {
     let mut keys: Vec<CubicKey> = samples.iter().map(|k| motion.cubic_key(*k)).collect();
-    fix_infinite_rates(&mut keys);
-    let (keys, residual) = motion.refine_cubic(keys, budget);
+    let (keys, residual) = if refine {
+        fix_infinite_rates(&mut keys);
+        motion.refine_cubic(keys, budget)
+    } else {
+        // Fitted keys: where S' is infinite, the speed the fit assumed (`Motion::state`).
+        let hint = std::cell::Cell::new(0);
+        for key in &mut keys {
+            if !key.rate.is_finite() {
+                let side = if key.sample.tau < 0.5 {
+                    Side::After
+                } else {
+                    Side::Before
+                };
+                let t = f64::from(key.sample.time);
+                key.rate = motion.state(t, side, &hint).1.length();
+            }
+        }
+        (keys, 0.0)
+    };
     let times = keys.iter().map(|k| k.sample.time).collect();
     let values = keys.iter().map(|k| k.sample.value).collect();
     let ins = keys.iter().map(CubicKey::in_tangent).collect();
@@ -585,5 +708,7 @@ pub(crate) fn below_precision(values: &[Vec3]) -> bool {
     (hi - lo).length() < PRECISION_ULPS * f32::EPSILON * largest
 }
 
+#[cfg(test)]
+mod fit_tests;
 #[cfg(test)]
 mod tests;

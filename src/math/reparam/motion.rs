@@ -2,6 +2,8 @@
 //! its tangents for CUBICSPLINE output, and the refinement that adds keys where the output would
 //! stray from the true motion between keys.
 
+use std::cell::Cell;
+
 use glam::{DVec3, Vec3};
 
 use super::{CUBIC_TOLERANCE, LINEAR_TOLERANCE, MAX_REFINE};
@@ -80,6 +82,37 @@ impl Motion<'_> {
             },
             residual,
         )
+    }
+
+    /// The exact motion at `t` seconds (clamped to its span): position and velocity `dP/dt`,
+    /// the direction taken on `side` (it differs at corners). Where `S'` is infinite (a
+    /// vertical `cubic-bezier` end) the speed is the one-sided difference of `S` over 1e-6 of
+    /// the duration. `hint` carries the table search from one call to the next.
+    pub(super) fn state(&self, t: f64, side: Side, hint: &Cell<usize>) -> (DVec3, DVec3) {
+        let tau = ((t - self.t0) / self.duration).clamp(0.0, 1.0);
+        let s = self.speed.eval(tau) * self.length;
+        let mut h = hint.get();
+        let u = self.table.inv_arclen_near(s, &mut h);
+        hint.set(h);
+        let mut rate = self.speed.deriv(tau) * self.length / self.duration;
+        if !rate.is_finite() {
+            let d = 1e-6;
+            let (a, b) = match side {
+                Side::Before => ((tau - d).max(0.0), tau),
+                Side::After => (tau, (tau + d).min(1.0)),
+            };
+            rate = if b > a {
+                (self.speed.eval(b) - self.speed.eval(a)) / (b - a) * self.length / self.duration
+            } else {
+                0.0
+            };
+        }
+        let dir = self
+            .path
+            .unit_tangent(u, side)
+            .or_else(|| self.path.unit_tangent(u, Side::After))
+            .unwrap_or(DVec3::ZERO);
+        (self.path.eval(u), dir * rate)
     }
 
     /// Tangents `dP/dt = T̂ · L·S'(τ)/duration`, with the direction of motion taken before and

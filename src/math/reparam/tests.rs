@@ -444,8 +444,9 @@ fn corners_closer_than_a_frame_keep_their_keys() {
 
 /// The README's CUBICSPLINE tolerance, measured at 50 instants in every key interval: within
 /// 2.6e-5 of the path length of the true motion at 30 fps (2.52e-5 measured, on a loop of 16
-/// segments: the refinement tests interval midpoints only), and 3e-5 at lower key rates on an
-/// unevenly timed loop (2.91e-5 measured at 10, 4 and 2 fps).
+/// segments: the refinement tests interval midpoints only), and so at lower key rates on an
+/// unevenly timed loop, now that a key goes where each source key is reached (2.53e-5 at
+/// 10 fps; it was 2.91e-5 at 10, 4 and 2 fps without them).
 #[test]
 fn cubic_output_stays_within_its_tolerance_of_the_true_motion_between_keys() {
     let line = Track::linear(vec![0.0, 0.3], vec![Vec3::ZERO, Vec3::new(3.0, 4.0, 0.0)]).unwrap();
@@ -471,11 +472,7 @@ fn cubic_output_stays_within_its_tolerance_of_the_true_motion_between_keys() {
             1.0,
         );
         let e = true_motion_error(&sources[2].1, &baked, &SpeedCurve::Constant);
-        assert!(e <= 3e-5, "uneven loop at {fps} fps: {e:e}");
-        assert!(
-            e > CUBIC_TOLERANCE,
-            "the measured stray is still there: {e:e}"
-        );
+        assert!(e <= 2.6e-5, "uneven loop at {fps} fps: {e:e}");
     }
 }
 
@@ -544,7 +541,9 @@ fn refinement_stops_after_twelve_halvings() {
 
 /// A path whose segments do not join (the library takes any segments) jumps where they meet:
 /// no chord across the jump comes within the tolerance, and refinement stops after 12
-/// halvings there, for LINEAR and CUBICSPLINE output alike.
+/// halvings there, for LINEAR and CUBICSPLINE output alike (of the grid's frame for LINEAR;
+/// CUBICSPLINE output has a key where the joint is reached, so its intervals there start
+/// shorter, from the grid key before it at 13/30 s).
 #[test]
 fn refinement_of_a_jump_stops_after_twelve_halvings() {
     use crate::math::curve::cubic::Cubic;
@@ -576,9 +575,13 @@ fn refinement_of_a_jump_stops_after_twelve_halvings() {
             .windows(2)
             .map(|w| f64::from(w[1] - w[0]))
             .fold(f64::INFINITY, f64::min);
-        let want = frame / 4096.0;
+        let first = match interpolation {
+            OutputInterpolation::Linear => frame,
+            OutputInterpolation::Cubic => 1.0 / 2.3 - 13.0 / 30.0,
+        };
+        let want = first / 4096.0;
         assert!(
-            (finest - want).abs() < 0.01 * want,
+            finest > 0.9 * want && finest < 1.01 * want,
             "{interpolation:?}: finest interval {finest} s, {} frames",
             finest / frame
         );

@@ -60,6 +60,10 @@ pub struct ChannelReport {
     pub arclen_error: Option<f64>,
     /// Corner keys added so the path is followed exactly.
     pub corner_keys: Option<usize>,
+    /// With `--keys fit`: the largest distance (scene units) between the written motion as a
+    /// viewer plays it and the exact arc-length motion, measured at 64 instants in every key
+    /// interval; within `--tolerance`.
+    pub max_error: Option<f64>,
     /// Name of the animation written (with `--keep-original`, the `.baked` copy).
     pub written_to: Option<String>,
     /// For a re-timed channel: the baked channel whose time warp it follows.
@@ -104,6 +108,8 @@ pub struct Totals {
     pub keys_out: usize,
     /// Largest arc-length error estimate over the baked channels.
     pub max_arclen_error: f64,
+    /// With `--keys fit`: the largest [`ChannelReport::max_error`] over the baked channels.
+    pub max_error: Option<f64>,
     /// Replaced accessors whose slots were reused.
     pub accessors_reused: usize,
     /// Bytes of replaced data removed from the buffers.
@@ -256,6 +262,9 @@ impl Totals {
                 self.keys_in += line.keys_in.unwrap_or(0);
                 self.keys_out += line.keys_out.unwrap_or(0);
                 self.max_arclen_error = self.max_arclen_error.max(line.arclen_error.unwrap_or(0.0));
+                if let Some(e) = line.max_error {
+                    self.max_error = Some(self.max_error.map_or(e, |m| m.max(e)));
+                }
             }
             Status::Retimed => self.retimed += 1,
             Status::Skipped => self.skipped += 1,
@@ -293,6 +302,7 @@ fn channel_report(
         speed_cv_after: None,
         arclen_error: None,
         corner_keys: None,
+        max_error: None,
         written_to: None,
         retimed_by: None,
         retimed: None,
@@ -336,6 +346,7 @@ fn channel_report(
             line.speed_cv_after = Some(baked.cv);
             line.arclen_error = Some(baked.arclen_error);
             line.corner_keys = Some(baked.corners);
+            line.max_error = baked.max_error;
             line.orientation = group
                 .turns
                 .iter()

@@ -66,6 +66,8 @@ pub(super) struct Summary {
     pub cv: f64,
     pub arclen_error: f64,
     pub corners: usize,
+    /// With `--keys fit`, the largest error measured, scene units.
+    pub max_error: Option<f64>,
 }
 
 /// The distinct sources of the selected channels, in file order, and the work of each sampler.
@@ -218,5 +220,6 @@ fn summary(r: &Reparameterized) -> Summary {
         cv: r.speed_after.cv,
         arclen_error: r.arclen_error,
         corners: r.corners,
+        max_error: r.max_error,
     }
 }

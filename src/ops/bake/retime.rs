@@ -333,6 +333,7 @@ fn retime_one(
             cv: 0.0,
             arclen_error: 0.0,
             corners: 0,
+            max_error: None,
         }),
         encoded: Some(encoded),
         record: None,

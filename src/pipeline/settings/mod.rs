@@ -20,7 +20,10 @@ use crate::gltf::{Resources, SaveOptions};
 use crate::math::arclen::{DEFAULT_ACCURACY, Method};
 use crate::math::frame::Axis;
 use crate::math::frame::along::{Orient, OrientOptions};
-use crate::math::reparam::{DEFAULT_FPS, Holds, OutputInterpolation, ReparamOptions, Timing};
+use crate::math::reparam::{
+    DEFAULT_FPS, DEFAULT_SPACING_ACCURACY, Holds, KeyMode, OutputInterpolation, ReparamOptions,
+    Timing,
+};
 use crate::math::speed::SpeedCurve;
 use crate::ops::bake::{BakeOptions, Retime};
 use crate::ops::estimate::DEFAULT_MAX_OUTPUT;
@@ -95,6 +98,22 @@ const INTERPOLATIONS: &[(&str, &str, OutputInterpolation)] = &[
     ),
 ];
 
+/// The values of `keys`: the name, what it writes (for `--help`), and the mode.
+const KEYS: &[(&str, &str, KeyMode)] = &[
+    (
+        "grid",
+        "a key every 1/fps seconds, plus one where each corner (and, for cubic, each source key) \
+         is reached, refined where the output would stray",
+        KeyMode::Grid,
+    ),
+    (
+        "fit",
+        "the fewest keys such that the motion as played is within --tolerance of the exact \
+         motion at every time",
+        KeyMode::Fit,
+    ),
+];
+
 declare::settings! {
     $
 
@@ -166,6 +185,30 @@ declare::settings! {
         shown: Some(interpolation_name(OutputInterpolation::default()).to_string()),
         layer: replace,
         check: |name: &str, v: &String| checks::one_of(name, v, INTERPOLATIONS),
+    }
+
+    /// How the new keys are chosen.
+    keys: String {
+        flag: choice("MODE", KEYS),
+        heading: "Motion",
+        default: Some("grid".to_string()),
+        shown: Some("grid".to_string()),
+        layer: replace,
+        check: |name: &str, v: &String| checks::one_of(name, v, KEYS),
+    }
+
+    /// With --keys fit: the largest distance, in scene units, between the motion as played and
+    /// the exact motion at any time.
+    ///
+    /// Timing and path error together, measured at 64 instants in every key interval. The
+    /// default is 1e-4 of each path's length.
+    tolerance: f64 {
+        flag: value("D"),
+        heading: "Motion",
+        default: None,
+        shown: Some("1e-4 of the path length".to_string()),
+        layer: replace,
+        check: checks::positive,
     }
 
     /// What moves with a baked node and follows its new timing.
@@ -477,6 +520,19 @@ impl Settings {
                 _ => Timing::Keep,
             },
             accuracy: self.accuracy.unwrap_or(defaults.accuracy),
+            // An accuracy asked for is held as asked, not tightened by the key spacing.
+            spacing_accuracy: match self.accuracy {
+                Some(_) => None,
+                None => Some(DEFAULT_SPACING_ACCURACY),
+            },
+            keys: match &self.keys {
+                Some(name) => KEYS
+                    .iter()
+                    .find(|c| c.0 == name)
+                    .map_or(KeyMode::default(), |c| c.2),
+                None => defaults.keys,
+            },
+            tolerance: self.tolerance,
             method: match &self.method {
                 Some(m) => parse_method(m).map_err(setting("method"))?,
                 None => defaults.method,
@@ -489,6 +545,14 @@ impl Settings {
                 None => defaults.holds,
             },
         };
+        if reparam.tolerance.is_some() && reparam.keys != KeyMode::Fit {
+            return Err(ErrorKind::Setting {
+                name: "tolerance".to_string(),
+                problem: "--tolerance is the error of --keys fit; the grid's keys are set by \
+                          --fps (add --keys fit)"
+                    .to_string(),
+            });
+        }
         let follow: Vec<FollowSpec> = self
             .follow
             .iter()
