@@ -45,6 +45,7 @@ mod first_hour;
 mod hardening;
 mod holds;
 mod invalid;
+mod keys;
 mod mutation;
 mod orient;
 mod plots;
