@@ -217,6 +217,10 @@ fn grid_cubic_output_has_a_key_where_each_source_key_is_reached() {
                 e <= CUBIC_TOLERANCE + QUANTUM,
                 "{speed} at {fps} fps: {e:e} of the length"
             );
+            // At 4 fps constant speed: 2.6e-6 measured; 1.5e-5 without the keys.
+            if fps == 4.0 && speed == "constant" {
+                assert!(e <= 5e-6, "{e:e}");
+            }
         }
     }
 }
