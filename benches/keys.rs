@@ -1,0 +1,774 @@
+//! How many keys a baked motion needs, and how far from the exact motion it is played.
+//!
+//! `cargo bench --bench keys`. Builds the inputs in a temporary folder:
+//!
+//! - the repo's `samples/` (a followed mover is not a translation channel of the source and is
+//!   not measured);
+//! - `constant_polyline.gltf`: a polyline already at constant speed, with corners that turn by
+//!   less than a degree (the kind of corner glTF-Transform's `resample` removes);
+//! - `eased_polyline.gltf`: a wandering polyline of 200 evenly timed keys, baked with
+//!   `--speed ease-in-out`;
+//! - `cubic_loop.glb`: a closed CUBICSPLINE loop keyed at uneven times;
+//! - `long_channels.glb`: four nodes moving for 60 seconds, 300 keys each (two LINEAR, two
+//!   CUBICSPLINE), each with a rotation beside it, like the corpus's exports;
+//! - every file of the shared corpus (`../shared/corpus`, or `$ARCBAKE_CORPUS`) with a
+//!   translation channel that bakes, when the corpus is there (it says so when it is not).
+//!
+//! Each is baked by the release binary: `grid` (the default: keys at 30 fps plus corners),
+//! `grid → gltf-transform` (the grid output through `node tools/resample.mjs`, glTF-Transform's
+//! `resample()` at its default tolerance 1e-4), `fit` (`--keys fit` at its default tolerance),
+//! `fit @ gltf-transform` (`--keys fit --tolerance E`, E the largest error glTF-Transform's
+//! output was measured at on that file), `grid cubic` (`--interpolation cubic`) and `fit cubic`
+//! (`--keys fit --interpolation cubic --tolerance D`, D = 1e-3 of the shortest baked path of the
+//! file). `fit` rows say so when the binary has no `--keys`; the glTF-Transform rows when `node`
+//! or the package in `tools/node_modules` is missing.
+//!
+//! Keys are those of the baked translation channels (the `--report`'s `baked` channels),
+//! summed over the file. The error is the largest distance, over the file's channels, between
+//! the motion as a glTF viewer plays the written sampler (LINEAR lerp, CUBICSPLINE Hermite,
+//! at `f32` times) and the exact arc-length motion, at every key and 64 instants inside every
+//! key interval of both the output and the grid output: the exact motion is the source's own
+//! track at the source time `w(t)` of the bake's time warp ([`arcbake::TimeWarp`]), from
+//! [`arcbake::reparameterize`] at arc-length accuracy 1e-10 with the same speed curve.
+//!
+//! The goals printed at the end: on every file, `fit @ gltf-transform` is within
+//! glTF-Transform's error with fewer keys than it; and `fit cubic` at 1e-3 of the path length
+//! has at most a third of `grid cubic`'s keys. `ARCBAKE_BENCH_KEEP=DIR` keeps the outputs;
+//! `ARCBAKE_BENCH_CHANNELS=1` prints every channel's keys and error too.
+
+#[path = "../tests/support/builder.rs"]
+mod builder;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use arcbake::glam::{DVec3, Vec3};
+use arcbake::{Interpolation, OutputInterpolation, ReparamOptions, Track, parse_speed};
+use builder::Builder;
+use serde_json::{Value, json};
+
+/// Instants measured inside every key interval (besides the keys).
+const PER_INTERVAL: usize = 64;
+
+/// Arc-length accuracy of the exact motion the outputs are measured against.
+const EXACT_ACCURACY: f64 = 1e-10;
+
+/// A deterministic pseudo-random stream in [−1, 1).
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f32 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        ((self.0 >> 40) as f32 / (1u64 << 24) as f32) * 2.0 - 1.0
+    }
+}
+
+/// One input file and the speed curve it is baked with.
+struct Input {
+    name: String,
+    path: PathBuf,
+    speed: &'static str,
+}
+
+/// A polyline at constant speed (1.5 units/s) whose 40 corners turn by 0.05° to 0.6°.
+fn constant_polyline(dir: &Path) -> PathBuf {
+    let mut rng = Rng(0x2545_F491_4F6C_DD1D);
+    let mut b = Builder::new("arcbake keys bench");
+    let node = b.node(json!({ "name": "walker" }));
+    let (mut p, mut heading, mut climb) = (DVec3::ZERO, 0.0f64, 0.0f64);
+    let (mut points, mut times, mut t) = (vec![p], vec![0.0f32], 0.0f64);
+    for _ in 0..41 {
+        let len = 1.0 + 0.8 * f64::from(rng.next());
+        let turn = (0.05 + 0.55 * (0.5 + 0.5 * f64::from(rng.next()))).to_radians();
+        heading += turn * if rng.next() < 0.0 { -1.0 } else { 1.0 };
+        climb += 0.3 * turn * f64::from(rng.next());
+        let step = DVec3::new(
+            heading.cos() * climb.cos(),
+            climb.sin(),
+            heading.sin() * climb.cos(),
+        );
+        p += step * len;
+        t += len / 1.5;
+        points.push(p);
+        times.push(t as f32);
+    }
+    let values: Vec<[f32; 3]> = points.iter().map(|p| p.as_vec3().to_array()).collect();
+    let (input, output) = (b.times(&times), b.vec3s(&values));
+    b.push(
+        "animations",
+        json!({
+            "name": "Walk",
+            "channels": [{ "sampler": 0, "target": { "node": node, "path": "translation" } }],
+            "samplers": [Builder::sampler(input, output, "LINEAR")],
+        }),
+    );
+    b.scene(&[node]);
+    b.write_gltf(dir, "constant_polyline");
+    dir.join("constant_polyline.gltf")
+}
+
+/// 200 keys 0.1 s apart along a wandering path, with uneven steps.
+fn eased_polyline(dir: &Path) -> PathBuf {
+    let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+    let mut b = Builder::new("arcbake keys bench");
+    let node = b.node(json!({ "name": "drone" }));
+    let (mut p, mut v) = (Vec3::ZERO, Vec3::X);
+    let (mut values, mut times) = (Vec::new(), Vec::new());
+    for i in 0..200 {
+        values.push(p.to_array());
+        times.push(i as f32 * 0.1);
+        v = (v + 0.35 * Vec3::new(rng.next(), 0.4 * rng.next(), rng.next())).normalize();
+        p += v * (0.3 + 0.25 * rng.next());
+    }
+    let (input, output) = (b.times(&times), b.vec3s(&values));
+    b.push(
+        "animations",
+        json!({
+            "name": "Fly",
+            "channels": [{ "sampler": 0, "target": { "node": node, "path": "translation" } }],
+            "samplers": [Builder::sampler(input, output, "LINEAR")],
+        }),
+    );
+    b.scene(&[node]);
+    b.write_gltf(dir, "eased_polyline");
+    dir.join("eased_polyline.gltf")
+}
+
+/// A closed loop (an ellipse with a wave in height) in 13 CUBICSPLINE keys at uneven times,
+/// along which the source's speed swings too.
+fn cubic_loop(dir: &Path) -> PathBuf {
+    let mut b = Builder::new("arcbake keys bench");
+    let node = b.node(json!({ "name": "orbiter" }));
+    let period = 8.0f32;
+    let p = |t: f32| {
+        let x = t / period;
+        let a = std::f32::consts::TAU * (x + 0.12 * (std::f32::consts::TAU * x).sin());
+        [4.0 * a.cos(), 0.6 * (3.0 * a).sin(), 2.5 * a.sin()]
+    };
+    let fractions = [
+        0.0, 0.05, 0.17, 0.22, 0.36, 0.41, 0.5, 0.63, 0.7, 0.78, 0.86, 0.95, 1.0,
+    ];
+    let times: Vec<f32> = fractions.iter().map(|f| f * period).collect();
+    let mut outputs = builder::cubic_outputs(&times, p);
+    // The last key is the first: the loop closes exactly.
+    let n = outputs.len();
+    outputs[n - 2] = outputs[1];
+    let (input, output) = (b.times(&times), b.vec3s(&outputs));
+    b.push(
+        "animations",
+        json!({
+            "name": "Orbit",
+            "channels": [{ "sampler": 0, "target": { "node": node, "path": "translation" } }],
+            "samplers": [Builder::sampler(input, output, "CUBICSPLINE")],
+        }),
+    );
+    b.scene(&[node]);
+    b.write_glb(&dir.join("cubic_loop.glb"));
+    dir.join("cubic_loop.glb")
+}
+
+/// Four nodes, 60 s of 300 keys each (two LINEAR, two CUBICSPLINE) on smooth wandering paths
+/// whose speed swings (by up to a factor of 13), each with a rotation sharing its times.
+fn long_channels(dir: &Path) -> PathBuf {
+    let mut b = Builder::new("arcbake keys bench");
+    let mut rng = Rng(0xD1B5_4A32_D192_ED03);
+    let (mut channels, mut samplers, mut roots) = (Vec::new(), Vec::new(), Vec::new());
+    let times: Vec<f32> = (0..300).map(|i| i as f32 * 60.0 / 299.0).collect();
+    for n in 0..4 {
+        let node = b.node(json!({ "name": format!("walker_{n}") }));
+        roots.push(node);
+        // The speed along the path, rate + 0.225·cos(…), stays positive: no path turns back.
+        let (phase, rate) = (rng.next() * 3.0, 0.6 + 0.3 * rng.next());
+        let p = move |t: f32| {
+            let s = t * rate + 0.25 * (0.9 * t + phase).sin();
+            [
+                3.0 * (0.31 * s).sin(),
+                0.5 * (0.17 * s + phase).cos(),
+                2.0 * (0.23 * s).cos(),
+            ]
+        };
+        let cubic = n % 2 == 1;
+        let input = b.times(&times);
+        let output = if cubic {
+            b.vec3s(&builder::cubic_outputs(&times, p))
+        } else {
+            b.vec3s(&times.iter().map(|&t| p(t)).collect::<Vec<_>>())
+        };
+        let rotations: Vec<[f32; 4]> = times
+            .iter()
+            .map(|&t| {
+                let a = 0.5 * (t * rate + phase);
+                [0.0, a.sin(), 0.0, a.cos()]
+            })
+            .collect();
+        let rot = b.quats(&rotations);
+        let interp = if cubic { "CUBICSPLINE" } else { "LINEAR" };
+        samplers.push(Builder::sampler(input, output, interp));
+        channels.push(json!({ "sampler": samplers.len() - 1, "target": { "node": node, "path": "translation" } }));
+        samplers.push(Builder::sampler(input, rot, "LINEAR"));
+        channels.push(json!({ "sampler": samplers.len() - 1, "target": { "node": node, "path": "rotation" } }));
+    }
+    b.push(
+        "animations",
+        json!({ "name": "Crowd", "channels": channels, "samplers": samplers }),
+    );
+    b.scene(&roots);
+    b.write_glb(&dir.join("long_channels.glb"));
+    dir.join("long_channels.glb")
+}
+
+/// `*.gltf` and `*.glb` under `dir` (not under a folder named `invalid`), sorted.
+fn gltf_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
+        .expect("a readable folder")
+        .map(|e| e.expect("a folder entry").path())
+        .collect();
+    entries.sort();
+    for path in entries {
+        if path.is_dir() {
+            if path.file_name().is_some_and(|n| n != "invalid") {
+                gltf_files(&path, out);
+            }
+        } else if path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"))
+        {
+            out.push(path);
+        }
+    }
+}
+
+/// The inputs: samples, generated files, and the corpus when it is there.
+fn inputs(dir: &Path) -> Vec<Input> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut out = Vec::new();
+    let mut samples = Vec::new();
+    gltf_files(&root.join("samples"), &mut samples);
+    for path in samples {
+        let name = format!("samples/{}", path.file_name().unwrap().to_string_lossy());
+        out.push(Input {
+            name,
+            path,
+            speed: "constant",
+        });
+    }
+    let generated = [
+        (constant_polyline(dir), "constant"),
+        (eased_polyline(dir), "ease-in-out"),
+        (cubic_loop(dir), "constant"),
+        (long_channels(dir), "constant"),
+    ];
+    for (path, speed) in generated {
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        out.push(Input { name, path, speed });
+    }
+    let corpus = std::env::var_os("ARCBAKE_CORPUS")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join("../shared/corpus"));
+    if corpus.is_dir() {
+        let mut files = Vec::new();
+        gltf_files(&corpus, &mut files);
+        for path in files {
+            let rel = path.strip_prefix(&corpus).unwrap_or(&path);
+            out.push(Input {
+                name: format!("corpus/{}", rel.display()),
+                path,
+                speed: "constant",
+            });
+        }
+    } else {
+        println!(
+            "NOTE: no corpus at {} (set ARCBAKE_CORPUS): only the samples and generated files",
+            corpus.display()
+        );
+    }
+    out
+}
+
+/// A translation channel the bake changed: `(animation, channel)` indices.
+type ChannelId = (usize, usize);
+
+/// What one run of the binary wrote.
+struct Baked {
+    output: PathBuf,
+    /// The report's entry of every baked translation channel.
+    channels: BTreeMap<ChannelId, Value>,
+}
+
+/// Why a run gave no output.
+enum Failed {
+    /// The binary refused the flags (exit 2): the option does not exist in this build.
+    Unsupported(String),
+    /// Anything else.
+    Error(String),
+}
+
+fn bake(input: &Path, out: &Path, speed: &str, extra: &[String]) -> Result<Baked, Failed> {
+    let report = out.with_extension("report.json");
+    let run = Command::new(env!("CARGO_BIN_EXE_arcbake"))
+        .arg("bake")
+        .arg(input)
+        .arg("-o")
+        .arg(out)
+        .args(["--speed", speed, "-q", "--report"])
+        .arg(&report)
+        .args(extra)
+        .output()
+        .expect("runs arcbake");
+    let stderr = String::from_utf8_lossy(&run.stderr).trim().to_string();
+    match run.status.code() {
+        Some(0) => {}
+        Some(2) => return Err(Failed::Unsupported(stderr)),
+        _ => return Err(Failed::Error(stderr)),
+    }
+    let text = std::fs::read_to_string(&report).expect("the report");
+    let report: Value = serde_json::from_str(&text).expect("the report is JSON");
+    let mut channels = BTreeMap::new();
+    for c in report["files"][0]["channels"]
+        .as_array()
+        .into_iter()
+        .flatten()
+    {
+        if c["status"] == "baked" && c["target"] == "translation" {
+            let id = (
+                c["animation"].as_u64().expect("animation") as usize,
+                c["channel"].as_u64().expect("channel") as usize,
+            );
+            channels.insert(id, c.clone());
+        }
+    }
+    Ok(Baked {
+        output: out.to_path_buf(),
+        channels,
+    })
+}
+
+/// Every translation channel of a file, read with the `gltf` crate.
+fn translation_tracks(path: &Path) -> BTreeMap<ChannelId, Track> {
+    let g = gltf::Gltf::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let buffers = gltf::import_buffers(&g.document, path.parent(), g.blob.clone())
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut out = BTreeMap::new();
+    for (a, anim) in g.document.animations().enumerate() {
+        for (c, channel) in anim.channels().enumerate() {
+            if channel.target().property() != gltf::animation::Property::Translation {
+                continue;
+            }
+            let reader = channel.reader(|b| Some(&buffers[b.index()]));
+            let times: Vec<f32> = reader.read_inputs().expect("times").collect();
+            let Some(gltf::animation::util::ReadOutputs::Translations(values)) =
+                reader.read_outputs()
+            else {
+                panic!("{}: translation outputs", path.display());
+            };
+            let values: Vec<Vec3> = values.map(Vec3::from).collect();
+            let interpolation = match channel.sampler().interpolation() {
+                gltf::animation::Interpolation::Linear => Interpolation::Linear,
+                gltf::animation::Interpolation::Step => Interpolation::Step,
+                gltf::animation::Interpolation::CubicSpline => Interpolation::CubicSpline,
+            };
+            let track = Track::new(interpolation, times, values)
+                .unwrap_or_else(|e| panic!("{}: channel {c}: {e}", path.display()));
+            out.insert((a, c), track);
+        }
+    }
+    out
+}
+
+/// The exact arc-length motion of one baked channel: position at a new time.
+struct Exact {
+    source: Track,
+    path: arcbake::Path,
+    warp: arcbake::TimeWarp,
+    length: f64,
+}
+
+impl Exact {
+    fn new(source: Track, speed: &str) -> Option<Exact> {
+        let options = ReparamOptions {
+            speed: parse_speed(speed).expect("a speed curve"),
+            accuracy: EXACT_ACCURACY,
+            interpolation: OutputInterpolation::Linear,
+            ..ReparamOptions::default()
+        };
+        let baked = arcbake::reparameterize(&source, &options).ok()?;
+        Some(Exact {
+            path: source.path(),
+            source,
+            warp: baked.warp,
+            length: baked.length,
+        })
+    }
+
+    /// Where the exact motion is at new time `t`: the source at source time `w(t)`, evaluated in
+    /// `f64` on the source's path (key `k` at its key time, linear in the key's parameter
+    /// between keys, as a sampler moves).
+    fn at(&self, t: f64) -> DVec3 {
+        let ts = self.warp.eval(t);
+        let times = self.source.times();
+        let n = times.len();
+        let u = if ts <= f64::from(times[0]) {
+            0.0
+        } else if ts >= f64::from(times[n - 1]) {
+            (n - 1) as f64
+        } else {
+            let k = times.partition_point(|&tk| f64::from(tk) <= ts) - 1;
+            let (a, b) = (f64::from(times[k]), f64::from(times[k + 1]));
+            k as f64 + if b > a { (ts - a) / (b - a) } else { 0.0 }
+        };
+        self.path.eval(u)
+    }
+}
+
+/// `PER_INTERVAL` instants inside every interval of `times`, and its last key.
+fn instants(times: &[f32], out: &mut Vec<f32>) {
+    for w in times.windows(2) {
+        let (a, b) = (f64::from(w[0]), f64::from(w[1]));
+        for j in 0..PER_INTERVAL {
+            out.push((a + (b - a) * j as f64 / PER_INTERVAL as f64) as f32);
+        }
+    }
+    out.extend(times.last());
+}
+
+/// Largest distance between `played` and the exact motion, at every key and `PER_INTERVAL`
+/// instants inside every key interval of `played` and of `grid`.
+fn max_error(played: &Track, grid: &Track, exact: &Exact) -> f64 {
+    let mut ts = Vec::new();
+    instants(played.times(), &mut ts);
+    instants(grid.times(), &mut ts);
+    ts.iter()
+        .map(|&t| played.sample(t).as_dvec3().distance(exact.at(f64::from(t))))
+        .fold(0.0, f64::max)
+}
+
+/// One mode's result on one file.
+struct Row {
+    keys: usize,
+    error: f64,
+    /// The report's own `max_error` (largest over channels), when it has one.
+    reported: Option<f64>,
+}
+
+/// Keys and error of `out` over the file's channels.
+fn measure(
+    out: &Path,
+    channels: &BTreeMap<ChannelId, Exact>,
+    grid: &BTreeMap<ChannelId, Track>,
+    report: Option<&BTreeMap<ChannelId, Value>>,
+) -> Row {
+    let tracks = translation_tracks(out);
+    let (mut keys, mut error) = (0, 0.0f64);
+    let detail = std::env::var_os("ARCBAKE_BENCH_CHANNELS").is_some();
+    for (id, exact) in channels {
+        let played = tracks
+            .get(id)
+            .unwrap_or_else(|| panic!("{}: no translation channel {id:?}", out.display()));
+        let e = max_error(played, &grid[id], exact);
+        if detail {
+            println!(
+                "    channel {id:?}: {} keys, error {e:.2e}, L = {:.4}",
+                played.len(),
+                exact.length
+            );
+        }
+        keys += played.len();
+        error = error.max(e);
+    }
+    let reported = report.and_then(|r| {
+        r.values()
+            .map(|c| c["max_error"].as_f64())
+            .try_fold(0.0f64, |m, e| e.map(|e| m.max(e)))
+    });
+    Row {
+        keys,
+        error,
+        reported,
+    }
+}
+
+/// Whether `node tools/resample.mjs` can run.
+fn transform_available(root: &Path) -> Result<(), String> {
+    if !root
+        .join("tools/node_modules/@gltf-transform/functions")
+        .is_dir()
+    {
+        return Err(
+            "tools/node_modules has no @gltf-transform/functions (cd tools && npm ci)".into(),
+        );
+    }
+    match Command::new("node").arg("--version").output() {
+        Ok(o) if o.status.success() => Ok(()),
+        _ => Err("no node on PATH".into()),
+    }
+}
+
+fn resample(root: &Path, input: &Path, out: &Path) -> Result<(), String> {
+    let run = Command::new("node")
+        .arg(root.join("tools/resample.mjs"))
+        .arg(input)
+        .arg(out)
+        .output()
+        .map_err(|e| e.to_string())?;
+    if run.status.success() {
+        Ok(())
+    } else {
+        Err(String::from_utf8_lossy(&run.stderr).trim().to_string())
+    }
+}
+
+fn print_row(mode: &str, row: &Row, length: f64) {
+    let reported = row.reported.map_or(String::new(), |r| {
+        format!("   (report's max_error {r:.2e})")
+    });
+    println!(
+        "  {mode:<24} {:>7} {:>11.2e} {:>11.2e}{reported}",
+        row.keys,
+        row.error,
+        row.error / length
+    );
+}
+
+/// A goal on one file: `Some(true)` met, `Some(false)` not, `None` not measured.
+struct Goals {
+    fewer_than_transform: Option<bool>,
+    cubic_third: Option<bool>,
+}
+
+fn main() {
+    // `cargo test --benches` runs this with `--test`-like flags; only `cargo bench` measures.
+    if !std::env::args().any(|a| a == "--bench") {
+        return;
+    }
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = tempfile::tempdir().expect("temporary folder");
+    let transform = transform_available(root);
+    if let Err(why) = &transform {
+        println!("NOTE: the glTF-Transform rows are skipped: {why}");
+    }
+    let mut fit_unsupported: Option<String> = None;
+    let mut goals: Vec<(String, Goals)> = Vec::new();
+
+    println!(
+        "keys of the baked translation channels and the largest distance from the exact \
+         arc-length motion ({PER_INTERVAL} instants per key interval and at the keys)"
+    );
+    println!(
+        "  {:<24} {:>7} {:>11} {:>11}",
+        "mode", "keys", "max error", "error / L"
+    );
+    let mut unbaked = Vec::new();
+    for (i, input) in inputs(dir.path()).iter().enumerate() {
+        let out = |tag: &str| dir.path().join(format!("{i}_{tag}.glb"));
+        let grid = match bake(&input.path, &out("grid"), input.speed, &[]) {
+            Ok(b) => b,
+            Err(Failed::Unsupported(e) | Failed::Error(e)) => {
+                println!("{}: not baked: {e}", input.name);
+                continue;
+            }
+        };
+        if grid.channels.is_empty() {
+            unbaked.push(input.name.clone());
+            continue;
+        }
+        let sources = translation_tracks(&input.path);
+        let exact: BTreeMap<ChannelId, Exact> = grid
+            .channels
+            .keys()
+            .filter_map(|id| {
+                let e = Exact::new(sources[id].clone(), input.speed);
+                if e.is_none() {
+                    println!("{}: channel {id:?}: no exact motion", input.name);
+                }
+                e.map(|e| (*id, e))
+            })
+            .collect();
+        let length = exact
+            .values()
+            .map(|e| e.length)
+            .fold(f64::INFINITY, f64::min);
+        let grid_tracks = translation_tracks(&grid.output);
+        let name = if input.speed == "constant" {
+            input.name.clone()
+        } else {
+            format!("{} ({})", input.name, input.speed)
+        };
+        let file = name.as_str();
+        let corners: u64 = grid
+            .channels
+            .values()
+            .map(|c| c["corner_keys"].as_u64().unwrap_or(0))
+            .sum();
+        println!(
+            "{file}: {} baked translation channel{}, shortest L = {length:.4}, {corners} corner keys",
+            exact.len(),
+            if exact.len() == 1 { "" } else { "s" },
+        );
+        let row =
+            |o: &Path, r: Option<&BTreeMap<ChannelId, Value>>| measure(o, &exact, &grid_tracks, r);
+        let ulp = f64::from(f32::EPSILON)
+            * f64::from(
+                grid_tracks
+                    .values()
+                    .flat_map(|t| t.values())
+                    .map(|v| v.abs().max_element())
+                    .fold(0.0f32, f32::max),
+            );
+        let grid_row = row(&grid.output, None);
+        print_row("grid", &grid_row, length);
+
+        let transformed = transform.as_ref().ok().and_then(|()| {
+            let o = out("transform");
+            match resample(root, &grid.output, &o) {
+                Ok(()) => Some(row(&o, None)),
+                Err(e) => {
+                    println!("  gltf-transform failed: {e}");
+                    None
+                }
+            }
+        });
+        if let Some(t) = &transformed {
+            print_row("grid → gltf-transform", t, length);
+        }
+
+        let mut fit = |tag: &str, flags: Vec<String>| -> Option<Row> {
+            if fit_unsupported.is_some() {
+                return None;
+            }
+            match bake(&input.path, &out(tag), input.speed, &flags) {
+                Ok(b) => Some(row(&b.output, Some(&b.channels))),
+                Err(Failed::Unsupported(e)) => {
+                    fit_unsupported = Some(e);
+                    None
+                }
+                Err(Failed::Error(e)) => {
+                    println!("  {tag} failed: {e}");
+                    None
+                }
+            }
+        };
+        let fit_flags = |rest: &[&str]| {
+            ["--keys", "fit"]
+                .iter()
+                .chain(rest)
+                .map(|s| s.to_string())
+                .collect::<Vec<_>>()
+        };
+        if let Some(r) = fit("fit", fit_flags(&[])) {
+            print_row("fit", &r, length);
+        }
+        let mut fewer_than_transform = None;
+        if let Some(t) = &transformed {
+            let tolerance = format!("{:e}", t.error.max(f64::MIN_POSITIVE));
+            if let Some(r) = fit("fit_at", fit_flags(&["--tolerance", &tolerance])) {
+                print_row("fit @ gltf-transform", &r, length);
+                // One f32 step at the file's largest coordinate: below it, errors are rounding.
+                let within = r.error <= t.error + ulp;
+                let fewest = corners as usize + 2 * exact.len();
+                let fewer = r.keys < t.keys || (r.keys == t.keys && r.keys <= fewest);
+                println!(
+                    "  goal: {} keys {} {} of gltf-transform, error {:.2e} {} {:.2e}: {}",
+                    r.keys,
+                    if r.keys < t.keys {
+                        "<"
+                    } else if r.keys == t.keys {
+                        "="
+                    } else {
+                        ">"
+                    },
+                    t.keys,
+                    r.error,
+                    if within { "≤" } else { ">" },
+                    t.error,
+                    if within && fewer { "met" } else { "NOT met" },
+                );
+                fewer_than_transform = Some(within && fewer);
+            }
+        }
+        let cubic = ["--interpolation".to_string(), "cubic".to_string()];
+        let grid_cubic = bake(&input.path, &out("grid_cubic"), input.speed, &cubic)
+            .ok()
+            .map(|b| row(&b.output, None));
+        if let Some(g) = &grid_cubic {
+            print_row("grid cubic", g, length);
+        }
+        let tolerance = format!("{:e}", 1e-3 * length);
+        let mut cubic_third = None;
+        if let Some(r) = fit(
+            "fit_cubic",
+            fit_flags(&["--interpolation", "cubic", "--tolerance", &tolerance]),
+        ) {
+            print_row("fit cubic @ 1e-3 L", &r, length);
+            if let Some(g) = &grid_cubic {
+                let met = 3 * r.keys <= g.keys;
+                println!(
+                    "  goal: {} keys {} 1/3 of grid cubic's {}: {}",
+                    r.keys,
+                    if met { "≤" } else { ">" },
+                    g.keys,
+                    if met { "met" } else { "NOT met" },
+                );
+                cubic_third = Some(met);
+            }
+        }
+        goals.push((
+            name.clone(),
+            Goals {
+                fewer_than_transform,
+                cubic_third,
+            },
+        ));
+    }
+    if !unbaked.is_empty() {
+        println!(
+            "NOTE: no translation channel baked (nothing to measure; a followed mover's source is \
+             a spline, not a channel) in {}",
+            unbaked.join(", ")
+        );
+    }
+    if let Some(e) = &fit_unsupported {
+        println!("NOTE: the fit rows are skipped: this arcbake has no --keys fit ({e})");
+    }
+    if let Some(keep) = std::env::var_os("ARCBAKE_BENCH_KEEP") {
+        for entry in std::fs::read_dir(dir.path()).expect("the outputs") {
+            let p = entry.expect("an output").path();
+            std::fs::copy(&p, Path::new(&keep).join(p.file_name().unwrap())).expect("keep a copy");
+        }
+    }
+
+    println!();
+    let verdict = |f: fn(&Goals) -> Option<bool>| {
+        let measured: Vec<_> = goals
+            .iter()
+            .filter_map(|(n, g)| f(g).map(|m| (n, m)))
+            .collect();
+        let failed: Vec<_> = measured
+            .iter()
+            .filter(|(_, m)| !m)
+            .map(|(n, _)| n.as_str())
+            .collect();
+        if measured.is_empty() {
+            "not measured".to_string()
+        } else if failed.is_empty() {
+            format!("met on all {} files", measured.len())
+        } else {
+            format!(
+                "NOT met on {} of {} files: {}",
+                failed.len(),
+                measured.len(),
+                failed.join(", ")
+            )
+        }
+    };
+    println!(
+        "goal: fit within glTF-Transform's error with fewer keys than it: {}",
+        verdict(|g| g.fewer_than_transform)
+    );
+    println!(
+        "goal: fit cubic at 1e-3 of the path length with at most 1/3 of grid cubic's keys: {}",
+        verdict(|g| g.cubic_third)
+    );
+}
