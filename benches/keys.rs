@@ -532,10 +532,19 @@ fn print_row(mode: &str, row: &Row, length: f64) {
     );
 }
 
-/// A goal on one file: `Some(true)` met, `Some(false)` not, `None` not measured.
+/// How a goal came out on one file.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Verdict {
+    Met,
+    /// As many keys as the other, within its error: no better, no worse.
+    Tie,
+    NotMet,
+}
+
+/// The goals on one file (`None`: not measured).
 struct Goals {
-    fewer_than_transform: Option<bool>,
-    cubic_third: Option<bool>,
+    fewer_than_transform: Option<Verdict>,
+    cubic_third: Option<Verdict>,
 }
 
 fn main() {
@@ -667,8 +676,13 @@ fn main() {
                 print_row("fit @ gltf-transform", &r, length);
                 // One f32 step at the file's largest coordinate: below it, errors are rounding.
                 let within = r.error <= t.error + ulp;
-                let fewest = corners as usize + 2 * exact.len();
-                let fewer = r.keys < t.keys || (r.keys == t.keys && r.keys <= fewest);
+                let verdict = if !within || r.keys > t.keys {
+                    Verdict::NotMet
+                } else if r.keys == t.keys {
+                    Verdict::Tie
+                } else {
+                    Verdict::Met
+                };
                 println!(
                     "  goal: {} keys {} {} of gltf-transform, error {:.2e} {} {:.2e}: {}",
                     r.keys,
@@ -683,9 +697,13 @@ fn main() {
                     r.error,
                     if within { "≤" } else { ">" },
                     t.error,
-                    if within && fewer { "met" } else { "NOT met" },
+                    match verdict {
+                        Verdict::Met => "met",
+                        Verdict::Tie => "tie (the same keys)",
+                        Verdict::NotMet => "NOT met",
+                    },
                 );
-                fewer_than_transform = Some(within && fewer);
+                fewer_than_transform = Some(verdict);
             }
         }
         let cubic = ["--interpolation".to_string(), "cubic".to_string()];
@@ -711,7 +729,7 @@ fn main() {
                     g.keys,
                     if met { "met" } else { "NOT met" },
                 );
-                cubic_third = Some(met);
+                cubic_third = Some(if met { Verdict::Met } else { Verdict::NotMet });
             }
         }
         goals.push((
@@ -740,28 +758,30 @@ fn main() {
     }
 
     println!();
-    let verdict = |f: fn(&Goals) -> Option<bool>| {
+    let verdict = |f: fn(&Goals) -> Option<Verdict>| {
         let measured: Vec<_> = goals
             .iter()
-            .filter_map(|(n, g)| f(g).map(|m| (n, m)))
+            .filter_map(|(n, g)| f(g).map(|v| (n.as_str(), v)))
             .collect();
-        let failed: Vec<_> = measured
-            .iter()
-            .filter(|(_, m)| !m)
-            .map(|(n, _)| n.as_str())
-            .collect();
+        let with = |v: Verdict| -> Vec<&str> {
+            measured.iter().filter(|m| m.1 == v).map(|m| m.0).collect()
+        };
+        let (ties, failed) = (with(Verdict::Tie), with(Verdict::NotMet));
         if measured.is_empty() {
-            "not measured".to_string()
-        } else if failed.is_empty() {
-            format!("met on all {} files", measured.len())
-        } else {
-            format!(
-                "NOT met on {} of {} files: {}",
-                failed.len(),
-                measured.len(),
-                failed.join(", ")
-            )
+            return "not measured".to_string();
         }
+        let mut out = format!(
+            "met on {} of {} files",
+            with(Verdict::Met).len(),
+            measured.len()
+        );
+        if !ties.is_empty() {
+            out += &format!("; the same keys on {}: {}", ties.len(), ties.join(", "));
+        }
+        if !failed.is_empty() {
+            out += &format!("; NOT met on {}: {}", failed.len(), failed.join(", "));
+        }
+        out
     };
     println!(
         "goal: fit within glTF-Transform's error with fewer keys than it: {}",
