@@ -32,7 +32,9 @@
 //! [`arcbake::reparameterize`] at arc-length accuracy 1e-10 with the same speed curve.
 //!
 //! The goals printed at the end: on every file, `fit @ gltf-transform` is within
-//! glTF-Transform's error with fewer keys than it; and `fit cubic` at 1e-3 of the path length
+//! glTF-Transform's error (to one `f32` step at the file's largest coordinate, below which
+//! errors are the rounding of stored positions) with fewer keys than it (the same keys is a
+//! tie); and `fit cubic` at 1e-3 of the path length
 //! has at most a third of `grid cubic`'s keys. `ARCBAKE_BENCH_KEEP=DIR` keeps the outputs;
 //! `ARCBAKE_BENCH_CHANNELS=1` prints every channel's keys and error too.
 
@@ -695,7 +697,13 @@ fn main() {
                     },
                     t.keys,
                     r.error,
-                    if within { "≤" } else { ">" },
+                    if r.error <= t.error {
+                        "≤"
+                    } else if within {
+                        "≤ (to one f32 step)"
+                    } else {
+                        ">"
+                    },
                     t.error,
                     match verdict {
                         Verdict::Met => "met",
