@@ -5,9 +5,12 @@
 //!
 //! The fitter is greedy: from each key it reaches as far as the error allows (a doubling
 //! search, then bisection), which is optimal for a feasibility test that holds on every
-//! sub-interval of a feasible one. Times where the motion is not smooth (a polyline's corners,
-//! the instants a source key is reached) are always keys. Every interval is then verified at
-//! [`VERIFY_POINTS`] instants and halved where it fails, so the stated bound holds at those.
+//! sub-interval of a feasible one. Times where the motion is not smooth and must be keys (a
+//! polyline's sharp corners, the instants a source key is reached) are `breaks`; times where it
+//! turns a little (`kinks`: shallow corners a key need not sit on) are measured in every interval
+//! that spans them, where a chord strays most. Every interval is then verified at
+//! [`VERIFY_POINTS`] instants (and its kinks) and halved where it fails, so the stated bound
+//! holds at those, with the key values rounded to `f32` as a sampler stores them.
 
 use glam::DVec3;
 
@@ -24,7 +27,7 @@ const BISECTIONS: usize = 24;
 
 /// The search for the farthest reach stops once the bracket is this fraction of the reach:
 /// a key at most this much closer than the farthest possible one.
-const REACH_PRECISION: f64 = 1e-3;
+const REACH_PRECISION: f64 = 1e-2;
 
 /// How a fitted motion is played between its keys.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -35,10 +38,43 @@ pub enum Played {
     Cubic,
 }
 
-/// A fit that would need more keys than it was allowed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("the fit needs more than {0} keys")]
-pub struct TooManyKeys(pub usize);
+/// The exact motion a fit follows, as a function of time (seconds).
+///
+/// A closure `Fn(t, side) -> (position, velocity)` is one (its [`Exact::exact_between`] is
+/// never true).
+pub trait Exact {
+    /// The position at `t`.
+    fn position(&self, t: f64) -> DVec3;
+    /// The velocity at `t`, taken on `side` (it differs only at breaks).
+    fn velocity(&self, t: f64, side: Side) -> DVec3;
+    /// Whether the motion is known to be linear in time over `[a, b]` (constant speed on one
+    /// straight line), so that both playbacks reproduce it exactly and nothing need be measured.
+    fn exact_between(&self, _a: f64, _b: f64) -> bool {
+        false
+    }
+}
+
+impl<F: Fn(f64, Side) -> (DVec3, DVec3)> Exact for F {
+    fn position(&self, t: f64) -> DVec3 {
+        self(t, Side::After).0
+    }
+    fn velocity(&self, t: f64, side: Side) -> DVec3 {
+        self(t, side).1
+    }
+}
+
+/// Why a fit failed.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum Unfit {
+    /// More keys would be needed than were allowed.
+    #[error("the fit needs more than {0} keys")]
+    TooManyKeys(usize),
+    /// Some interval stays further than the tolerance from the motion (by this much) however
+    /// finely `f32` time splits it: the tolerance is below what the motion's computation or
+    /// `f32` storage resolves.
+    #[error("the fit stays {0:e} from the motion where f32 time cannot split it further")]
+    Unreachable(f64),
+}
 
 /// The result of a fit.
 #[derive(Clone, Debug, PartialEq)]
@@ -46,41 +82,47 @@ pub struct Fitted {
     /// Key times, seconds, strictly increasing, each an `f32` (as a sampler stores it), from
     /// the start to the end of the motion.
     pub times: Vec<f64>,
-    /// Largest distance between the played and the exact motion, over [`VERIFY_POINTS`]
-    /// instants in every key interval.
+    /// Largest distance between the played (key values rounded to `f32`) and the exact motion,
+    /// over [`VERIFY_POINTS`] instants in every key interval and its kinks; at most the
+    /// tolerance.
     pub max_error: f64,
 }
 
-/// Fits keys to `motion` (position and velocity at a time, seconds; the velocity taken on the
-/// given side, which matters only at `breaks`) over `[t0, t1]` so that it
-/// is played within `tolerance` (scene units) of it, with a key at every time of `breaks`
-/// inside the range. Times are rounded to `f32`; two that round to one `f32` are one key.
+/// The times of a fit's search: where keys must go and where else the error peaks.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Marks<'a> {
+    /// Times that are always keys (sharp corners, where source keys are reached).
+    pub breaks: &'a [f64],
+    /// Times, sorted, where the motion turns a little: measured in every interval spanning
+    /// them, not forced to be keys.
+    pub kinks: &'a [f64],
+}
+
+/// Fits keys to `motion` over `[t0, t1]` so that it is played within `tolerance` (scene units)
+/// of it, with a key at every time of `marks.breaks` inside the range. Times are rounded to
+/// `f32`; two that round to one `f32` are one key.
 ///
 /// `tolerance` must be positive and `t0 < t1`; otherwise (or when `t0` and `t1` round to one
 /// `f32`) the result has the keys at `t0` and `t1` alone.
 ///
-/// Cost: about `SEARCH_POINTS × 20` evaluations of `motion` per key written, plus
-/// [`VERIFY_POINTS`] per interval.
+/// Cost: about `SEARCH_POINTS × 8` evaluations of `motion` per key written, plus
+/// [`VERIFY_POINTS`] per interval; none where [`Exact::exact_between`] says so.
 ///
 /// # Errors
 ///
-/// [`TooManyKeys`] as soon as more than `max_keys` keys would be needed (a tolerance too fine
-/// for the motion, down to `f32` time steps).
-#[allow(
-    clippy::too_many_arguments,
-    reason = "the motion, its range and the fit's three terms"
-)]
+/// [`Unfit::TooManyKeys`] as soon as more than `max_keys` keys would be needed;
+/// [`Unfit::Unreachable`] when an interval cannot be brought within the tolerance.
 pub fn fit(
-    motion: &impl Fn(f64, Side) -> (DVec3, DVec3),
-    breaks: &[f64],
-    t0: f64,
-    t1: f64,
+    motion: &impl Exact,
+    marks: Marks<'_>,
+    (t0, t1): (f64, f64),
     tolerance: f64,
     played: Played,
     max_keys: usize,
-) -> Result<Fitted, TooManyKeys> {
+) -> Result<Fitted, Unfit> {
     let (t0, t1) = (f32_time(t0), f32_time(t1));
-    let mut stops: Vec<f64> = breaks
+    let mut stops: Vec<f64> = marks
+        .breaks
         .iter()
         .map(|&t| f32_time(t))
         .filter(|&t| t > t0 && t < t1)
@@ -99,6 +141,12 @@ pub fn fit(
             max_error: 0.0,
         });
     }
+    let kinks: Vec<f64> = marks.kinks.iter().map(|&t| f32_time(t)).collect();
+    let probe = Probe {
+        motion,
+        kinks: &kinks,
+        played,
+    };
     // Search to a little less than the tolerance, so the verification rarely has to split.
     let target = tolerance * 0.9;
     // The last reach, as the first step of the next search: the motion changes slowly.
@@ -107,30 +155,76 @@ pub fn fit(
         let (a, b) = (w[0], w[1]);
         let mut from = a;
         while from < b {
-            let to = reach(motion, from, b, target, played, last_step);
+            let to = reach(&probe, from, b, target, last_step);
             last_step = Some(to - from);
             times.push(to);
             if times.len() > max_keys {
-                return Err(TooManyKeys(max_keys));
+                return Err(Unfit::TooManyKeys(max_keys));
             }
             from = to;
         }
     }
-    verify(motion, &times, tolerance, played, max_keys)
+    let fitted = verify(&probe, &times, tolerance, max_keys)?;
+    if fitted.max_error > tolerance {
+        return Err(Unfit::Unreachable(fitted.max_error));
+    }
+    Ok(fitted)
+}
+
+/// What the error of an interval is measured with.
+struct Probe<'a, M: Exact> {
+    motion: &'a M,
+    kinks: &'a [f64],
+    played: Played,
+}
+
+impl<M: Exact> Probe<'_, M> {
+    /// The largest distance between the played and the exact motion at `points` evenly spaced
+    /// instants strictly inside `[a, b]` and at the kinks inside it, with the played key values
+    /// and tangents rounded to `f32` as a sampler stores them.
+    fn error(&self, a: f64, b: f64, points: usize) -> f64 {
+        if self.motion.exact_between(a, b) {
+            return 0.0;
+        }
+        let m = self.motion;
+        let stored = |v: DVec3| v.as_vec3().as_dvec3();
+        let (pa, pb) = (stored(m.position(a)), stored(m.position(b)));
+        let h = b - a;
+        let (va, vb) = match self.played {
+            Played::Linear => (DVec3::ZERO, DVec3::ZERO),
+            Played::Cubic => (
+                stored(m.velocity(a, Side::After)) * h,
+                stored(m.velocity(b, Side::Before)) * h,
+            ),
+        };
+        let at = |s: f64| {
+            let shown = match self.played {
+                Played::Linear => pa.lerp(pb, s),
+                Played::Cubic => hermite(pa, va, pb, vb, s),
+            };
+            shown.distance(m.position(a + s * h))
+        };
+        let lo = self.kinks.partition_point(|&k| k <= a);
+        let hi = self.kinks.partition_point(|&k| k < b);
+        let kinks = self.kinks[lo..hi].iter().map(|&k| at((k - a) / h));
+        (1..=points)
+            .map(|i| at(i as f64 / (points + 1) as f64))
+            .chain(kinks)
+            .fold(0.0, f64::max)
+    }
 }
 
 /// The farthest `f32` time in `(from, end]` whose interval from `from` is within `target`
 /// (within [`REACH_PRECISION`] of the farthest), searched from a first step of `hint` seconds
 /// (the previous key's reach) or a 1024th of the range.
-fn reach(
-    motion: &impl Fn(f64, Side) -> (DVec3, DVec3),
+fn reach<M: Exact>(
+    probe: &Probe<'_, M>,
     from: f64,
     end: f64,
     target: f64,
-    played: Played,
     hint: Option<f64>,
 ) -> f64 {
-    let ok = |to: f64| interval_error(motion, from, to, SEARCH_POINTS, played) <= target;
+    let ok = |to: f64| probe.error(from, to, SEARCH_POINTS) <= target;
     if ok(end) {
         return end;
     }
@@ -203,13 +297,12 @@ fn reach(
 
 /// Checks every interval at [`VERIFY_POINTS`] instants, halving those that exceed
 /// `tolerance` (while they can be halved in `f32`), and returns the largest error left.
-fn verify(
-    motion: &impl Fn(f64, Side) -> (DVec3, DVec3),
+fn verify<M: Exact>(
+    probe: &Probe<'_, M>,
     times: &[f64],
     tolerance: f64,
-    played: Played,
     max_keys: usize,
-) -> Result<Fitted, TooManyKeys> {
+) -> Result<Fitted, Unfit> {
     let mut out = Vec::with_capacity(times.len());
     let mut max_error: f64 = 0.0;
     let mut stack: Vec<(f64, f64)> = Vec::new();
@@ -217,7 +310,7 @@ fn verify(
     for w in times.windows(2) {
         stack.push((w[0], w[1]));
         while let Some((a, b)) = stack.pop() {
-            let e = interval_error(motion, a, b, VERIFY_POINTS, played);
+            let e = probe.error(a, b, VERIFY_POINTS);
             let mid = f32_time((a + b) / 2.0);
             if e > tolerance && mid > a && mid < b {
                 stack.push((mid, b));
@@ -226,7 +319,7 @@ fn verify(
                 max_error = max_error.max(e);
                 out.push(b);
                 if out.len() > max_keys {
-                    return Err(TooManyKeys(max_keys));
+                    return Err(Unfit::TooManyKeys(max_keys));
                 }
             }
         }
@@ -235,30 +328,6 @@ fn verify(
         times: out,
         max_error,
     })
-}
-
-/// The largest distance between the played and the exact motion at `points` evenly spaced
-/// instants strictly inside `[a, b]`.
-fn interval_error(
-    motion: &impl Fn(f64, Side) -> (DVec3, DVec3),
-    a: f64,
-    b: f64,
-    points: usize,
-    played: Played,
-) -> f64 {
-    let (pa, va) = motion(a, Side::After);
-    let (pb, vb) = motion(b, Side::Before);
-    let h = b - a;
-    (1..=points)
-        .map(|i| {
-            let s = i as f64 / (points + 1) as f64;
-            let shown = match played {
-                Played::Linear => pa.lerp(pb, s),
-                Played::Cubic => hermite(pa, va * h, pb, vb * h, s),
-            };
-            shown.distance(motion(a + s * h, Side::After).0)
-        })
-        .fold(0.0, f64::max)
 }
 
 /// The cubic Hermite curve at `s ∈ [0, 1]` with end points `p0`, `p1` and end derivatives (with
@@ -314,7 +383,14 @@ mod tests {
     ) -> f64 {
         f.times
             .windows(2)
-            .map(|w| interval_error(motion, w[0], w[1], 1000, played))
+            .map(|w| {
+                Probe {
+                    motion,
+                    kinks: &[],
+                    played,
+                }
+                .error(w[0], w[1], 1000)
+            })
             .fold(0.0, f64::max)
     }
 
@@ -329,7 +405,18 @@ mod tests {
             }
         };
         for played in [Played::Linear, Played::Cubic] {
-            let f = fit(&motion, &[3.0], 0.0, 7.0, 1e-6, played, usize::MAX).unwrap();
+            let f = fit(
+                &motion,
+                Marks {
+                    breaks: &[3.0],
+                    kinks: &[],
+                },
+                (0.0, 7.0),
+                1e-6,
+                played,
+                usize::MAX,
+            )
+            .unwrap();
             assert_eq!(f.times, [0.0, 3.0, 7.0], "{played:?}");
             assert!(f.max_error < 1e-12);
         }
@@ -339,7 +426,18 @@ mod tests {
     fn a_circle_gets_near_the_fewest_chords() {
         let (r, tol) = (10.0, 1e-3);
         let motion = circle(r, 8.0);
-        let f = fit(&motion, &[], 0.0, 8.0, tol, Played::Linear, usize::MAX).unwrap();
+        let f = fit(
+            &motion,
+            Marks {
+                breaks: &[],
+                kinks: &[],
+            },
+            (0.0, 8.0),
+            tol,
+            Played::Linear,
+            usize::MAX,
+        )
+        .unwrap();
         // The sagitta of a chord over angle θ is r(1 − cos(θ/2)): at least this many chords.
         let fewest = (TAU / (2.0 * (1.0 - tol / r).acos())).ceil() as usize;
         let chords = f.times.len() - 1;
@@ -356,8 +454,30 @@ mod tests {
     #[test]
     fn cubic_keys_are_far_fewer_than_linear_ones() {
         let motion = circle(10.0, 8.0);
-        let linear = fit(&motion, &[], 0.0, 8.0, 1e-4, Played::Linear, usize::MAX).unwrap();
-        let cubic = fit(&motion, &[], 0.0, 8.0, 1e-4, Played::Cubic, usize::MAX).unwrap();
+        let linear = fit(
+            &motion,
+            Marks {
+                breaks: &[],
+                kinks: &[],
+            },
+            (0.0, 8.0),
+            1e-4,
+            Played::Linear,
+            usize::MAX,
+        )
+        .unwrap();
+        let cubic = fit(
+            &motion,
+            Marks {
+                breaks: &[],
+                kinks: &[],
+            },
+            (0.0, 8.0),
+            1e-4,
+            Played::Cubic,
+            usize::MAX,
+        )
+        .unwrap();
         assert!(
             cubic.times.len() * 5 < linear.times.len(),
             "{} vs {}",
@@ -377,7 +497,18 @@ mod tests {
             )
         };
         for tol in [1e-2, 1e-3, 1e-5] {
-            let f = fit(&motion, &[], 0.0, 2.0, tol, Played::Linear, usize::MAX).unwrap();
+            let f = fit(
+                &motion,
+                Marks {
+                    breaks: &[],
+                    kinks: &[],
+                },
+                (0.0, 2.0),
+                tol,
+                Played::Linear,
+                usize::MAX,
+            )
+            .unwrap();
             let dense = dense_error(&motion, &f, Played::Linear);
             assert!(dense <= tol * 1.001, "{tol}: {dense}");
             // Chords of length h stray by h²|x''|/8, so at least ∫ √(|x''| / 8 tol) dt of them.
@@ -404,23 +535,45 @@ mod tests {
     fn degenerate_ranges_give_their_ends() {
         let motion = circle(1.0, 1.0);
         assert_eq!(
-            fit(&motion, &[], 0.0, 1.0, 0.0, Played::Linear, 8)
-                .unwrap()
-                .times,
+            fit(
+                &motion,
+                Marks {
+                    breaks: &[],
+                    kinks: &[]
+                },
+                (0.0, 1.0),
+                0.0,
+                Played::Linear,
+                8
+            )
+            .unwrap()
+            .times,
             [0.0, 1.0]
         );
         assert_eq!(
-            fit(&motion, &[], 1.0, 1.0, 1e-3, Played::Linear, 8)
-                .unwrap()
-                .times,
+            fit(
+                &motion,
+                Marks {
+                    breaks: &[],
+                    kinks: &[]
+                },
+                (1.0, 1.0),
+                1e-3,
+                Played::Linear,
+                8
+            )
+            .unwrap()
+            .times,
             [1.0]
         );
         assert_eq!(
             fit(
                 &motion,
-                &[0.5, 2.0, -1.0],
-                0.0,
-                1.0,
+                Marks {
+                    breaks: &[0.5, 2.0, -1.0],
+                    kinks: &[]
+                },
+                (0.0, 1.0),
                 f64::NAN,
                 Played::Linear,
                 8
@@ -436,10 +589,31 @@ mod tests {
         let motion = circle(10.0, 8.0);
         // About 700 chords are needed at 1e-4 (see the circle test): 100 are not enough.
         assert_eq!(
-            fit(&motion, &[], 0.0, 8.0, 1e-4, Played::Linear, 100),
-            Err(TooManyKeys(100))
+            fit(
+                &motion,
+                Marks {
+                    breaks: &[],
+                    kinks: &[]
+                },
+                (0.0, 8.0),
+                1e-4,
+                Played::Linear,
+                100
+            ),
+            Err(Unfit::TooManyKeys(100))
         );
-        let f = fit(&motion, &[], 0.0, 8.0, 1e-4, Played::Linear, 10_000).unwrap();
+        let f = fit(
+            &motion,
+            Marks {
+                breaks: &[],
+                kinks: &[],
+            },
+            (0.0, 8.0),
+            1e-4,
+            Played::Linear,
+            10_000,
+        )
+        .unwrap();
         assert!(f.times.len() > 100 && f.times.len() < 10_000);
     }
 }

@@ -285,3 +285,26 @@ fn many_keys_on_one_path_are_evenly_spaced() {
     });
     assert!(loose > 2e-4, "{loose:e} vs {held:e}");
 }
+
+/// A corner that turns so little that its vertex lies within the tolerance of its neighbours'
+/// chord need not be a key: the fit measures the error where it is reached, so the interval
+/// across it is held to the tolerance there too, where a chord strays most.
+#[test]
+fn shallow_corners_are_measured_not_forced() {
+    // 20 keys along x, each 1 unit, with every other one raised by 1e-5: 19 shallow corners.
+    let times: Vec<f32> = (0..20).map(|i| i as f32 * 0.25).collect();
+    let values: Vec<Vec3> = (0..20)
+        .map(|i| Vec3::new(i as f32, if i % 2 == 1 { 1e-5 } else { 0.0 }, 0.0))
+        .collect();
+    let source = Track::linear(times, values).unwrap();
+    let opts = fitted("constant", OutputInterpolation::Linear, Some(1e-4));
+    let out = reparameterize(&source, &opts).unwrap();
+    assert_eq!(out.track.len(), 2, "{:?}", out.track.times());
+    let e = dense_error(&source, &out.track, &opts.speed);
+    assert!(e <= 1e-4, "{e:e}");
+    // Finer than the corners' 1e-5, every corner is a key again, each exactly.
+    let opts = fitted("constant", OutputInterpolation::Linear, Some(1e-6));
+    let out = reparameterize(&source, &opts).unwrap();
+    assert_eq!(out.track.len(), 20);
+    assert_eq!(out.track.values(), source.values());
+}

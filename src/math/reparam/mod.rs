@@ -157,8 +157,9 @@ impl ReparamOptions {
                  would be cut; ask for a longer motion"
             )),
             Skip::ToleranceTooFine => Some(format!(
-                "{} needs more keys than the grid would write at {} fps (its 30 fps grid \
-                 refined, the most --max-output allows for); ask for a larger tolerance or \
+                "{} is finer than the motion can be fitted to: it would need more keys than \
+                 the grid would write at {} fps (refined, the most --max-output allows for), \
+                 or it is below what 32-bit floats store; ask for a larger tolerance or \
                  --keys grid",
                 match self.tolerance {
                     Some(d) => format!("the tolerance asked for (--tolerance {})", short_number(d)),
@@ -183,7 +184,8 @@ impl ReparamOptions {
     /// The relative accuracy the arc-length table of `source` (along `path`) is built to:
     /// `accuracy`, and with `spacing_accuracy` at most that fraction of the mean grid spacing
     /// `L / (duration × fps)` (a velocity's duration taken from the path's length bound, at
-    /// least its length), never below 1e-12.
+    /// least its length), and with a fit's `tolerance` at most 5 % of it (over the length
+    /// bound); never below 1e-12.
     fn table_accuracy(&self, source: &Source<'_>, path: &Path) -> f64 {
         let Some(fraction) = self.spacing_accuracy.filter(|f| *f > 0.0) else {
             return self.accuracy;
@@ -194,10 +196,18 @@ impl ReparamOptions {
             Timing::Velocity(v) => path.length_bound() / v,
         };
         let intervals = duration * self.fps;
-        if !(intervals > 1.0 && intervals.is_finite()) {
-            return self.accuracy;
+        let mut accuracy = self.accuracy;
+        if intervals > 1.0 && intervals.is_finite() {
+            accuracy = accuracy.min((fraction / intervals).max(1e-12));
         }
-        self.accuracy.min((fraction / intervals).max(1e-12))
+        // A fit's tolerance is of the motion as computed: the table must be finer than it.
+        if let (KeyMode::Fit, Some(d)) = (self.keys, self.tolerance) {
+            let bound = path.length_bound();
+            if bound > 0.0 {
+                accuracy = accuracy.min((0.05 * d / bound).max(1e-12));
+            }
+        }
+        accuracy
     }
 
     /// The timing asked for, naming its option: `--duration 1e-30 s`.
@@ -286,9 +296,10 @@ pub enum Skip {
     /// end of the floating-point range) that their differences overflow.
     #[error("the path's length overflows: its coordinates are too large to measure it")]
     LengthOverflow,
-    /// With [`KeyMode::Fit`], the motion would need more keys at the tolerance asked than the grid
-    /// would write (refined): the tolerance is too fine for it.
-    #[error("the tolerance asked for needs more keys than the grid would write")]
+    /// With [`KeyMode::Fit`], the motion would need more keys at the tolerance asked than the
+    /// grid would write (refined), or cannot be brought within it where `f32` time cannot split
+    /// an interval further: the tolerance is too fine for it.
+    #[error("the tolerance asked for is finer than the motion can be fitted to")]
     ToleranceTooFine,
     /// Two corners of the path (or a corner and an end) at different places would be reached
     /// at one `f32` time, so one of them would be cut.
@@ -494,7 +505,7 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
         }
         KeyMode::Fit => {
             let (keys, error) =
-                fitted::fit_keys(&motion, source.corners, &reach, &span, options, n)?;
+                fitted::fit_keys(&motion, source.corners, &reach, &span, options, &vertices)?;
             (keys, Some(error), 0)
         }
     };
@@ -680,7 +691,8 @@ fn cubic_track(
                     Side::Before
                 };
                 let t = f64::from(key.sample.time);
-                key.rate = motion.state(t, side, &hint).1.length();
+                let (_, u) = motion.position(t, &hint);
+                key.rate = motion.velocity(t, u, side).length();
             }
         }
         (keys, 0.0)

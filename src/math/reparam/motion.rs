@@ -84,16 +84,22 @@ impl Motion<'_> {
         )
     }
 
-    /// The exact motion at `t` seconds (clamped to its span): position and velocity `dP/dt`,
-    /// the direction taken on `side` (it differs at corners). Where `S'` is infinite (a
-    /// vertical `cubic-bezier` end) the speed is the one-sided difference of `S` over 1e-6 of
-    /// the duration. `hint` carries the table search from one call to the next.
-    pub(super) fn state(&self, t: f64, side: Side, hint: &Cell<usize>) -> (DVec3, DVec3) {
+    /// The exact position at `t` seconds (clamped to the motion's span) and its path
+    /// parameter; `hint` carries the table search from one call to the next.
+    pub(super) fn position(&self, t: f64, hint: &Cell<usize>) -> (DVec3, f64) {
         let tau = ((t - self.t0) / self.duration).clamp(0.0, 1.0);
         let s = self.speed.eval(tau) * self.length;
         let mut h = hint.get();
         let u = self.table.inv_arclen_near(s, &mut h);
         hint.set(h);
+        (self.path.eval(u), u)
+    }
+
+    /// The exact velocity `dP/dt` at `t` seconds at path parameter `u`, the direction taken on
+    /// `side` (it differs at corners). Where `S'` is infinite (a vertical `cubic-bezier` end)
+    /// the speed is the one-sided difference of `S` over 1e-6 of the duration.
+    pub(super) fn velocity(&self, t: f64, u: f64, side: Side) -> DVec3 {
+        let tau = ((t - self.t0) / self.duration).clamp(0.0, 1.0);
         let mut rate = self.speed.deriv(tau) * self.length / self.duration;
         if !rate.is_finite() {
             let d = 1e-6;
@@ -112,7 +118,7 @@ impl Motion<'_> {
             .unit_tangent(u, side)
             .or_else(|| self.path.unit_tangent(u, Side::After))
             .unwrap_or(DVec3::ZERO);
-        (self.path.eval(u), dir * rate)
+        dir * rate
     }
 
     /// Tangents `dP/dt = T̂ · L·S'(τ)/duration`, with the direction of motion taken before and
