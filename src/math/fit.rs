@@ -148,7 +148,7 @@ pub fn fit(
         played,
     };
     // Search to a little less than the tolerance, so the verification rarely has to split.
-    let target = tolerance * 0.9;
+    let target = tolerance * 0.98;
     // The last reach, as the first step of the next search: the motion changes slowly.
     let mut last_step = None;
     for w in stops.windows(2) {
