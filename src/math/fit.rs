@@ -206,7 +206,17 @@ impl<M: Exact> Probe<'_, M> {
         };
         let lo = self.kinks.partition_point(|&k| k <= a);
         let hi = self.kinks.partition_point(|&k| k < b);
-        let kinks = self.kinks[lo..hi].iter().map(|&k| at((k - a) / h));
+        // The search tests at most `2 × points` kinks, evenly picked (what it misses the
+        // verification, which tests every kink, catches).
+        let every = if points < VERIFY_POINTS {
+            (hi - lo).div_ceil(2 * points).max(1)
+        } else {
+            1
+        };
+        let kinks = self.kinks[lo..hi]
+            .iter()
+            .step_by(every)
+            .map(|&k| at((k - a) / h));
         (1..=points)
             .map(|i| at(i as f64 / (points + 1) as f64))
             .chain(kinks)
@@ -217,6 +227,11 @@ impl<M: Exact> Probe<'_, M> {
 /// The farthest `f32` time in `(from, end]` whose interval from `from` is within `target`
 /// (within [`REACH_PRECISION`] of the farthest), searched from a first step of `hint` seconds
 /// (the previous key's reach) or a 1024th of the range.
+///
+/// Each candidate is predicted from the last one measured, as the error of a short interval
+/// grows as a power of its length (the square for chords, the fourth power for Hermite
+/// curves), and kept inside the bracket of the farthest success and the nearest failure
+/// (halving it where a prediction would leave it), so a few tests usually suffice.
 fn reach<M: Exact>(
     probe: &Probe<'_, M>,
     from: f64,
@@ -224,66 +239,58 @@ fn reach<M: Exact>(
     target: f64,
     hint: Option<f64>,
 ) -> f64 {
-    let ok = |to: f64| probe.error(from, to, SEARCH_POINTS) <= target;
-    if ok(end) {
+    let error = |to: f64| probe.error(from, to, SEARCH_POINTS);
+    // The rest of the stretch in one interval, unless it is far beyond the last reach.
+    let mut near = hint.is_none_or(|h| end - from <= 16.0 * h);
+    if near && error(end) <= target {
         return end;
     }
-    let first = hint
+    let power = match probe.played {
+        Played::Linear => 2.0,
+        Played::Cubic => 4.0,
+    };
+    // A bracket [good, bad]: good within the target (or `from`), bad beyond it (or `end`).
+    let (mut good, mut bad) = (from, end);
+    let mut step = hint
         .filter(|h| *h > 0.0)
         .unwrap_or((end - from) / 1024.0)
         .min(end - from);
-    // A bracket [good, bad]: good within the target (or `from`), bad beyond it (or `end`).
-    let mut good = from;
-    let mut bad = end;
-    let t = f32_time(from + first);
-    if t > from && t < end && ok(t) {
-        // Doubling until a step fails or reaches the end.
-        good = t;
-        let mut step = first;
-        loop {
-            step *= 2.0;
-            let t = f32_time(from + step);
-            if t >= end {
-                break;
+    for _ in 0..BISECTIONS + 16 {
+        if good > from && bad - good <= REACH_PRECISION * (good - from) {
+            break;
+        }
+        let mut t = f32_time(from + step);
+        if t >= end && !near {
+            // The prediction reaches the end, which was not tested: test it.
+            near = true;
+            if error(end) <= target {
+                return end;
             }
-            if ok(t) {
-                good = t;
+        }
+        if !(t > good && t < bad) {
+            // A prediction outside the bracket: halve it (on a log scale before any success).
+            t = if good > from {
+                f32_time((good + bad) / 2.0)
             } else {
-                bad = t;
+                f32_time(from + (bad - from) / 8.0)
+            };
+            if !(t > good && t < bad) {
                 break;
             }
         }
-    } else {
-        // Halving until a step is within the target.
-        let mut step = first;
-        if t > from && t < end {
-            bad = t;
-        }
-        loop {
-            step /= 2.0;
-            let t = f32_time(from + step);
-            if t <= from {
-                break;
-            }
-            if ok(t) {
-                good = t;
-                break;
-            }
-            bad = t;
-        }
-    }
-    for _ in 0..BISECTIONS {
-        if bad - good <= REACH_PRECISION * (good - from) {
-            break;
-        }
-        let mid = f32_time((good + bad) / 2.0);
-        if mid <= good || mid >= bad {
-            break;
-        }
-        if ok(mid) {
-            good = mid;
+        let e = error(t);
+        let ratio = if e > 0.0 {
+            (target / e).powf(1.0 / power)
         } else {
-            bad = mid;
+            4.0
+        };
+        if e <= target {
+            good = t;
+            // Aim just past the predicted reach, so the bracket closes from both sides.
+            step = (t - from) * (ratio * (1.0 + REACH_PRECISION / 2.0)).min(4.0);
+        } else {
+            bad = t;
+            step = (t - from) * (ratio * (1.0 - REACH_PRECISION / 2.0)).max(0.125);
         }
     }
     if good > from {
