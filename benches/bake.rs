@@ -15,79 +15,19 @@
 
 #[path = "../tests/support/builder.rs"]
 mod builder;
+#[path = "support/uneven.rs"]
+mod uneven;
 
 use std::path::Path;
 use std::time::Instant;
 
 use arcbake::{BakeOptions, SaveOptions};
-use builder::Builder;
-use serde_json::json;
 
 fn env(name: &str, default: usize) -> usize {
     std::env::var(name)
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(default)
-}
-
-/// A deterministic pseudo-random stream in [−1, 1).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f32 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        ((self.0 >> 40) as f32 / (1u64 << 24) as f32) * 2.0 - 1.0
-    }
-}
-
-fn generate(path: &Path, nodes: usize, keys: usize, cubic: bool) {
-    let mut b = Builder::new("arcbake bench");
-    let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
-    let mut channels = Vec::new();
-    let mut samplers = Vec::new();
-    let mut roots = Vec::new();
-    for n in 0..nodes {
-        let node = b.node(json!({ "name": format!("mover_{n}") }));
-        roots.push(node);
-        let times: Vec<f32> = (0..keys).map(|i| i as f32 / 30.0).collect();
-        let (phase, rate) = (rng.next() * 3.0, 0.5 + 0.4 * rng.next());
-        // A wandering path whose speed swings by a factor of about 3 along the way.
-        let p = |t: f32| {
-            let s = t * rate + 0.6 * (0.9 * t + phase).sin();
-            [
-                3.0 * (0.31 * s).sin(),
-                0.5 * (0.17 * s + phase).cos(),
-                2.0 * (0.23 * s).cos(),
-            ]
-        };
-        let input = b.times(&times);
-        let output = if cubic {
-            b.vec3s(&builder::cubic_outputs(&times, p))
-        } else {
-            b.vec3s(&times.iter().map(|&t| p(t)).collect::<Vec<_>>())
-        };
-        let rotations: Vec<[f32; 4]> = times
-            .iter()
-            .map(|&t| {
-                let a = 0.5 * (t * rate + phase);
-                [0.0, a.sin(), 0.0, a.cos()]
-            })
-            .collect();
-        let rot = b.quats(&rotations);
-        let interp = if cubic { "CUBICSPLINE" } else { "LINEAR" };
-        samplers.push(Builder::sampler(input, output, interp));
-        channels.push(json!({ "sampler": samplers.len() - 1, "target": { "node": node, "path": "translation" } }));
-        samplers.push(Builder::sampler(input, rot, "LINEAR"));
-        channels.push(json!({ "sampler": samplers.len() - 1, "target": { "node": node, "path": "rotation" } }));
-    }
-    b.push(
-        "animations",
-        json!({ "name": "Crowd", "channels": channels, "samplers": samplers }),
-    );
-    b.scene(&roots);
-    b.write_glb(path);
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -115,7 +55,7 @@ fn main() {
             continue;
         }
         let input = dir.path().join(name);
-        generate(&input, nodes, keys, cubic);
+        uneven::generate(&input, nodes, keys, cubic, true);
         if let Some(keep) = std::env::var_os("ARCBAKE_BENCH_KEEP") {
             std::fs::copy(&input, Path::new(&keep).join(name)).expect("keep a copy of the input");
         }

@@ -20,6 +20,8 @@
 
 #[path = "../tests/support/builder.rs"]
 mod builder;
+#[path = "support/crowd.rs"]
+mod crowd;
 #[path = "../tests/support/hostile.rs"]
 mod hostile;
 
@@ -28,38 +30,6 @@ use std::process::Command;
 
 use builder::Builder;
 use serde_json::json;
-
-fn animate(b: &mut Builder, nodes: usize, keys: usize) -> Vec<usize> {
-    let mut channels = Vec::new();
-    let mut samplers = Vec::new();
-    let mut roots = Vec::new();
-    for n in 0..nodes {
-        let node = b.node(json!({ "name": format!("mover_{n}") }));
-        roots.push(node);
-        let times: Vec<f32> = (0..keys).map(|i| i as f32 / 30.0).collect();
-        let phase = n as f32 * 0.37;
-        let points: Vec<[f32; 3]> = times
-            .iter()
-            .map(|&t| {
-                let s = t + 0.5 * (1.3 * t + phase).sin();
-                [
-                    (0.4 * s).sin() * 3.0,
-                    0.2 * (s + phase).cos(),
-                    (0.3 * s).cos() * 2.0,
-                ]
-            })
-            .collect();
-        let input = b.times(&times);
-        let output = b.vec3s(&points);
-        samplers.push(Builder::sampler(input, output, "LINEAR"));
-        channels.push(json!({ "sampler": n, "target": { "node": node, "path": "translation" } }));
-    }
-    b.push(
-        "animations",
-        json!({ "name": "Move", "channels": channels, "samplers": samplers }),
-    );
-    roots
-}
 
 fn big(path: &Path, megabytes: usize) {
     let mut b = Builder::new("arcbake bench");
@@ -86,15 +56,8 @@ fn big(path: &Path, megabytes: usize) {
         json!({ "primitives": [{ "attributes": { "POSITION": acc }, "mode": 0 }] }),
     );
     let cloud = b.node(json!({ "name": "Cloud", "mesh": mesh }));
-    let mut roots = animate(&mut b, 4, 900);
+    let mut roots = crowd::animate(&mut b, 4, 900);
     roots.push(cloud);
-    b.scene(&roots);
-    b.write_glb(path);
-}
-
-fn crowd(path: &Path) {
-    let mut b = Builder::new("arcbake bench");
-    let roots = animate(&mut b, 10_000, 300);
     b.scene(&roots);
     b.write_glb(path);
 }
@@ -163,7 +126,7 @@ fn main() {
             "big.glb",
             Box::new(move |p: &Path| big(p, megabytes)) as Box<dyn Fn(&Path)>,
         ),
-        ("crowd.glb", Box::new(|p: &Path| crowd(p))),
+        ("crowd.glb", Box::new(|p: &Path| crowd::crowd(p))),
     ] {
         let input = dir.path().join(name);
         make(&input);

@@ -135,10 +135,11 @@ impl<'a> File<'a> {
     ) -> Result<Option<CacheEntry>, Failure> {
         let input = &self.job.found.input;
         outcome.options = Some(self.settings.with_defaults());
-        let (bake_options, mut save) = self
+        let (mut bake_options, mut save) = self
             .settings
             .options()
             .map_err(|kind| Error::new(input, kind))?;
+        bake_options.no_speed_stats = !self.options.speed_stats && self.options.report.is_none();
         let access = self.job.found.access(&self.settings);
         let mut asset = load_with(input, &access)?;
         // A .gltf written from an embedded .gltf stays embedded.

@@ -46,6 +46,10 @@ pub struct BatchOptions {
     /// run's other writes, so it is refused when it would replace a file the run reads or
     /// writes.
     pub report: Option<PathBuf>,
+    /// Measure every baked channel's speed before and after (the file reports'
+    /// `speed_cv_before` and `speed_cv_after`, else `None`), as `-v` asks; always with
+    /// `report`. The written files are the same either way.
+    pub speed_stats: bool,
 }
 
 /// One file to bake.

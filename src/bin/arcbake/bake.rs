@@ -35,6 +35,8 @@ pub(crate) fn run(args: &BakeArgs) -> Result<ExitCode, Failure> {
         shard: args.shard,
         plot: args.plot.clone(),
         report: args.report.clone(),
+        // Only the report and `-v` show speeds.
+        speed_stats: args.verbose,
     };
     let bar = progress_bar(args.quiet);
     let on_progress = |p: Progress<'_>| {

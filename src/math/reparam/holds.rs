@@ -84,7 +84,7 @@ pub(crate) fn moving_stretches(track: &Track) -> Vec<(usize, usize)> {
 }
 
 /// [`reparameterize`](super::reparameterize) with `options.holds` pinning or keeping the holds
-/// of `track`. `None` when the track has no hold (or `options.holds` is [`Holds::Drop`]), or
+/// of `track` (whose path is `path`), measuring the speed of each stretch only when `stats`. `None` when the track has no hold (or `options.holds` is [`Holds::Drop`]), or
 /// when a moving stretch between two holds takes no time (a jump): the bake then drops holds.
 ///
 /// # Errors
@@ -93,14 +93,15 @@ pub(crate) fn moving_stretches(track: &Track) -> Vec<(usize, usize)> {
 /// [`Skip::Collapsed`] when a new duration leaves a kept hold no moving time.
 pub(super) fn by_stretch(
     track: &Track,
+    path: &Path,
     options: &ReparamOptions,
+    stats: bool,
 ) -> Option<Result<Reparameterized, Skip>> {
     if options.holds == Holds::Drop {
         return None;
     }
-    let path = track.path();
     let times: Vec<f64> = track.times().iter().map(|&t| f64::from(t)).collect();
-    let holds = hold_keys(&path, &times);
+    let holds = hold_keys(path, &times);
     if holds.is_empty() {
         return None;
     }
@@ -109,7 +110,7 @@ pub(super) fn by_stretch(
     if stretches.iter().any(|&(a, b)| times[b] <= times[a]) || stretches.is_empty() {
         return None;
     }
-    let corners = track.corner_keys(&path);
+    let corners = track.corner_keys(path);
     let values = track.values();
     let lengths: Vec<f64> = stretches
         .iter()
@@ -198,6 +199,7 @@ pub(super) fn by_stretch(
             key_time: &|k| times[a + k],
             start: new_time[a] as f32,
             end: new_time[b] as f32,
+            stats,
         };
         match resample(&source, &stretch_options) {
             Ok(r) => parts.push(r),
@@ -206,7 +208,7 @@ pub(super) fn by_stretch(
     }
     Some(join(
         track,
-        &path,
+        path,
         &stretches,
         parts,
         (new_time[0] as f32, new_time[n - 1] as f32),

@@ -283,6 +283,18 @@ pub struct Reparameterized {
 /// [`Skip`] when there is nothing to move along (STEP, one key, zero length) or no time to do
 /// it in.
 pub fn reparameterize(track: &Track, options: &ReparamOptions) -> Result<Reparameterized, Skip> {
+    reparameterize_with(track, options, true)
+}
+
+/// [`reparameterize`], measuring the speed of the source and of the result
+/// ([`Reparameterized::speed_before`] and `speed_after`) only when `stats`: they cost a pass
+/// over both tracks, and are left at [`SpeedStats::default`] otherwise. Everything else is
+/// the same, to the bit.
+pub(crate) fn reparameterize_with(
+    track: &Track,
+    options: &ReparamOptions,
+    stats: bool,
+) -> Result<Reparameterized, Skip> {
     if track.interpolation() == Interpolation::Step {
         return Err(Skip::Step);
     }
@@ -300,14 +312,16 @@ pub fn reparameterize(track: &Track, options: &ReparamOptions) -> Result<Reparam
     if options.timing == Timing::Keep && track.start() == track.end() {
         return Err(Skip::ZeroDuration);
     }
-    if let Some(out) = holds::by_stretch(track, options) {
+    let path = track.path();
+    if let Some(out) = holds::by_stretch(track, &path, options, stats) {
         let mut out = out?;
-        out.speed_before = track
-            .speed_stats_with(|k, _| out.key_lengths[k + 1] - out.key_lengths[k])
-            .unwrap_or_default();
+        if stats {
+            out.speed_before = track
+                .speed_stats_with(|k, _| out.key_lengths[k + 1] - out.key_lengths[k])
+                .unwrap_or_default();
+        }
         return Ok(out);
     }
-    let path = track.path();
     let corners = track.corner_keys(&path);
     let values = track.values();
     let source = Source {
@@ -317,11 +331,14 @@ pub fn reparameterize(track: &Track, options: &ReparamOptions) -> Result<Reparam
         key_time: &|k| f64::from(track.times()[k]),
         start: track.start(),
         end: track.end(),
+        stats,
     };
     let mut out = resample(&source, options)?;
-    out.speed_before = track
-        .speed_stats_with(|k, _| out.key_lengths[k + 1] - out.key_lengths[k])
-        .unwrap_or_default();
+    if stats {
+        out.speed_before = track
+            .speed_stats_with(|k, _| out.key_lengths[k + 1] - out.key_lengths[k])
+            .unwrap_or_default();
+    }
     Ok(out)
 }
 
@@ -350,6 +367,7 @@ pub fn reparameterize_path(
         key_time: &|k| f64::from(start) + k as f64,
         start,
         end,
+        stats: true,
     };
     resample(&source, options)
 }
@@ -364,6 +382,8 @@ struct Source<'a> {
     key_time: &'a dyn Fn(usize) -> f64,
     start: f32,
     end: f32,
+    /// Whether the result's `speed_after` is measured.
+    stats: bool,
 }
 
 /// The steps of both entry points: measure the path, time the motion, place its keys, build
@@ -423,7 +443,11 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
     let key_lengths = (0..n).map(|k| table.arclen_at_key(k)).collect();
     let arclen_error = (table.error() + residual) / length;
     Ok(Reparameterized {
-        speed_after: new_track.speed_stats(),
+        speed_after: if source.stats {
+            new_track.speed_stats()
+        } else {
+            SpeedStats::default()
+        },
         track: new_track,
         length,
         arclen_error,

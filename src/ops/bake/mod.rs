@@ -59,6 +59,11 @@ pub struct BakeOptions {
     /// Write no record of the bake (`extras.arcbake`, see [`Record`](crate::Record)) on the
     /// samplers baked, and remove the record a baked sampler had.
     pub no_record: bool,
+    /// Leave the speed of every channel before and after unmeasured: the report's
+    /// `speed_cv_before` and `speed_cv_after` are `None` then, and nothing else changes (the
+    /// written file is the same to the byte). Measuring costs a pass over every source and
+    /// result track; the command line measures only for `--report` or `-v`.
+    pub no_speed_stats: bool,
 }
 
 /// Bakes `asset` in place and reports what happened to every channel.
@@ -88,17 +93,9 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
         .map_err(fail)?;
     let named = select::named_nodes(&asset.doc, options);
     let joints = select::skin_joints(&asset.doc, &channels, &mut selected, &named);
-    let keep_warps = options.retime != Retime::None;
-    let mut groups = resample::resample(
-        asset,
-        &channels,
-        &selected,
-        &options.reparam,
-        !options.no_record,
-        &options.orient,
-        keep_warps,
-    )
-    .map_err(fail)?;
+    let keep_warps = retime::may_lead(&asset.doc, &channels, options.retime);
+    let mut groups =
+        resample::resample(asset, &channels, &selected, options, &keep_warps).map_err(fail)?;
     // (animation, node) of every rotation `--orient` writes.
     let oriented: BTreeSet<(usize, usize)> = groups
         .works

@@ -320,7 +320,7 @@ fn channel_report(
     line.keys_in = Some(source.keys);
     line.t0_in = Some(source.t0);
     line.t1_in = Some(source.t1);
-    line.speed_cv_before = Some(source.cv);
+    line.speed_cv_before = source.cv;
     match &group.result {
         Err(skip) => {
             line.reason = Some(Reason::from(*skip));
@@ -333,7 +333,7 @@ fn channel_report(
             line.t0_out = Some(baked.t0);
             line.t1_out = Some(baked.t1);
             line.path_length = Some(baked.length);
-            line.speed_cv_after = Some(baked.cv);
+            line.speed_cv_after = baked.cv;
             line.arclen_error = Some(baked.arclen_error);
             line.corner_keys = Some(baked.corners);
             line.orientation = group

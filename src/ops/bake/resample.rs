@@ -6,8 +6,8 @@ use std::collections::{BTreeMap, HashMap};
 
 use rayon::prelude::*;
 
-use super::data;
 use super::rotate::{self, Mover, Turn};
+use super::{BakeOptions, data};
 use crate::error::ErrorKind;
 use crate::gltf::Asset;
 use crate::gltf::animation::ChannelInfo;
@@ -15,8 +15,7 @@ use crate::gltf::cache::AccessorCache;
 use crate::gltf::edit::NewAccessor;
 use crate::gltf::sampler;
 use crate::gltf::tracks::read_track_from;
-use crate::math::frame::along::OrientOptions;
-use crate::math::reparam::{ReparamOptions, Reparameterized, Skip, reparameterize};
+use crate::math::reparam::{Reparameterized, Skip, reparameterize_with};
 use crate::math::track::{Interpolation, Track};
 use crate::math::warp::TimeWarp;
 use crate::ops::record::Record;
@@ -53,7 +52,10 @@ pub(super) struct SourceSummary {
     pub keys: usize,
     pub t0: f32,
     pub t1: f32,
-    pub cv: f64,
+    /// `None` when the bake does not measure speeds ([`BakeOptions::no_speed_stats`]).
+    ///
+    /// [`BakeOptions::no_speed_stats`]: super::BakeOptions::no_speed_stats
+    pub cv: Option<f64>,
 }
 
 /// The resampled sampler, as the report describes it.
@@ -63,7 +65,8 @@ pub(super) struct Summary {
     pub t0: f32,
     pub t1: f32,
     pub length: f64,
-    pub cv: f64,
+    /// As [`SourceSummary::cv`].
+    pub cv: Option<f64>,
     pub arclen_error: f64,
     pub corners: usize,
 }
@@ -113,8 +116,11 @@ impl Groups {
 }
 
 /// Checks the data of `channels` (see [`data::check`]), then reads and resamples the source of
-/// every `selected` channel once (with the record of its bake when `record`), on all cores, decoding each accessor once however many
-/// samplers read it. The first error in file order is reported, whatever the threads' timing.
+/// every `selected` channel once as `options` say (with the record of its bake unless
+/// `no_record`, its speeds measured unless `no_speed_stats`), on all cores, decoding each
+/// accessor once however many samplers read it. A source keeps the time warp of its bake only
+/// when one of its channels `keep_warps` (see `retime::may_lead`). The first error in file
+/// order is reported, whatever the threads' timing.
 ///
 /// # Errors
 ///
@@ -124,14 +130,18 @@ pub(super) fn resample(
     asset: &Asset,
     channels: &[ChannelInfo],
     selected: &[bool],
-    options: &ReparamOptions,
-    record: bool,
-    orient: &OrientOptions,
-    keep_warps: bool,
+    options: &BakeOptions,
+    keep_warps: &[bool],
 ) -> Result<Groups, ErrorKind> {
     let mut groups = Groups::new(channels, selected);
+    let mut keep = vec![false; groups.works.len()];
+    for (ch, &k) in channels.iter().zip(keep_warps) {
+        if let (true, Some(&w)) = (k, groups.work_of.get(&(ch.animation, ch.sampler))) {
+            keep[w] = true;
+        }
+    }
     let mut movers: Vec<Vec<Mover>> = vec![Vec::new(); groups.works.len()];
-    for (key, list) in rotate::targets(asset, channels, selected, orient)? {
+    for (key, list) in rotate::targets(asset, channels, selected, &options.orient)? {
         if let Some(&w) = groups.work_of.get(&key) {
             movers[w].extend(list);
         }
@@ -147,9 +157,8 @@ pub(super) fn resample(
         .works
         .par_iter_mut()
         .zip(&movers)
-        .map(|(work, movers)| {
-            resample_one(&cache, work, options, record, movers, orient, keep_warps)
-        })
+        .zip(&keep)
+        .map(|((work, movers), &keep)| resample_one(&cache, work, options, movers, keep))
         .collect();
     drop(cache);
     outcomes.into_iter().collect::<Result<(), ErrorKind>>()?;
@@ -162,14 +171,14 @@ pub(super) fn resample(
 fn resample_one(
     cache: &AccessorCache<'_>,
     work: &mut Work,
-    options: &ReparamOptions,
-    record: bool,
+    bake: &BakeOptions,
     movers: &[Mover],
-    orient: &OrientOptions,
     keep_warp: bool,
 ) -> Result<(), ErrorKind> {
+    let (options, orient) = (&bake.reparam, &bake.orient);
+    let (record, stats) = (!bake.no_record, !bake.no_speed_stats);
     let track = read_track_from(cache, &work.info)?;
-    let result = reparameterize(&track, options);
+    let result = reparameterize_with(&track, options, stats);
     // What the caller's options make impossible is refused, not skipped.
     if let Some(why) = result
         .as_ref()
@@ -178,14 +187,14 @@ fn resample_one(
     {
         return Err(ErrorKind::Output(format!("{}: {why}", work.info.place())));
     }
-    work.source = Some(source_summary(&track, &result));
+    work.source = Some(source_summary(&track, &result, stats));
     work.result = result.map(|r| {
         work.turns = rotate::turns(movers, &track, &r, options, orient);
         work.encoded = Some(sampler::accessors(&r.track));
         if record {
             work.record = Some(Record::of_bake(options, &r).to_value());
         }
-        let summary = summary(&r);
+        let summary = summary(&r, stats);
         if keep_warp {
             work.warp = Some(r.warp);
         }
@@ -195,27 +204,31 @@ fn resample_one(
 }
 
 /// What the report says of the source `track`.
-fn source_summary(track: &Track, result: &Result<Reparameterized, Skip>) -> SourceSummary {
+fn source_summary(
+    track: &Track,
+    result: &Result<Reparameterized, Skip>,
+    stats: bool,
+) -> SourceSummary {
     SourceSummary {
         keys: track.len(),
         t0: track.start(),
         t1: track.end(),
-        cv: match result {
+        cv: stats.then(|| match result {
             Ok(r) => r.speed_before.cv,
             Err(_) => track.speed_stats().cv,
-        },
+        }),
     }
 }
 
-/// What the report says of the resampled `r`.
-fn summary(r: &Reparameterized) -> Summary {
+/// What the report says of the resampled `r` (its speed when `stats`).
+fn summary(r: &Reparameterized, stats: bool) -> Summary {
     Summary {
         interpolation: r.track.interpolation(),
         keys: r.track.len(),
         t0: r.track.start(),
         t1: r.track.end(),
         length: r.length,
-        cv: r.speed_after.cv,
+        cv: stats.then_some(r.speed_after.cv),
         arclen_error: r.arclen_error,
         corners: r.corners,
     }

@@ -11,7 +11,7 @@
 //! drivers, or by a driver and a channel that follows another, is refused; a sampler shared
 //! with a channel that is not re-timed stays as it is and the re-timed channels get a new one.
 
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
 
 use rayon::prelude::*;
 
@@ -61,6 +61,45 @@ fn node_of(ch: &ChannelInfo) -> Option<usize> {
     };
     let rest = p.strip_prefix("/nodes/")?;
     rest.split('/').next()?.parse().ok()
+}
+
+/// For every channel, whether [`plan`] could find it followers: another channel of its
+/// animation animates its node (with [`Retime::Subtree`], its node or a descendant). Known
+/// before anything is baked, so that only these channels' bakes keep their time warps (a warp
+/// holds the whole path and its arc-length table). Linear in channels and nodes: a walk up the
+/// hierarchy stops at the first node already counted twice.
+pub(super) fn may_lead(doc: &Document, channels: &[ChannelInfo], mode: Retime) -> Vec<bool> {
+    if mode == Retime::None {
+        return vec![false; channels.len()];
+    }
+    let node_count = doc.len("nodes");
+    // As `plan`: a hierarchy that cannot be read has no subtrees, only nodes.
+    let hierarchy = match mode {
+        Retime::Subtree => Hierarchy::new(doc).ok(),
+        _ => None,
+    };
+    // (animation, node) → channels of the animation on the node or below it, counted to 2.
+    // A node's count is never below a descendant's, so a walk stops at a count of 2.
+    let mut count: HashMap<(usize, usize), u8> = HashMap::new();
+    for ch in channels {
+        let mut at = node_of(ch).filter(|&n| n < node_count);
+        while let Some(n) = at {
+            let c = count.entry((ch.animation, n)).or_insert(0);
+            if *c >= 2 {
+                break;
+            }
+            *c += 1;
+            at = hierarchy.as_ref().and_then(|h| h.parent(n));
+        }
+    }
+    channels
+        .iter()
+        .map(|ch| {
+            ch.node
+                .and_then(|n| count.get(&(ch.animation, n)))
+                .is_some_and(|&c| c >= 2)
+        })
+        .collect()
 }
 
 /// Whether a channel's values are rotations.
@@ -322,7 +361,7 @@ fn retime_one(
             keys: keys.len(),
             t0,
             t1,
-            cv: 0.0,
+            cv: Some(0.0),
         }),
         result: Ok::<Summary, Skip>(Summary {
             interpolation: out.keys.interpolation,
@@ -330,7 +369,7 @@ fn retime_one(
             t0: out.keys.times[0],
             t1: out.keys.times[out.keys.len() - 1],
             length: 0.0,
-            cv: 0.0,
+            cv: Some(0.0),
             arclen_error: 0.0,
             corners: 0,
         }),

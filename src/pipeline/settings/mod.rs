@@ -524,6 +524,8 @@ impl Settings {
                 None => Retime::default(),
             },
             no_record: self.no_record.unwrap_or(false),
+            // A batch measures speeds only when it reports them (`BatchOptions::speed_stats`).
+            no_speed_stats: false,
         };
         let resources = match self.resources.as_deref() {
             Some(r) => Some(r.parse::<Resources>().map_err(setting("resources"))?),

@@ -1,0 +1,202 @@
+//! Wall time and peak memory of the default bake against native gltfpack on the same file.
+//!
+//! `cargo bench --bench speed`. Generates in a temporary folder:
+//!
+//! - `uneven.glb`: 500 nodes × 2,000 LINEAR translation keys unevenly spaced in distance (about
+//!   16 MB; `benches/support/uneven.rs`);
+//! - `crowd.glb`: 10,000 nodes × 300 LINEAR keys (about 48 MB; `benches/support/crowd.rs`).
+//!
+//! On `uneven.glb` it runs, interleaved (A B A B …, 7 rounds), the release binary's default
+//! bake `arcbake bake IN -o OUT` and native gltfpack's `gltfpack -i IN -o OUT -af 30` (which
+//! resamples every channel on a 30 Hz grid, no arc length), each under `/usr/bin/time`, and
+//! prints the median wall times, their ratio, each one's largest peak resident memory, the
+//! file sizes, and arcbake's peak over (input + output). gltfpack is looked for at
+//! `ARCBAKE_GLTFPACK`, else `../shared/tools/gltfpack`; when it is missing, that comparison is
+//! skipped with a note. On `crowd.glb` it measures the peak memory of the default bake and of
+//! `--keys fit` (3 runs each). `ARCBAKE_BENCH_ROUNDS` changes the number of rounds;
+//! `ARCBAKE_BENCH_KEEP=DIR` keeps a copy of the generated inputs.
+
+#[path = "../tests/support/builder.rs"]
+mod builder;
+#[path = "support/crowd.rs"]
+mod crowd;
+#[path = "support/uneven.rs"]
+mod uneven;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// Wall seconds and peak resident MB of one run.
+#[derive(Clone, Copy)]
+struct Run {
+    secs: f64,
+    peak_mb: f64,
+}
+
+/// Runs `program ARGS` under `/usr/bin/time`; it must succeed.
+fn timed(program: &Path, args: &[&str]) -> Run {
+    let out = Command::new("/usr/bin/time")
+        .args(["-f", "%e %M"])
+        .arg(program)
+        .args(args)
+        .output()
+        .expect("/usr/bin/time runs (apt-get install time)");
+    let text = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        out.status.success(),
+        "{} {}: {text}",
+        program.display(),
+        args.join(" ")
+    );
+    let last = text.lines().last().unwrap_or("");
+    let mut parts = last.split_whitespace();
+    let mut field = || {
+        parts
+            .next()
+            .and_then(|s| s.parse::<f64>().ok())
+            .unwrap_or(f64::NAN)
+    };
+    let secs = field();
+    let kb = field();
+    Run {
+        secs,
+        peak_mb: kb / 1024.0,
+    }
+}
+
+fn median(runs: &[Run]) -> f64 {
+    let mut v: Vec<f64> = runs.iter().map(|r| r.secs).collect();
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn peak(runs: &[Run]) -> f64 {
+    runs.iter().map(|r| r.peak_mb).fold(0.0, f64::max)
+}
+
+fn megabytes(p: &Path) -> f64 {
+    std::fs::metadata(p).map_or(f64::NAN, |m| m.len() as f64 / 1_048_576.0)
+}
+
+fn text(p: &Path) -> &str {
+    p.to_str().expect("a UTF-8 path")
+}
+
+fn gltfpack() -> Option<PathBuf> {
+    let path = std::env::var_os("ARCBAKE_GLTFPACK").map_or_else(
+        || Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/tools/gltfpack"),
+        PathBuf::from,
+    );
+    path.is_file().then_some(path)
+}
+
+fn keep(input: &Path) {
+    if let Some(dir) = std::env::var_os("ARCBAKE_BENCH_KEEP") {
+        let name = input.file_name().expect("a file name");
+        std::fs::copy(input, Path::new(&dir).join(name)).expect("keep a copy of the input");
+    }
+}
+
+fn main() {
+    // `cargo test --benches` runs this with `--test`-like flags; only `cargo bench` measures.
+    if !std::env::args().any(|a| a == "--bench") {
+        return;
+    }
+    let rounds = std::env::var("ARCBAKE_BENCH_ROUNDS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(7usize);
+    let arcbake = Path::new(env!("CARGO_BIN_EXE_arcbake"));
+    let dir = tempfile::tempdir().expect("temporary folder");
+
+    let input = dir.path().join("uneven.glb");
+    uneven::generate(&input, 500, 2000, false, false);
+    keep(&input);
+    let ours = dir.path().join("arcbake_uneven.glb");
+    let theirs = dir.path().join("gltfpack_uneven.glb");
+    let pack = gltfpack();
+    let (mut a, mut b) = (Vec::new(), Vec::new());
+    for _ in 0..rounds {
+        a.push(timed(arcbake, &["bake", text(&input), "-o", text(&ours)]));
+        if let Some(pack) = &pack {
+            b.push(timed(
+                pack,
+                &["-i", text(&input), "-o", text(&theirs), "-af", "30"],
+            ));
+        }
+    }
+    let (size_in, size_out) = (megabytes(&input), megabytes(&ours));
+    println!(
+        "uneven.glb: 500 nodes × 2,000 LINEAR keys, {size_in:.1} MB; medians of {rounds} \
+         interleaved runs, largest peak RSS (/usr/bin/time)"
+    );
+    println!(
+        "{:<34} {:>8} {:>9} {:>9} {:>14}",
+        "command", "time s", "out MB", "peak MB", "peak/(in+out)"
+    );
+    let row = |name: &str, runs: &[Run], out: f64| {
+        println!(
+            "{:<34} {:>8.3} {:>9.1} {:>9.1} {:>14.2}",
+            name,
+            median(runs),
+            out,
+            peak(runs),
+            peak(runs) / (size_in + out)
+        );
+    };
+    row("arcbake bake IN -o OUT", &a, size_out);
+    if pack.is_some() {
+        row("gltfpack -i IN -o OUT -af 30", &b, megabytes(&theirs));
+        println!(
+            "time ratio arcbake / gltfpack: {:.2} (goal: at most 1)",
+            median(&a) / median(&b)
+        );
+    } else {
+        println!(
+            "NOTE: no native gltfpack at ../shared/tools/gltfpack (or ARCBAKE_GLTFPACK): \
+             the comparison is skipped"
+        );
+    }
+
+    let input = dir.path().join("crowd.glb");
+    crowd::crowd(&input);
+    keep(&input);
+    let out = dir.path().join("baked_crowd.glb");
+    let size_in = megabytes(&input);
+    println!();
+    println!(
+        "crowd.glb: 10,000 nodes × 300 LINEAR keys, {size_in:.1} MB; median of 3 runs, \
+         largest peak RSS"
+    );
+    println!(
+        "{:<34} {:>8} {:>9} {:>9} {:>14} {:>9}",
+        "command", "time s", "out MB", "peak MB", "peak/(in+out)", "peak/in"
+    );
+    let help = Command::new(arcbake)
+        .args(["bake", "--help"])
+        .output()
+        .expect("arcbake runs");
+    let fit = String::from_utf8_lossy(&help.stdout).contains("--keys");
+    let mut commands = vec![("arcbake bake IN -o OUT", vec![])];
+    if fit {
+        commands.push(("arcbake bake IN -o OUT --keys fit", vec!["--keys", "fit"]));
+    }
+    for (name, extra) in commands {
+        let mut args = vec!["bake", text(&input), "-o", text(&out)];
+        args.extend(extra);
+        let runs: Vec<Run> = (0..3).map(|_| timed(arcbake, &args)).collect();
+        let size_out = megabytes(&out);
+        println!(
+            "{:<34} {:>8.3} {:>9.1} {:>9.1} {:>14.2} {:>9.2}",
+            name,
+            median(&runs),
+            size_out,
+            peak(&runs),
+            peak(&runs) / (size_in + size_out),
+            peak(&runs) / size_in
+        );
+    }
+    if !fit {
+        println!("NOTE: this arcbake has no --keys fit yet: its row is skipped");
+    }
+}
