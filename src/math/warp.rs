@@ -32,7 +32,10 @@ use crate::math::speed::SpeedCurve;
 ///
 /// Accuracy: `w` is exact up to the arc-length inversion (half the bake's `accuracy × L`), and
 /// [`TimeWarp::inverse`] up to the speed curve's inverse (a few ulps of `S`).
-#[derive(Clone, Debug, PartialEq)]
+///
+/// The default warp is empty: the warp of no motion, which a bake that keeps no warp leaves in
+/// its result; it has no span, and evaluating it panics.
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct TimeWarp {
     /// The warps of the moving stretches, in time order, disjoint in new and in source time.
     pieces: Vec<Piece>,

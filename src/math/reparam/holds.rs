@@ -84,7 +84,8 @@ pub(crate) fn moving_stretches(track: &Track) -> Vec<(usize, usize)> {
 }
 
 /// [`reparameterize`](super::reparameterize) with `options.holds` pinning or keeping the holds
-/// of `track` (whose path is `path`), measuring the speed of each stretch only when `stats`. `None` when the track has no hold (or `options.holds` is [`Holds::Drop`]), or
+/// of `track` (whose path is `path`), measuring the speed of each stretch only when `stats`
+/// and building the warp only when `warp` (as `reparameterize_with`). `None` when the track has no hold (or `options.holds` is [`Holds::Drop`]), or
 /// when a moving stretch between two holds takes no time (a jump): the bake then drops holds.
 ///
 /// # Errors
@@ -96,6 +97,7 @@ pub(super) fn by_stretch(
     path: &Path,
     options: &ReparamOptions,
     stats: bool,
+    warp: bool,
 ) -> Option<Result<Reparameterized, Skip>> {
     if options.holds == Holds::Drop {
         return None;
@@ -200,6 +202,7 @@ pub(super) fn by_stretch(
             start: new_time[a] as f32,
             end: new_time[b] as f32,
             stats,
+            warp,
         };
         match resample(&source, &stretch_options) {
             Ok(r) => parts.push(r),

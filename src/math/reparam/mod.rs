@@ -283,17 +283,20 @@ pub struct Reparameterized {
 /// [`Skip`] when there is nothing to move along (STEP, one key, zero length) or no time to do
 /// it in.
 pub fn reparameterize(track: &Track, options: &ReparamOptions) -> Result<Reparameterized, Skip> {
-    reparameterize_with(track, options, true)
+    reparameterize_with(track, options, true, true)
 }
 
 /// [`reparameterize`], measuring the speed of the source and of the result
-/// ([`Reparameterized::speed_before`] and `speed_after`) only when `stats`: they cost a pass
-/// over both tracks, and are left at [`SpeedStats::default`] otherwise. Everything else is
-/// the same, to the bit.
+/// ([`Reparameterized::speed_before`] and `speed_after`) only when `stats`, and building the
+/// time warp ([`Reparameterized::warp`]) only when `warp`: the stats cost a pass over both
+/// tracks, the warp a copy of the whole path. Left out, they are [`SpeedStats::default`] and
+/// an empty warp (of no motion, which must not be evaluated). Everything else is the same, to
+/// the bit.
 pub(crate) fn reparameterize_with(
     track: &Track,
     options: &ReparamOptions,
     stats: bool,
+    warp: bool,
 ) -> Result<Reparameterized, Skip> {
     if track.interpolation() == Interpolation::Step {
         return Err(Skip::Step);
@@ -313,7 +316,7 @@ pub(crate) fn reparameterize_with(
         return Err(Skip::ZeroDuration);
     }
     let path = track.path();
-    if let Some(out) = holds::by_stretch(track, &path, options, stats) {
+    if let Some(out) = holds::by_stretch(track, &path, options, stats, warp) {
         let mut out = out?;
         if stats {
             out.speed_before = track
@@ -332,6 +335,7 @@ pub(crate) fn reparameterize_with(
         start: track.start(),
         end: track.end(),
         stats,
+        warp,
     };
     let mut out = resample(&source, options)?;
     if stats {
@@ -368,6 +372,7 @@ pub fn reparameterize_path(
         start,
         end,
         stats: true,
+        warp: true,
     };
     resample(&source, options)
 }
@@ -384,6 +389,8 @@ struct Source<'a> {
     end: f32,
     /// Whether the result's `speed_after` is measured.
     stats: bool,
+    /// Whether the result's warp is built (else it is empty).
+    warp: bool,
 }
 
 /// The steps of both entry points: measure the path, time the motion, place its keys, build
@@ -454,16 +461,20 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
         corners: source.corners.len(),
         speed_before: SpeedStats::default(),
         key_lengths,
-        warp: TimeWarp::new(
-            path.clone(),
-            table,
-            speed.clone(),
-            span.t0,
-            span.duration,
-            length,
-            (0..n).map(source.key_time).collect(),
-            1.0 / options.fps,
-        ),
+        warp: if source.warp {
+            TimeWarp::new(
+                path.clone(),
+                table,
+                speed.clone(),
+                span.t0,
+                span.duration,
+                length,
+                (0..n).map(source.key_time).collect(),
+                1.0 / options.fps,
+            )
+        } else {
+            TimeWarp::default()
+        },
         params,
     })
 }

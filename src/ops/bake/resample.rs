@@ -178,7 +178,7 @@ fn resample_one(
     let (options, orient) = (&bake.reparam, &bake.orient);
     let (record, stats) = (!bake.no_record, !bake.no_speed_stats);
     let track = read_track_from(cache, &work.info)?;
-    let result = reparameterize_with(&track, options, stats);
+    let result = reparameterize_with(&track, options, stats, keep_warp);
     // What the caller's options make impossible is refused, not skipped.
     if let Some(why) = result
         .as_ref()
