@@ -27,6 +27,7 @@
 //! - `orient`: rotation along the path, played as a viewer plays it, against frames computed here.
 //! - `properties`: invariants over generated tracks (proptest).
 //! - `record`: the record of a bake on its samplers, and `check`, `plot`, `inspect` reading it.
+//! - `measured`: speeds measured and time warps kept only where shown or used, same bytes.
 //! - `trust_limits`: bounded work and memory, collapsed outputs and messages on hostile files.
 
 #[path = "../support/builder.rs"]
@@ -45,6 +46,7 @@ mod first_hour;
 mod hardening;
 mod holds;
 mod invalid;
+mod measured;
 mod mutation;
 mod orient;
 mod plots;
