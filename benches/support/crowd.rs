@@ -8,7 +8,7 @@ use super::builder::Builder;
 
 /// Adds an animation `Move` of `nodes` new nodes, each with `keys` LINEAR translation keys at 30
 /// keys per second along its own wavy path; returns the nodes.
-pub fn animate(b: &mut Builder, nodes: usize, keys: usize) -> Vec<usize> {
+pub(crate) fn animate(b: &mut Builder, nodes: usize, keys: usize) -> Vec<usize> {
     let mut channels = Vec::new();
     let mut samplers = Vec::new();
     let mut roots = Vec::new();
@@ -41,7 +41,7 @@ pub fn animate(b: &mut Builder, nodes: usize, keys: usize) -> Vec<usize> {
 }
 
 /// Writes the `.glb` at `path`: 10,000 movers of 300 keys each (about 48 MB).
-pub fn crowd(path: &Path) {
+pub(crate) fn crowd(path: &Path) {
     let mut b = Builder::new("arcbake bench");
     let roots = animate(&mut b, 10_000, 300);
     b.scene(&roots);

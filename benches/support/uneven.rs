@@ -25,7 +25,7 @@ impl Rng {
 
 /// Writes the `.glb` at `path`: `nodes` movers of `keys` translation keys each (CUBICSPLINE when
 /// `cubic`, else LINEAR), each with a LINEAR rotation over the same times when `rotations`.
-pub fn generate(path: &Path, nodes: usize, keys: usize, cubic: bool, rotations: bool) {
+pub(crate) fn generate(path: &Path, nodes: usize, keys: usize, cubic: bool, rotations: bool) {
     let mut b = Builder::new("arcbake bench");
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
     let mut channels = Vec::new();
