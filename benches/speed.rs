@@ -4,13 +4,14 @@
 //!
 //! - `uneven.glb`: 500 nodes × 2,000 LINEAR translation keys unevenly spaced in distance (about
 //!   16 MB; `benches/support/uneven.rs`);
-//! - `crowd.glb`: 10,000 nodes × 300 LINEAR keys (about 48 MB; `benches/support/crowd.rs`).
+//! - `crowd.glb`: 10,000 nodes × 300 LINEAR keys (about 50 MB; `benches/support/crowd.rs`).
 //!
 //! On `uneven.glb` it runs, interleaved (A B A B …, 7 rounds), the release binary's default
 //! bake `arcbake bake IN -o OUT` and native gltfpack's `gltfpack -i IN -o OUT -af 30` (which
 //! resamples every channel on a 30 Hz grid, no arc length), each under `/usr/bin/time`, and
-//! prints the median wall times, their ratio, each one's largest peak resident memory, the
-//! file sizes, and arcbake's peak over (input + output). gltfpack is looked for at
+//! prints the median wall and processor times (user + system), their ratios, each one's
+//! largest peak resident memory, the file sizes, and arcbake's peak over (input + output).
+//! `/usr/bin/time` must be installed (`apt-get install time`). gltfpack is looked for at
 //! `ARCBAKE_GLTFPACK`, else `../shared/tools/gltfpack`; when it is missing, that comparison is
 //! skipped with a note. On `crowd.glb` it measures the peak memory of the default bake and of
 //! `--keys fit` (3 runs each). `ARCBAKE_BENCH_ROUNDS` changes the number of rounds;
@@ -26,17 +27,18 @@ mod uneven;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// Wall seconds and peak resident MB of one run.
+/// Wall seconds, processor seconds (user + system, all threads) and peak resident MB of one run.
 #[derive(Clone, Copy)]
 struct Run {
     secs: f64,
+    cpu: f64,
     peak_mb: f64,
 }
 
 /// Runs `program ARGS` under `/usr/bin/time`; it must succeed.
 fn timed(program: &Path, args: &[&str]) -> Run {
     let out = Command::new("/usr/bin/time")
-        .args(["-f", "%e %M"])
+        .args(["-f", "%e %U %S %M"])
         .arg(program)
         .args(args)
         .output()
@@ -57,15 +59,21 @@ fn timed(program: &Path, args: &[&str]) -> Run {
             .unwrap_or(f64::NAN)
     };
     let secs = field();
+    let cpu = field() + field();
     let kb = field();
     Run {
         secs,
+        cpu,
         peak_mb: kb / 1024.0,
     }
 }
 
 fn median(runs: &[Run]) -> f64 {
-    let mut v: Vec<f64> = runs.iter().map(|r| r.secs).collect();
+    median_of(runs, |r| r.secs)
+}
+
+fn median_of(runs: &[Run], field: impl Fn(&Run) -> f64) -> f64 {
+    let mut v: Vec<f64> = runs.iter().map(field).collect();
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
 }
@@ -131,14 +139,15 @@ fn main() {
          interleaved runs, largest peak RSS (/usr/bin/time)"
     );
     println!(
-        "{:<34} {:>8} {:>9} {:>9} {:>14}",
-        "command", "time s", "out MB", "peak MB", "peak/(in+out)"
+        "{:<34} {:>8} {:>8} {:>9} {:>9} {:>14}",
+        "command", "time s", "cpu s", "out MB", "peak MB", "peak/(in+out)"
     );
     let row = |name: &str, runs: &[Run], out: f64| {
         println!(
-            "{:<34} {:>8.3} {:>9.1} {:>9.1} {:>14.2}",
+            "{:<34} {:>8.3} {:>8.2} {:>9.1} {:>9.1} {:>14.2}",
             name,
             median(runs),
+            median_of(runs, |r| r.cpu),
             out,
             peak(runs),
             peak(runs) / (size_in + out)
@@ -148,8 +157,9 @@ fn main() {
     if pack.is_some() {
         row("gltfpack -i IN -o OUT -af 30", &b, megabytes(&theirs));
         println!(
-            "time ratio arcbake / gltfpack: {:.2} (goal: at most 1)",
-            median(&a) / median(&b)
+            "ratio arcbake / gltfpack: wall time {:.2} (goal: at most 1), processor time {:.2}",
+            median(&a) / median(&b),
+            median_of(&a, |r| r.cpu) / median_of(&b, |r| r.cpu)
         );
     } else {
         println!(
