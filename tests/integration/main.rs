@@ -46,6 +46,7 @@ mod first_hour;
 mod hardening;
 mod holds;
 mod invalid;
+mod keys;
 mod measured;
 mod mutation;
 mod orient;

@@ -372,6 +372,7 @@ fn retime_one(
             cv: Some(0.0),
             arclen_error: 0.0,
             corners: 0,
+            max_error: None,
         }),
         encoded: Some(encoded),
         record: None,
