@@ -45,12 +45,23 @@ pub(super) fn in_place(
     let placed = edit::place(asset, requests, &candidates, |a, s| {
         in_place.contains(&(a, s))
     })?;
+    // Samplers left to write per work: the last one takes the record rather than a copy (with
+    // many channels, the records would otherwise be held twice).
+    let mut left = vec![0usize; groups.works.len()];
+    for &w in groups.work_of.values() {
+        left[w] += 1;
+    }
     for (key, &w) in &groups.work_of {
         let Some(n) = slot[w] else { continue };
         let (input, output) = (placed.indices[2 * n], placed.indices[2 * n + 1]);
         let interpolation = baked_interpolation(&groups.works[w]);
         let anim = asset.doc.item_mut("animations", key.0).expect("exists");
-        let record = groups.works[w].record.clone();
+        left[w] -= 1;
+        let record = if left[w] == 0 {
+            groups.works[w].record.take()
+        } else {
+            groups.works[w].record.clone()
+        };
         if in_place.contains(key) {
             let s = json::item_mut(anim, "samplers", key.1).expect("exists");
             sampler::point(s, input, output, interpolation);
