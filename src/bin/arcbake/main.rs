@@ -4,6 +4,7 @@
 //! arguments or of a settings file: [`ErrorKind::Usage`], [`ErrorKind::Config`],
 //! [`ErrorKind::Setting`] of the run); `bake` stopped by a signal exits 128 + its number.
 
+mod alloc;
 mod bake;
 mod check;
 mod cli;
@@ -23,6 +24,7 @@ use cli::{Cli, Command};
 use show::{lines, name};
 
 fn main() -> ExitCode {
+    alloc::tune();
     let cli = Cli::parse();
     match run(cli) {
         Ok(code) => code,
