@@ -16,6 +16,8 @@ pub struct ChordTable {
     s: Vec<f64>,
     error: f64,
     budget: usize,
+    /// For a uniform table, its entries per segment: the entry of key `k` is `k × steps`.
+    steps: Option<usize>,
 }
 
 impl ChordTable {
@@ -54,6 +56,7 @@ impl ChordTable {
             s,
             error: ((total - coarse) / 3.0).abs(),
             budget: usize::MAX,
+            steps: Some(steps),
         }
     }
 
@@ -73,6 +76,7 @@ impl ChordTable {
             s: vec![0.0],
             error: 0.0,
             budget: chord_budget(n, tolerance / super::rough_length(path)),
+            steps: None,
         };
         for (k, seg) in path.segments().iter().enumerate() {
             let k = k as f64;
@@ -142,6 +146,50 @@ impl ChordTable {
     /// `u(s)` by binary search and linear interpolation (clamped).
     pub fn inv_arclen(&self, s: f64) -> f64 {
         interpolate(&self.s, &self.u, s)
+    }
+
+    /// `s(k)` at the path's key `k`: the table's own entry for a uniform table, without a
+    /// search.
+    pub fn arclen_at_key(&self, k: usize) -> f64 {
+        match self.steps.and_then(|m| self.s.get(k * m)) {
+            Some(&s) => s,
+            None => self.arclen(k as f64),
+        }
+    }
+
+    /// `u(s)` as [`ChordTable::inv_arclen`] (the same value), searching from the entry `*hint`
+    /// outwards and leaving the entry found there: for non-decreasing lengths, amortized
+    /// constant time.
+    pub fn inv_arclen_hinted(&self, s: f64, hint: &mut usize) -> f64 {
+        let (xs, ys) = (&self.s, &self.u);
+        let n = xs.len();
+        if s.is_nan() || s <= xs[0] || s >= xs[n - 1] {
+            return interpolate(xs, ys, s);
+        }
+        // The first entry above `s`, as `interpolate` finds it: galloping from the hint.
+        let mut i = (*hint).clamp(1, n - 1);
+        if xs[i - 1] > s {
+            let mut step = 1;
+            while i > step && xs[i - step - 1] > s {
+                step *= 2;
+            }
+            let lo = i.saturating_sub(step).max(1);
+            i = lo + xs[lo..i].partition_point(|&v| v <= s);
+        } else if xs[i] <= s {
+            let mut step = 1;
+            while i + step < n && xs[i + step] <= s {
+                step *= 2;
+            }
+            let hi = (i + step).min(n - 1);
+            i = i + 1 + xs[i + 1..=hi].partition_point(|&v| v <= s);
+        }
+        *hint = i;
+        let (x0, x1) = (xs[i - 1], xs[i]);
+        let (y0, y1) = (ys[i - 1], ys[i]);
+        if x1 <= x0 {
+            return y0;
+        }
+        y0 + (y1 - y0) * (s - x0) / (x1 - x0)
     }
 }
 

@@ -59,7 +59,9 @@ impl ArclenTable {
     /// Builds the table for `path` with `accuracy` relative to the path length.
     ///
     /// `Gauss` gives each segment half the accuracy times its own length and the inverse the
-    /// other half of `accuracy × L`; `Adaptive` spreads `accuracy × L̂` (with `L̂ ≥ L` the
+    /// other half of `accuracy × L`, except on a path of straight segments each at constant
+    /// speed (a polyline), whose arc length is its chords exactly: one chord per segment,
+    /// inverted exactly; `Adaptive` spreads `accuracy × L̂` (with `L̂ ≥ L` the
     /// length of the Bézier control polygons) over the parameter range. Compute time grows as
     /// accuracy tightens, slowly for `Gauss` (error falls as the 10th power of the panel width
     /// on smooth stretches).
@@ -69,6 +71,11 @@ impl ArclenTable {
             Method::Adaptive => {
                 let tolerance = accuracy.max(0.0) * rough_length(path);
                 ArclenTable::Chord(ChordTable::adaptive(path, tolerance))
+            }
+            // A polyline at constant speed along each segment (a LINEAR track's path): the
+            // chords are the arc length exactly, so one table entry per key does.
+            Method::Gauss if path.segments().iter().all(|c| c.hodograph().is_constant()) => {
+                ArclenTable::Chord(ChordTable::uniform(path, 1))
             }
             Method::Gauss => ArclenTable::Gauss(GaussTable::new(path, accuracy)),
         }
@@ -103,7 +110,7 @@ impl ArclenTable {
     /// table.
     pub fn arclen_at_key(&self, k: usize) -> f64 {
         match self {
-            ArclenTable::Chord(t) => t.arclen(k as f64),
+            ArclenTable::Chord(t) => t.arclen_at_key(k),
             ArclenTable::Gauss(t) => t.arclen_at_key(k),
         }
     }
@@ -122,7 +129,7 @@ impl ArclenTable {
     /// leaving the found place there: for many lengths close to each other, in any order.
     pub fn inv_arclen_near(&self, s: f64, hint: &mut usize) -> f64 {
         match self {
-            ArclenTable::Chord(t) => t.inv_arclen(s),
+            ArclenTable::Chord(t) => t.inv_arclen_hinted(s, hint),
             ArclenTable::Gauss(t) => t.inv_arclen_hinted(s, hint).0,
         }
     }
@@ -137,7 +144,8 @@ impl ArclenTable {
         out.reserve(s.len());
         match self {
             ArclenTable::Chord(t) => {
-                out.extend(s.iter().map(|&s| t.inv_arclen(s)));
+                let mut hint = 0;
+                out.extend(s.iter().map(|&s| t.inv_arclen_hinted(s, &mut hint)));
                 0.0
             }
             ArclenTable::Gauss(t) => {
