@@ -45,6 +45,18 @@ enum Item {
     /// An element edited or added (shared, so that untouched elements cost 24 bytes each and
     /// a copy of the document copies no edited element until it is edited again).
     Value(Arc<Value>),
+    /// An element edited or added, kept as its compact JSON text ([`Document::compact`]): a
+    /// tenth of the memory of the value, parsed again when read or edited.
+    Text(Arc<str>),
+}
+
+/// An added or replaced element, kept as its compact text (see [`Document::compact`]).
+fn compacted(value: &Value) -> Item {
+    Item::Text(
+        serde_json::to_string(value)
+            .expect("a JSON value serializes")
+            .into(),
+    )
 }
 
 /// How [`Document::write`] lays out the text.
@@ -120,6 +132,29 @@ impl Document {
         serde_json::from_slice(&self.text[r.clone()]).unwrap_or(Value::Null)
     }
 
+    /// The text of an element kept as text (untouched or compacted), `None` for a value.
+    fn item_text<'a>(&'a self, item: &'a Item) -> Option<&'a [u8]> {
+        match item {
+            Item::Raw(r) => Some(&self.text[r.clone()]),
+            Item::Text(t) => Some(t.as_bytes()),
+            Item::Value(_) => None,
+        }
+    }
+
+    /// Keeps every edited or added element of the top-level array `key` as its compact JSON
+    /// text instead of a value, once edits to it are done: many small edited objects (the
+    /// accessors and samplers of a bake) then cost their text, not a tree of maps. Reading or
+    /// editing such an element again parses it; what is written is the same.
+    pub(crate) fn compact(&mut self, key: &str) {
+        if let Some(Member::Array(items)) = self.member_mut(key) {
+            for item in items.iter_mut() {
+                if let Item::Value(v) = item {
+                    *item = compacted(v);
+                }
+            }
+        }
+    }
+
     /// Whether the document has the top-level member `key`.
     pub(crate) fn has(&self, key: &str) -> bool {
         self.member(key).is_some()
@@ -153,8 +188,12 @@ impl Document {
 
     fn item_value<'a>(&'a self, item: &'a Item) -> Cow<'a, Value> {
         match item {
-            Item::Raw(r) => Cow::Owned(self.parse_raw(r)),
             Item::Value(v) => Cow::Borrowed(v),
+            _ => Cow::Owned(
+                self.item_text(item)
+                    .and_then(|t| serde_json::from_slice(t).ok())
+                    .unwrap_or(Value::Null),
+            ),
         }
     }
 
@@ -203,8 +242,8 @@ impl Document {
     pub(crate) fn item_as<T: DeserializeOwned>(&self, key: &str, index: usize) -> Option<T> {
         match self.member(key)? {
             Member::Array(items) => match items.get(index)? {
-                Item::Raw(r) => serde_json::from_slice(&self.text[r.clone()]).ok(),
                 Item::Value(v) => T::deserialize(&**v).ok(),
+                item => serde_json::from_slice(self.item_text(item)?).ok(),
             },
             Member::Raw(_) => None,
         }
@@ -226,12 +265,9 @@ impl Document {
         let quoted = format!("\"{needle}\"");
         let finder = memchr::memmem::Finder::new(quoted.as_bytes()).into_owned();
         items.iter().enumerate().filter_map(move |(i, item)| {
-            let keep = match item {
-                Item::Raw(r) => {
-                    let text = &self.text[r.clone()];
-                    memchr::memchr(b'\\', text).is_some() || finder.find(text).is_some()
-                }
-                Item::Value(_) => true,
+            let keep = match self.item_text(item) {
+                Some(text) => memchr::memchr(b'\\', text).is_some() || finder.find(text).is_some(),
+                None => true,
             };
             keep.then(|| (i, self.item_value(item)))
         })
@@ -243,8 +279,8 @@ impl Document {
     pub(crate) fn item_pick(&self, key: &str, index: usize, keys: &[&str]) -> Option<Value> {
         let picked = match self.member(key)? {
             Member::Array(items) => match items.get(index)? {
-                Item::Raw(r) => {
-                    let mut de = serde_json::Deserializer::from_slice(&self.text[r.clone()]);
+                item @ (Item::Raw(_) | Item::Text(_)) => {
+                    let mut de = serde_json::Deserializer::from_slice(self.item_text(item)?);
                     Pick(keys).deserialize(&mut de).ok()?
                 }
                 Item::Value(v) => {
@@ -285,13 +321,17 @@ impl Document {
             return None;
         };
         let item = items.get_mut(index)?;
-        if let Item::Raw(r) = item {
-            let v = serde_json::from_slice(&text[r.clone()]).unwrap_or(Value::Null);
+        let parsed = match item {
+            Item::Raw(r) => Some(serde_json::from_slice(&text[r.clone()]).unwrap_or(Value::Null)),
+            Item::Text(t) => Some(serde_json::from_str(t).unwrap_or(Value::Null)),
+            Item::Value(_) => None,
+        };
+        if let Some(v) = parsed {
             *item = Item::Value(Arc::new(v));
         }
         match item {
             Item::Value(v) => Some(Arc::make_mut(v)),
-            Item::Raw(_) => None,
+            _ => None,
         }
     }
 
@@ -318,8 +358,9 @@ impl Document {
 
     /// Appends `value` to the top-level array `key` (created if absent); returns its index.
     pub(crate) fn push(&mut self, key: &str, value: Value) -> usize {
+        let item = compacted(&value);
         let items = self.array_mut(key);
-        items.push(Item::Value(Arc::new(value)));
+        items.push(item);
         items.len() - 1
     }
 
@@ -329,7 +370,7 @@ impl Document {
     ///
     /// When there is no such element (callers replace elements they found).
     pub(crate) fn replace(&mut self, key: &str, index: usize, value: Value) {
-        self.array_mut(key)[index] = Item::Value(Arc::new(value));
+        self.array_mut(key)[index] = compacted(&value);
     }
 
     /// Keeps the elements of the top-level array `key` whose index `keep` accepts.
@@ -435,6 +476,7 @@ impl Document {
                         w.separator(i)?;
                         match item {
                             Item::Raw(r) => w.copy(&self.text[r.clone()])?,
+                            Item::Text(t) => w.copy(t.as_bytes())?,
                             Item::Value(v) => w.value(v)?,
                         }
                     }

@@ -142,6 +142,9 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
         .flat_map(|w| w.turns.iter_mut())
         .collect();
     let turned = rotate::write(asset, turns, &written.names).map_err(fail)?;
+    // The edits are done: the animations (each of many samplers and their records) are kept
+    // as text until the file is written.
+    asset.doc.compact("animations");
     let outcome = report::Decisions {
         selected: &selected,
         joints: &joints,
