@@ -148,6 +148,14 @@ impl FitMotion<'_> {
             .ok()
             .map(|i| self.breaks[i].1)
     }
+
+    /// The path parameter at `t`: the source key's own at a break, else by inversion.
+    fn param_at(&self, t: f64) -> f64 {
+        match self.key_at(t) {
+            Some(k) => k as f64,
+            None => self.motion.position(t, &self.hint).1,
+        }
+    }
 }
 
 impl Exact for FitMotion<'_> {
@@ -161,11 +169,7 @@ impl Exact for FitMotion<'_> {
     }
 
     fn velocity(&self, t: f64, side: Side) -> DVec3 {
-        let u = match self.key_at(t) {
-            Some(k) => k as f64,
-            None => self.motion.position(t, &self.hint).1,
-        };
-        self.motion.velocity(t, u, side)
+        self.motion.velocity(t, self.param_at(t), side)
     }
 
     /// Constant speed over straight segments only, with no shallow corner between: a motion
@@ -178,14 +182,7 @@ impl Exact for FitMotion<'_> {
         if self.kinks.get(lo).is_some_and(|&k| k < b) {
             return false;
         }
-        let ua = match self.key_at(a) {
-            Some(k) => k as f64,
-            None => self.motion.position(a, &self.hint).1,
-        };
-        let ub = match self.key_at(b) {
-            Some(k) => k as f64,
-            None => self.motion.position(b, &self.hint).1,
-        };
+        let (ua, ub) = (self.param_at(a), self.param_at(b));
         let n = self.curved_before.len() - 1;
         let (i, j) = (
             (ua.floor().max(0.0) as usize).min(n),
