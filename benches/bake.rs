@@ -15,6 +15,8 @@
 
 #[path = "../tests/support/builder.rs"]
 mod builder;
+#[path = "support/rng.rs"]
+mod rng;
 #[path = "support/uneven.rs"]
 mod uneven;
 

@@ -40,6 +40,8 @@
 
 #[path = "../tests/support/builder.rs"]
 mod builder;
+#[path = "support/rng.rs"]
+mod rng;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -48,6 +50,7 @@ use std::process::Command;
 use arcbake::glam::{DVec3, Vec3};
 use arcbake::{Interpolation, OutputInterpolation, ReparamOptions, Track, parse_speed};
 use builder::Builder;
+use rng::Rng;
 use serde_json::{Value, json};
 
 /// Instants measured inside every key interval (besides the keys).
@@ -55,18 +58,6 @@ const PER_INTERVAL: usize = 64;
 
 /// Arc-length accuracy of the exact motion the outputs are measured against.
 const EXACT_ACCURACY: f64 = 1e-10;
-
-/// A deterministic pseudo-random stream in [−1, 1).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f32 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        ((self.0 >> 40) as f32 / (1u64 << 24) as f32) * 2.0 - 1.0
-    }
-}
 
 /// One input file and the speed curve it is baked with.
 struct Input {

@@ -21,6 +21,8 @@
 mod builder;
 #[path = "support/crowd.rs"]
 mod crowd;
+#[path = "support/rng.rs"]
+mod rng;
 #[path = "support/uneven.rs"]
 mod uneven;
 

@@ -10,18 +10,7 @@ use std::path::Path;
 use serde_json::json;
 
 use super::builder::{self, Builder};
-
-/// A deterministic pseudo-random stream in [−1, 1).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f32 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        ((self.0 >> 40) as f32 / (1u64 << 24) as f32) * 2.0 - 1.0
-    }
-}
+use super::rng::Rng;
 
 /// Writes the `.glb` at `path`: `nodes` movers of `keys` translation keys each (CUBICSPLINE when
 /// `cubic`, else LINEAR), each with a LINEAR rotation over the same times when `rotations`.
