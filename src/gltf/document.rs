@@ -141,6 +141,11 @@ impl Document {
         }
     }
 
+    /// The original text, to move into storage of its own (it must stay the same text).
+    pub(crate) fn text_mut(&mut self) -> &mut Bytes {
+        &mut self.text
+    }
+
     /// Keeps every edited or added element of the top-level array `key` as its compact JSON
     /// text instead of a value, once edits to it are done: many small edited objects (the
     /// accessors and samplers of a bake) then cost their text, not a tree of maps. Reading or
@@ -333,6 +338,61 @@ impl Document {
             Item::Value(v) => Some(Arc::make_mut(v)),
             _ => None,
         }
+    }
+
+    /// Edits some elements of the array `member` inside element `index` of the top-level array
+    /// `key` (some samplers of one animation, say): `edit` is called once for each element
+    /// whose index is in `indices` (increasing; indices past the end are skipped), with that
+    /// index and the element as a value.
+    ///
+    /// An element held as text is never one value tree: each edited sub-element is parsed
+    /// alone and written back as compact text, the others keep their text (escapes and
+    /// number spellings included), and the element is kept as text. An element already
+    /// edited as a value is edited in place. Nothing happens (and `false` is returned) when
+    /// there is no such element, it is not an object, or its `member` is not an array.
+    pub(crate) fn edit_within(
+        &mut self,
+        key: &str,
+        index: usize,
+        member: &str,
+        indices: &[usize],
+        mut edit: impl FnMut(usize, &mut Value),
+    ) -> bool {
+        let text = &self.text;
+        let Some(Member::Array(items)) = self
+            .members
+            .iter_mut()
+            .find(|(k, _)| k == key)
+            .map(|(_, m)| m)
+        else {
+            return false;
+        };
+        let Some(item) = items.get_mut(index) else {
+            return false;
+        };
+        let source: &[u8] = match item {
+            Item::Raw(r) => &text[r.clone()],
+            Item::Text(t) => t.as_bytes(),
+            Item::Value(v) => {
+                let Some(array) = Arc::make_mut(v)
+                    .get_mut(member)
+                    .and_then(Value::as_array_mut)
+                else {
+                    return false;
+                };
+                for &i in indices {
+                    if let Some(element) = array.get_mut(i) {
+                        edit(i, element);
+                    }
+                }
+                return true;
+            }
+        };
+        let Some(rebuilt) = edit_text_within(source, member, indices, &mut edit) else {
+            return false;
+        };
+        *item = Item::Text(rebuilt.into());
+        true
     }
 
     /// The top-level array `key`, created empty at the end when absent (a non-array member is
@@ -632,6 +692,56 @@ impl<'w, W: Write> Tokens<'w, W> {
     }
 }
 
+/// The text of the JSON object `source` with the elements `indices` of its array `member`
+/// edited by `edit` (see [`Document::edit_within`]): compact, each other member and element as
+/// its own text. `None` when `source` is not an object or `member` is not an array in it.
+fn edit_text_within(
+    source: &[u8],
+    member: &str,
+    indices: &[usize],
+    edit: &mut impl FnMut(usize, &mut Value),
+) -> Option<String> {
+    let object: Top<'_> = serde_json::from_slice(source).ok()?;
+    let array: Vec<&RawValue> = object
+        .0
+        .iter()
+        .find(|(k, _)| k == member)
+        .and_then(|(_, raw)| serde_json::from_str(raw.get()).ok())?;
+    let mut out = String::with_capacity(source.len() + 64 * indices.len());
+    let key_text = |k: &str| serde_json::to_string(k).expect("a string serializes");
+    out.push('{');
+    for (n, (k, raw)) in object.0.iter().enumerate() {
+        if n > 0 {
+            out.push(',');
+        }
+        out.push_str(&key_text(k));
+        out.push(':');
+        if k != member {
+            out.push_str(raw.get());
+            continue;
+        }
+        out.push('[');
+        let mut next = indices.iter().copied().peekable();
+        for (i, element) in array.iter().enumerate() {
+            if i > 0 {
+                out.push(',');
+            }
+            while next.next_if(|&j| j < i).is_some() {}
+            if next.next_if_eq(&i).is_some() {
+                // The text was parsed whole before, so each part parses again.
+                let mut value: Value = serde_json::from_str(element.get()).unwrap_or(Value::Null);
+                edit(i, &mut value);
+                out.push_str(&serde_json::to_string(&value).expect("a JSON value serializes"));
+            } else {
+                out.push_str(element.get());
+            }
+        }
+        out.push(']');
+    }
+    out.push('}');
+    Some(out)
+}
+
 /// The top level of a document: members in order, each value's raw text borrowed.
 struct Top<'a>(Vec<(String, &'a RawValue)>);
 
@@ -889,6 +999,42 @@ mod tests {
         serde_pretty.push('\n');
         assert_eq!(serde_pretty.lines().count(), pretty.lines().count());
         assert!(pretty.contains("1E5") && pretty.contains("123456789012345678901234567890"));
+    }
+
+    #[test]
+    fn edits_within_an_element_touch_only_the_named_sub_elements() {
+        let text = r#"{"animations":[{"name":"\u00e9","samplers":[{"input":0,"x":1E5},{"input":1,"z":"\u0042"},{"input":2,"y":"\u0041"}],"channels":[{"sampler":0}]}]}"#;
+        let mut d = doc(text);
+        let mut seen = Vec::new();
+        assert!(
+            d.edit_within("animations", 0, "samplers", &[0, 2, 7], |i, s| {
+                seen.push(i);
+                s["input"] = Value::from(10 + i as u64);
+            })
+        );
+        assert_eq!(seen, [0, 2]);
+        // The edited samplers are written anew (as a value writes them); every other token
+        // keeps its text.
+        assert_eq!(
+            String::from_utf8(d.to_vec(Layout::Compact)).unwrap(),
+            r#"{"animations":[{"name":"\u00e9","samplers":[{"input":10,"x":1e+5},{"input":1,"z":"\u0042"},{"input":12,"y":"A"}],"channels":[{"sampler":0}]}]}"#
+        );
+        // An element already edited as a value is edited in place.
+        d.item_mut("animations", 0).unwrap()["name"] = Value::from("n");
+        assert!(d.edit_within("animations", 0, "samplers", &[1], |_, s| {
+            s["input"] = Value::from(5)
+        }));
+        assert_eq!(d.item("animations", 0).unwrap()["samplers"][1]["input"], 5);
+        assert_eq!(d.item("animations", 0).unwrap()["name"], "n");
+        // No such element, or no such array: nothing happens.
+        assert!(!d.edit_within("animations", 1, "samplers", &[0], |_, _| panic!()));
+        assert!(!d.edit_within("animations", 0, "name", &[0], |_, _| panic!()));
+        let mut plain = doc(r#"{"animations":[{"samplers":3}]}"#);
+        assert!(!plain.edit_within("animations", 0, "samplers", &[0], |_, _| panic!()));
+        assert_eq!(
+            String::from_utf8(plain.to_vec(Layout::Compact)).unwrap(),
+            r#"{"animations":[{"samplers":3}]}"#
+        );
     }
 
     #[test]

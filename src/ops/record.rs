@@ -96,6 +96,11 @@ impl Record {
         serde_json::to_value(self).expect("a record serializes")
     }
 
+    /// The record as the compact JSON text written into `extras.arcbake`.
+    pub(crate) fn to_text(&self) -> Box<serde_json::value::RawValue> {
+        serde_json::value::to_raw_value(self).expect("a record serializes")
+    }
+
     /// The record of the sampler of `channel`, when it has one that reads.
     pub fn of(asset: &Asset, channel: &ChannelInfo) -> Option<Record> {
         let v = sampler::record(&asset.doc, channel.animation, channel.sampler)?;

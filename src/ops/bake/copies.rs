@@ -100,7 +100,7 @@ impl Copier<'_> {
                     let work = &self.groups.works[self.groups.work_of[&(a, s)]];
                     let mut new = old_samplers[s].clone();
                     sampler::point(&mut new, input, output, baked_interpolation(work));
-                    sampler::set_record(&mut new, work.record.clone());
+                    sampler::set_record(&mut new, work.record_value());
                     samplers.push(new);
                     samplers.len() - 1
                 })

@@ -5,6 +5,7 @@
 use std::collections::{BTreeMap, HashMap};
 
 use rayon::prelude::*;
+use serde_json::value::RawValue;
 
 use super::rotate::{self, Mover, Turn};
 use super::{BakeOptions, data};
@@ -32,10 +33,23 @@ pub(super) struct Work {
     pub warp: Option<TimeWarp>,
     /// For a re-timed sampler: how.
     pub retimed: Option<Retimed>,
-    /// The record of the bake to write on its samplers (`None`: none, and an old one removed).
-    pub record: Option<serde_json::Value>,
+    /// The record of the bake to write on its samplers (`None`: none, and an old one removed),
+    /// as its JSON text: with many channels, a tenth of the memory of the value.
+    pub record: Option<Box<RawValue>>,
     /// With `--orient`, the rotation of each node the baked motion moves.
     pub turns: Vec<Turn>,
+}
+
+impl Work {
+    /// The record of the bake as a value, to write on a sampler.
+    pub(super) fn record_value(&self) -> Option<serde_json::Value> {
+        self.record.as_deref().map(parse_record)
+    }
+}
+
+/// A record's text as a value.
+pub(super) fn parse_record(text: &RawValue) -> serde_json::Value {
+    serde_json::from_str(text.get()).expect("a record is JSON")
 }
 
 /// How a re-timed channel was re-timed, for the report.
@@ -83,7 +97,9 @@ pub(super) struct Groups {
 impl Groups {
     /// The sources of the `selected` channels, none resampled yet.
     fn new(channels: &[ChannelInfo], selected: &[bool]) -> Self {
-        let mut works = Vec::new();
+        // At most one work per selected channel: with many channels, growing by doubling
+        // would hold up to twice the works' memory.
+        let mut works = Vec::with_capacity(selected.iter().filter(|&&s| s).count());
         let mut work_of = BTreeMap::new();
         let mut by_source: HashMap<(usize, usize, Interpolation), usize> = HashMap::new();
         for (ch, &sel) in channels.iter().zip(selected) {
@@ -194,7 +210,7 @@ fn resample_one(
         work.turns = rotate::turns(movers, &track, &r, options, orient);
         work.encoded = Some(sampler::accessors(&r.track));
         if record {
-            work.record = Some(Record::of_bake(options, &r).to_value());
+            work.record = Some(Record::of_bake(options, &r).to_text());
         }
         let summary = summary(&r, stats);
         if keep_warp {

@@ -7,7 +7,7 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use serde_json::Value;
 
-use super::resample::{Groups, Work};
+use super::resample::{Groups, Work, parse_record};
 use crate::error::ErrorKind;
 use crate::gltf::animation::ChannelInfo;
 use crate::gltf::edit::{self, NewAccessor};
@@ -51,35 +51,63 @@ pub(super) fn in_place(
     for &w in groups.work_of.values() {
         left[w] += 1;
     }
-    for (key, &w) in &groups.work_of {
-        let Some(n) = slot[w] else { continue };
-        let (input, output) = (placed.indices[2 * n], placed.indices[2 * n + 1]);
-        let interpolation = baked_interpolation(&groups.works[w]);
-        let anim = asset.doc.item_mut("animations", key.0).expect("exists");
+    let mut record_of = |works: &mut [Work], w: usize| {
         left[w] -= 1;
         let record = if left[w] == 0 {
-            groups.works[w].record.take()
+            works[w].record.take()
         } else {
-            groups.works[w].record.clone()
+            works[w].record.clone()
         };
-        if in_place.contains(key) {
-            let s = json::item_mut(anim, "samplers", key.1).expect("exists");
-            sampler::point(s, input, output, interpolation);
-            sampler::set_record(s, record);
-        } else {
-            let samplers = json::array_mut(anim, "samplers");
-            let mut new = sampler::new(input, output, interpolation);
-            sampler::set_record(&mut new, record);
-            samplers.push(new);
-            let new_index = samplers.len() - 1;
-            let chans = json::array_mut(anim, "channels");
-            for &u in &new_for[key] {
-                json::set(
-                    &mut chans[channels[u].channel],
-                    "sampler",
-                    Value::from(new_index as u64),
+        record.as_deref().map(parse_record)
+    };
+    // Each baked sampler rewritten in place, one animation at a time and one sampler at a
+    // time: an animation of many samplers is never one value tree.
+    let mut by_animation: BTreeMap<usize, Vec<(usize, usize)>> = BTreeMap::new();
+    for (key, &w) in &groups.work_of {
+        if slot[w].is_some() && in_place.contains(key) {
+            by_animation.entry(key.0).or_default().push((key.1, w));
+        }
+    }
+    for (a, list) in &by_animation {
+        let indices: Vec<usize> = list.iter().map(|&(s, _)| s).collect();
+        let mut at = list.iter();
+        asset
+            .doc
+            .edit_within("animations", *a, "samplers", &indices, |s, sampler| {
+                let &(_, w) = at.find(|&&(i, _)| i == s).expect("edited in order");
+                let n = slot[w].expect("baked");
+                let (input, output) = (placed.indices[2 * n], placed.indices[2 * n + 1]);
+                sampler::point(
+                    sampler,
+                    input,
+                    output,
+                    baked_interpolation(&groups.works[w]),
                 );
-            }
+                sampler::set_record(sampler, record_of(&mut groups.works, w));
+            });
+    }
+    // Baked channels of a sampler shared with a channel that is not baked: a new sampler.
+    for (key, &w) in &groups.work_of {
+        let Some(n) = slot[w] else { continue };
+        if in_place.contains(key) {
+            continue;
+        }
+        let (input, output) = (placed.indices[2 * n], placed.indices[2 * n + 1]);
+        let interpolation = baked_interpolation(&groups.works[w]);
+        let record = record_of(&mut groups.works, w);
+        let anim = asset.doc.item_mut("animations", key.0).expect("exists");
+        let samplers = json::array_mut(anim, "samplers");
+        let mut new = sampler::new(input, output, interpolation);
+        sampler::set_record(&mut new, record);
+        samplers.push(new);
+        let new_index = samplers.len() - 1;
+        let chans = json::array_mut(anim, "channels");
+        for &u in &new_for[key] {
+            json::set(
+                &mut chans[channels[u].channel],
+                "sampler",
+                Value::from(new_index as u64),
+            );
         }
     }
     Ok(Written {
