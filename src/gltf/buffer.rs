@@ -21,6 +21,21 @@ impl Bytes {
         }
     }
 
+    /// The storage this slice shares: an identity (equal for slices of one storage), its
+    /// length in bytes, and how many slices share it.
+    pub(crate) fn storage(&self) -> (usize, usize, usize) {
+        (
+            Arc::as_ptr(&self.data) as usize,
+            self.data.len(),
+            Arc::strong_count(&self.data),
+        )
+    }
+
+    /// The same bytes in storage of their own.
+    pub(crate) fn detached(&self) -> Bytes {
+        Bytes::new(self.to_vec())
+    }
+
     /// A sub-slice sharing the same storage.
     pub(crate) fn slice(&self, range: Range<usize>) -> Bytes {
         debug_assert!(range.end <= self.range.len());
@@ -86,6 +101,11 @@ impl Buffer {
         let end = range.end - self.starts[i];
         let piece = &self.pieces[i];
         (end <= piece.len()).then(|| &piece[start..end])
+    }
+
+    /// The pieces, to move into storage of their own (the contents stay the same).
+    pub(crate) fn pieces_mut(&mut self) -> impl Iterator<Item = &mut Bytes> {
+        self.pieces.iter_mut()
     }
 
     /// Appends `data` after `padding` zero bytes, returning the offset `data` starts at.

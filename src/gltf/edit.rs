@@ -15,7 +15,7 @@ use serde_json::Value;
 
 use super::buffer::Buffer;
 use super::document::Document;
-use super::{Asset, accessor, cut, json, refs};
+use super::{Asset, accessor, cut, json, refs, shed};
 use crate::error::ErrorKind;
 
 /// A new `FLOAT` accessor to add, already encoded.
@@ -121,6 +121,9 @@ pub(crate) fn place(
     placed.freed_accessors = freed.len();
     let freed_views = cut::free_views(asset, &freed);
     placed.freed_bytes = cut::cut_bytes(asset, &freed_views);
+    // With the replaced data cut out, the file's bytes may be mostly unused: let go of them
+    // before the new data is added.
+    shed::shed(asset);
     let (ranges, meta) = append_to_buffer_0(asset, new)?;
     let mut view_slots = freed_views.iter().copied();
     let mut accessor_slots = freed.iter().copied();

@@ -33,6 +33,7 @@ pub(crate) mod resources;
 pub(crate) mod sampler;
 pub(crate) mod save;
 pub(crate) mod scene;
+mod shed;
 pub(crate) mod speed_table;
 pub(crate) mod spline;
 pub(crate) mod tracks;
