@@ -193,22 +193,42 @@ fn main() {
     if fit {
         commands.push(("arcbake bake IN -o OUT --keys fit", vec!["--keys", "fit"]));
     }
+    let mut goals = Vec::new();
     for (name, extra) in commands {
+        let fitted = !extra.is_empty();
         let mut args = vec!["bake", text(&input), "-o", text(&out)];
         args.extend(extra);
         let runs: Vec<Run> = (0..3).map(|_| timed(arcbake, &args)).collect();
         let size_out = megabytes(&out);
+        let (over_both, over_in) = (peak(&runs) / (size_in + size_out), peak(&runs) / size_in);
         println!(
             "{:<34} {:>8.3} {:>9.1} {:>9.1} {:>14.2} {:>9.2}",
             name,
             median(&runs),
             size_out,
             peak(&runs),
-            peak(&runs) / (size_in + size_out),
-            peak(&runs) / size_in
+            over_both,
+            over_in
         );
+        goals.push(format!(
+            "{name}: peak/(in+out) {over_both:.2} (goal: under 1.5): {}",
+            verdict(over_both < 1.5)
+        ));
+        if fitted {
+            goals.push(format!(
+                "{name}: peak/in {over_in:.2} (goal: under 2): {}",
+                verdict(over_in < 2.0)
+            ));
+        }
+    }
+    for goal in goals {
+        println!("{goal}");
     }
     if !fit {
         println!("NOTE: this arcbake has no --keys fit yet: its row is skipped");
     }
+}
+
+fn verdict(met: bool) -> &'static str {
+    if met { "met" } else { "NOT met" }
 }
