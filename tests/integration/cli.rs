@@ -131,10 +131,12 @@ fn errors_name_the_file_and_write_nothing() {
     assert!(!out.exists());
     // Output folders that cannot be created, or outputs that are folders.
     std::fs::write(dir.join("a_file"), "not a folder").unwrap();
-    for (o, message) in [
-        (dir.join("a_file/sub/x.glb"), "cannot create folder"),
-        (dir.clone(), "must end in .gltf or .glb"),
-        (dir.join("folder.glb"), "is a folder"),
+    // A name that cannot be a glTF file is a usage error; the others are found writing.
+    for (o, code, message) in [
+        (dir.join("a_file/sub/x.glb"), 1, "cannot create folder"),
+        (dir.clone(), 2, "must end in .gltf or .glb"),
+        (dir.join("x.obj"), 2, "must end in .gltf or .glb"),
+        (dir.join("folder.glb"), 1, "is a folder"),
     ] {
         if o.extension().is_some_and(|e| e == "glb") && message == "is a folder" {
             std::fs::create_dir_all(&o).unwrap();
@@ -145,13 +147,14 @@ fn errors_name_the_file_and_write_nothing() {
             "-o",
             o.to_str().unwrap(),
         ]);
-        assert_eq!(r.code, 1, "{}", r.stderr);
+        assert_eq!(r.code, code, "{}", r.stderr);
         assert!(
             r.stderr.contains(message),
             "expected {message:?}: {}",
             r.stderr
         );
     }
+    assert!(!dir.join("x.obj").exists());
     let leftovers: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
         .flatten()

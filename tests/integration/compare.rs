@@ -611,7 +611,12 @@ fn refusals_write_nothing() {
     let o = out.to_str().unwrap();
     let txt = dir.join("c.txt");
     let nowhere = dir.join("missing/c.html");
-    let cases: [(&[&str], i32, &str); 7] = [
+    let cases: [(&[&str], i32, &str); 8] = [
+        (
+            &["compare", inp, "-o", txt.to_str().unwrap()],
+            2,
+            "must end in .gltf or .glb",
+        ),
         (
             &["compare", inp, "-o", o, "--html", nowhere.to_str().unwrap()],
             1,
@@ -619,13 +624,13 @@ fn refusals_write_nothing() {
         ),
         (
             &["compare", inp, "-o", o, "--html", txt.to_str().unwrap()],
-            1,
+            2,
             "must end in .html",
         ),
         (&["compare", inp, "-o", inp], 1, "would overwrite an input"),
         (
             &["compare", inp, "-o", o, "--html", inp],
-            1,
+            2,
             "must end in .html",
         ),
         (
@@ -645,6 +650,7 @@ fn refusals_write_nothing() {
         assert_eq!(r.code, code, "{args:?}: {}", r.stderr);
         assert!(r.stderr.contains(message), "{args:?}: {}", r.stderr);
         assert!(!out.exists(), "{args:?} wrote the output");
+        assert!(!txt.exists(), "{args:?} wrote {}", txt.display());
     }
     assert_eq!(
         std::fs::read(&input).unwrap(),

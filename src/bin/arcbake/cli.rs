@@ -72,7 +72,7 @@ pub(crate) struct BakeArgs {
     ///
     /// Its extension picks the format: .glb writes one binary file, .gltf writes JSON with a
     /// <stem>.bin sidecar next to it.
-    #[arg(short, long, value_name = "PATH", help_heading = "Output")]
+    #[arg(short, long, value_name = "PATH", value_parser = scene_file, help_heading = "Output")]
     pub output: Option<PathBuf>,
 
     /// Write every input under DIR, mirroring its path below the input folder it is in.
@@ -197,7 +197,7 @@ pub(crate) struct CompareArgs {
     ///
     /// Each scene root with baked motion twice, '<name> (before)' and '<name> (after)', one
     /// animation 'compare' that plays both, and beads along every baked path.
-    #[arg(short, long, value_name = "FILE.glb", help_heading = "Output")]
+    #[arg(short, long, value_name = "FILE.glb", value_parser = scene_file, help_heading = "Output")]
     pub output: PathBuf,
 
     /// Where the (after) copies go relative to the (before) ones, in world units [default:
@@ -214,7 +214,7 @@ pub(crate) struct CompareArgs {
     /// Also write a web page that plays the comparison with three.js, with speed graphs.
     ///
     /// It loads the comparison by a URL relative to the page, so keep the two together.
-    #[arg(long, value_name = "FILE.html", help_heading = "Output")]
+    #[arg(long, value_name = "FILE.html", value_parser = page, help_heading = "Output")]
     pub html: Option<PathBuf>,
 
     /// The folder the page loads three.js from (build/ and examples/jsm/ below it).
@@ -273,17 +273,34 @@ fn speed(s: &str) -> Result<String, String> {
         .map(|()| s.to_string())
 }
 
-/// A picture's file name: it ends in `.png` or `.svg` (any case).
-fn picture(s: &str) -> Result<PathBuf, String> {
+/// A file name ending in one of `extensions` (lower case; the name in any case), else a
+/// message naming `what` it is.
+fn ending_in(s: &str, what: &str, extensions: &[&str]) -> Result<PathBuf, String> {
     let path = PathBuf::from(s);
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
-    match ext.as_deref() {
-        Some("png" | "svg") => Ok(path),
-        _ => Err(format!("a picture must end in .png or .svg, got {s:?}")),
+    if ext.as_deref().is_some_and(|e| extensions.contains(&e)) {
+        return Ok(path);
     }
+    let names: Vec<String> = extensions.iter().map(|e| format!(".{e}")).collect();
+    Err(format!("{what} must end in {}, got {s:?}", names.join(" or ")))
+}
+
+/// A picture's file name: it ends in `.png` or `.svg` (any case).
+fn picture(s: &str) -> Result<PathBuf, String> {
+    ending_in(s, "a picture", &["png", "svg"])
+}
+
+/// A glTF file to write: it ends in `.gltf` or `.glb` (any case), which picks the format.
+fn scene_file(s: &str) -> Result<PathBuf, String> {
+    ending_in(s, "the output", &["gltf", "glb"])
+}
+
+/// A web page to write: it ends in `.html` or `.htm` (any case).
+fn page(s: &str) -> Result<PathBuf, String> {
+    ending_in(s, "the page", &["html", "htm"])
 }
 
 fn parse_shard(s: &str) -> Result<Shard, String> {
