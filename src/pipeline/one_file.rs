@@ -51,6 +51,10 @@ pub struct FileOutcome {
     pub seconds: f64,
     /// Pictures written for it.
     pub plots: Vec<String>,
+    /// The images and buffers its output refers to that were copied next to it
+    /// (`--resources copy`, or a `.gltf` written away from its input), as their paths; for a
+    /// file skipped as unchanged, the copies its earlier bake made.
+    pub resources: Vec<String>,
     /// Its effective settings (config and command line over the defaults), once they are known.
     pub options: Option<Settings>,
     /// The bake's report (channels, bindings, notes, channel totals), for a baked file.
@@ -77,6 +81,7 @@ pub(crate) fn bake_one(
         error: None,
         seconds: 0.0,
         plots: Vec::new(),
+        resources: Vec::new(),
         options: None,
         report: None,
     };
@@ -150,9 +155,10 @@ impl<'a> File<'a> {
             let on_disk = |e: &CacheEntry| {
                 self.job.output.exists() && e.resources.iter().all(|r| Path::new(r).exists())
             };
-            if entry.is_some_and(|e| &e.key == k && on_disk(e)) {
+            if let Some(e) = entry.filter(|e| &e.key == k && on_disk(e)) {
                 outcome.status = FileStatus::Skipped;
-                return Ok(entry.cloned());
+                outcome.resources.clone_from(&e.resources);
+                return Ok(Some(e.clone()));
             }
         }
         let before = self.plot.as_ref().map(|_| asset.clone());
@@ -180,6 +186,7 @@ impl<'a> File<'a> {
             .map_err(|(at, e)| Error::new(at, ErrorKind::Write(e)))?;
         outcome.status = FileStatus::Baked;
         outcome.report = Some(report);
+        outcome.resources = resources.iter().map(|r| r.display().to_string()).collect();
         // In place, the next run reads what was just written: remember that.
         let key = match (&key, &self.options.output) {
             (Some(_), Output::InPlace) => Some(self.key(&load_with(input, &access)?)),
@@ -188,7 +195,7 @@ impl<'a> File<'a> {
         Ok(key.map(|key| CacheEntry {
             key,
             output: self.job.output.display().to_string(),
-            resources: resources.iter().map(|r| r.display().to_string()).collect(),
+            resources: outcome.resources.clone(),
         }))
     }
 

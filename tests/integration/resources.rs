@@ -530,20 +530,72 @@ fn the_cache_knows_the_copies() {
         "cache",
         "-j",
         "1",
+        "--report",
+        "report.json",
     ];
     let summary = |r: &Run| r.stderr.lines().last().unwrap_or_default().to_string();
+    // The report lists each file's copies, baked or skipped as unchanged.
+    let copies_in_report = || {
+        let report = json_of(&tree.join("report.json"));
+        let mut listed: Vec<(String, Vec<String>)> = report["files"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|f| {
+                let name = Path::new(f["output"].as_str().unwrap());
+                let mut copies: Vec<String> = f["resources"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|r| {
+                        let r = Path::new(r.as_str().unwrap());
+                        r.strip_prefix(tree.join("baked"))
+                            .or_else(|_| r.strip_prefix("baked"))
+                            .unwrap_or(r)
+                            .display()
+                            .to_string()
+                    })
+                    .collect();
+                copies.sort();
+                let file = name.file_name().unwrap().to_string_lossy().to_string();
+                (file, copies)
+            })
+            .collect();
+        listed.sort();
+        listed
+    };
+    let expected = vec![
+        (
+            "Scene One.gltf".to_string(),
+            vec![
+                "buffers/uv set.bin".to_string(),
+                "textures/albedo map.png".to_string(),
+                "textures/rough.png".to_string(),
+            ],
+        ),
+        (
+            "other.gltf".to_string(),
+            vec![
+                "buffers/other uv.bin".to_string(),
+                "textures/albedo map.png".to_string(),
+                "textures/rough.png".to_string(),
+            ],
+        ),
+    ];
     let first = ok(&tree, &args);
     assert!(
         summary(&first).contains("2 baked, 0 skipped"),
         "{}",
         first.stderr
     );
+    assert_eq!(copies_in_report(), expected);
     let again = ok(&tree, &args);
     assert!(
         summary(&again).contains("0 baked, 2 skipped"),
         "{}",
         again.stderr
     );
+    assert_eq!(copies_in_report(), expected);
     std::fs::remove_file(tree.join("baked/buffers/uv set.bin")).unwrap();
     let r = ok(&tree, &args);
     assert!(summary(&r).contains("1 baked, 1 skipped"), "{}", r.stderr);
