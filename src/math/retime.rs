@@ -273,6 +273,17 @@ struct Candidate {
     key: Option<usize>,
 }
 
+/// Keys a re-timed sampler may gain beyond its own: four times its keys, plus this.
+pub(crate) const EXTRA_KEYS: usize = 4096;
+
+/// The most keys the bake lets [`retime`] write for a source of `keys` keys: four times as many
+/// plus [`EXTRA_KEYS`], at most [`MAX_KEYS`](crate::math::reparam::MAX_KEYS).
+pub(crate) fn key_limit(keys: usize) -> usize {
+    keys.saturating_mul(4)
+        .saturating_add(EXTRA_KEYS)
+        .min(crate::math::reparam::MAX_KEYS)
+}
+
 /// Re-times `source` by `warp`: the result's value at every time `t` is the source's at `w(t)`,
 /// within [`ROTATION_TOLERANCE`] radians for rotations and [`VALUE_TOLERANCE`] of the channel's
 /// range otherwise, as measured between keys; `max_keys` bounds the keys added (at least the

@@ -11,11 +11,13 @@ use crate::error::ErrorKind;
 use crate::gltf::Asset;
 use crate::gltf::animation::{ChannelInfo, Target};
 use crate::gltf::cache::AccessorCache;
+use crate::gltf::document::Document;
 use crate::gltf::names::Names;
 use crate::gltf::tracks::read_track_from;
 use crate::math::arclen::Method;
 use crate::math::frame::along::{MAX_ADDED, Orient, OrientOptions};
 use crate::math::reparam::{OutputInterpolation, ReparamOptions, Timing, key_bound};
+use crate::math::retime::key_limit;
 use crate::math::speed::SpeedCurve;
 use crate::math::track::Interpolation;
 use crate::ops::follow::Planned;
@@ -32,8 +34,12 @@ pub const DEFAULT_MAX_OUTPUT: u64 = 4 << 30;
 /// [`key_bound`] keys (from its duration, key rate and source keys) of 16 bytes (LINEAR: a time
 /// and a position) or 40 bytes (CUBICSPLINE: a time, a position and two tangents); with the
 /// `uniform:M` method, the largest chord table (16 bytes an entry, `M` entries a segment) is
-/// added; with `orient`, each oriented node's rotation keys (see `rotation_bytes`). It reads only the samplers' key times (and with a velocity their values, for an
-/// upper bound of the length); nothing is resampled.
+/// added; with `orient`, each oriented node's rotation keys (see `rotation_bytes`); and for
+/// every distinct sampler of the channels that may follow a baked node's warp (`followers`,
+/// see `retime::may_follow`), the most keys re-timing may write ([`key_limit`] of its keys),
+/// each a time and its values as `f32`s. It reads only the samplers' key times (and with a
+/// velocity their values, for an upper bound of the length) and the followers' accessor
+/// counts and types; nothing is resampled.
 ///
 /// # Errors
 ///
@@ -43,6 +49,7 @@ pub(crate) fn check(
     asset: &Asset,
     channels: &[ChannelInfo],
     selected: &[bool],
+    followers: &[bool],
     planned: &[Planned],
     options: &ReparamOptions,
     orient: &OrientOptions,
@@ -99,7 +106,52 @@ pub(crate) fn check(
             keys - 1,
         );
     }
+    let mut seen = HashSet::new();
+    for (ch, _) in channels.iter().zip(followers).filter(|(_, f)| **f) {
+        if !seen.insert((ch.input, ch.output, ch.interpolation)) {
+            continue;
+        }
+        let Some((keys, per_key)) = follower_size(&asset.doc, ch) else {
+            continue;
+        };
+        let most = key_limit(keys);
+        bound.add(
+            (most as u64).saturating_mul(per_key),
+            &|| format!("{} (re-timed)", ch.place()),
+            most,
+            0,
+        );
+    }
     bound.within(limit)
+}
+
+/// The keys of `ch`'s sampler and the bytes of one re-timed key (a time and the values of a
+/// key as `f32`s: for weights every target's, for CUBICSPLINE three of each), from its
+/// accessors' counts and types; `None` when they do not say.
+fn follower_size(doc: &Document, ch: &ChannelInfo) -> Option<(usize, u64)> {
+    let field = |i: usize| {
+        let a = doc.item_pick("accessors", i, &["count", "type"])?;
+        let count = a.get("count")?.as_u64()?;
+        let width: u64 = match a.get("type")?.as_str()? {
+            "SCALAR" => 1,
+            "VEC2" => 2,
+            "VEC3" => 3,
+            "VEC4" => 4,
+            _ => return None,
+        };
+        Some((count, width))
+    };
+    let (keys, _) = field(ch.input)?;
+    let (values, width) = field(ch.output)?;
+    if keys == 0 {
+        return None;
+    }
+    // Values of one key: a weights channel has several, a CUBICSPLINE one three times as many.
+    let per_key = values
+        .div_ceil(keys)
+        .saturating_mul(width)
+        .saturating_mul(4);
+    Some((usize::try_from(keys).ok()?, per_key.saturating_add(4)))
 }
 
 /// The most bytes of the rotation keys that orient a motion of `keys` translation keys: as many

@@ -185,6 +185,37 @@ fn max_output_flag_and_config_key_set_the_limit() {
     );
 }
 
+/// `--max-output` bounded the keys of baked channels but not those of the channels re-timed by
+/// a baked node's warp, which may each gain four times their keys and 4,096 more: a file of
+/// many followers could write far more than the limit. The bound now counts them, naming a
+/// re-timed channel; `--retime none` leaves them as they are and the bake passes.
+#[test]
+fn retimed_channels_count_against_the_output_limit() {
+    let dir = scratch("limits_retimed");
+    let input = dir.join("followers.glb");
+    // One driver of at most 304 keys (16 bytes each, under 5 kB); 50 followers of at most
+    // 4,104 keys of 20 bytes each (82 kB each, 4.1 MB in all).
+    hostile::many_followers(50).write_glb(&input);
+    let out = dir.join("out.glb");
+    let (i, o) = (input.to_str().unwrap(), out.to_str().unwrap());
+    let line = refused(&input, &out, &["bake", i, "-o", o, "--max-output", "1MB"]);
+    assert!(
+        line.contains("could need up to 3.9 MiB")
+            && line.contains("more than the limit of 976.6 KiB")
+            && line.contains("(re-timed): up to 4104 keys"),
+        "{line}"
+    );
+    let ok = out_dir("limits_retimed");
+    let v = bake_report(
+        &input,
+        &ok.join("none.glb"),
+        &["--max-output", "1MB", "--retime", "none"],
+    );
+    assert_eq!(v["channels"][0]["status"], "baked");
+    let v = bake_report(&input, &ok.join("subtree.glb"), &["--max-output", "5MB"]);
+    assert_eq!(v["channels"][1]["status"], "retimed");
+}
+
 /// 2,000 channels over accessors without buffer views (all zeros, 300,000 keys each, in a
 /// 0.5 MB file) expanded 2.4 billion zeros and built an arc-length table over each: 110 s. All
 /// accessors without buffer views that a bake (or `inspect`, `check`) reads may now together

@@ -152,3 +152,31 @@ pub fn one_channel(times: &[f32], points: &[[f32; 3]]) -> Builder {
     b.scene(&[n]);
     b
 }
+
+/// A node moving along two keys over 10 s, with `children` child nodes each turning along two
+/// rotation keys of its own in the same animation: with `--retime subtree` every child's rotation follows
+/// the parent's warp.
+pub fn many_followers(children: usize) -> Builder {
+    let mut b = Builder::new("arcbake tests");
+    let kids: Vec<usize> = (0..children)
+        .map(|i| b.node(json!({ "name": format!("kid{i}") })))
+        .collect();
+    let n = b.node(json!({ "name": "Mover", "children": kids }));
+    let t = b.times(&[0.0, 10.0]);
+    let p = b.vec3s(&[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]);
+    let mut channels =
+        vec![json!({ "sampler": 0, "target": { "node": n, "path": "translation" } })];
+    let mut samplers = vec![Builder::sampler(t, p, "LINEAR")];
+    for (i, &k) in kids.iter().enumerate() {
+        let turn = (i + 1) as f32 * 0.01;
+        let q = b.quats(&[[0.0, 0.0, 0.0, 1.0], [0.0, turn.sin(), 0.0, turn.cos()]]);
+        channels.push(json!({ "sampler": i + 1, "target": { "node": k, "path": "rotation" } }));
+        samplers.push(Builder::sampler(t, q, "LINEAR"));
+    }
+    b.push(
+        "animations",
+        json!({ "name": "Move", "channels": channels, "samplers": samplers }),
+    );
+    b.scene(&[n]);
+    b
+}

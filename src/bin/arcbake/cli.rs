@@ -285,7 +285,10 @@ fn ending_in(s: &str, what: &str, extensions: &[&str]) -> Result<PathBuf, String
         return Ok(path);
     }
     let names: Vec<String> = extensions.iter().map(|e| format!(".{e}")).collect();
-    Err(format!("{what} must end in {}, got {s:?}", names.join(" or ")))
+    Err(format!(
+        "{what} must end in {}, got {s:?}",
+        names.join(" or ")
+    ))
 }
 
 /// A picture's file name: it ends in `.png` or `.svg` (any case).

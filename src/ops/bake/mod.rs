@@ -169,10 +169,12 @@ fn follow_first(asset: &mut Asset, options: &BakeOptions) -> Result<follow::Outc
     // A filter may name the animation a binding creates: before the bindings, it matches nothing.
     let selected = select::select(&asset.doc, &before, options, false)?;
     let limit = options.max_output.unwrap_or(DEFAULT_MAX_OUTPUT);
+    let followers = retime::may_follow(&asset.doc, &before, &selected, options.retime);
     estimate::check(
         asset,
         &before,
         &selected,
+        &followers,
         &planned,
         &options.reparam,
         &options.orient,

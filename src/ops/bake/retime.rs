@@ -24,8 +24,8 @@ use crate::gltf::document::Document;
 use crate::gltf::sampler;
 use crate::gltf::scene::Hierarchy;
 use crate::gltf::tracks::read_keys_from;
-use crate::math::reparam::{MAX_KEYS, Skip};
-use crate::math::retime::{ValueKind, retime};
+use crate::math::reparam::Skip;
+use crate::math::retime::{ValueKind, key_limit, retime};
 use crate::math::warp::TimeWarp;
 
 /// Which channels move with a baked node (`--retime`).
@@ -39,9 +39,6 @@ pub enum Retime {
     #[default]
     Subtree,
 }
-
-/// Keys a re-timed sampler may gain beyond its own (four times its keys, plus this).
-const EXTRA_KEYS: usize = 4096;
 
 /// Who follows whom.
 pub(super) struct Plan {
@@ -98,6 +95,71 @@ pub(super) fn may_lead(doc: &Document, channels: &[ChannelInfo], mode: Retime) -
             ch.node
                 .and_then(|n| count.get(&(ch.animation, n)))
                 .is_some_and(|&c| c >= 2)
+        })
+        .collect()
+}
+
+/// For every channel, whether it could follow a driver's warp once the `selected` channels are
+/// baked (movers along splines lead nothing): it is not a selected translation of its own node, and a selected translation of its animation
+/// moves its node (with [`Retime::Subtree`], its node or an ancestor). An upper bound of what
+/// [`plan`] decides, known before anything is baked, for bounding the output. Linear in
+/// channels and nodes: each (animation, node) is looked up once.
+pub(super) fn may_follow(
+    doc: &Document,
+    channels: &[ChannelInfo],
+    selected: &[bool],
+    mode: Retime,
+) -> Vec<bool> {
+    if mode == Retime::None {
+        return vec![false; channels.len()];
+    }
+    let node_count = doc.len("nodes");
+    let hierarchy = match mode {
+        Retime::Subtree => Hierarchy::new(doc).ok(),
+        _ => None,
+    };
+    let mut drivers: BTreeSet<(usize, usize)> = BTreeSet::new();
+    for (ch, &sel) in channels.iter().zip(selected) {
+        if let (true, Target::Translation, Some(n)) = (sel, &ch.target, ch.node) {
+            drivers.insert((ch.animation, n));
+        }
+    }
+    // (animation, node) → whether a driver is at the node or above it.
+    let mut moved: HashMap<(usize, usize), bool> = HashMap::new();
+    let mut under_driver = |animation: usize, node: usize| -> bool {
+        let mut path = Vec::new();
+        let mut at = Some(node);
+        let found = loop {
+            let Some(n) = at.filter(|&n| n < node_count) else {
+                break false;
+            };
+            if let Some(&known) = moved.get(&(animation, n)) {
+                break known;
+            }
+            path.push(n);
+            if drivers.contains(&(animation, n)) {
+                break true;
+            }
+            at = hierarchy.as_ref().and_then(|h| h.parent(n));
+        };
+        for n in path {
+            moved.insert((animation, n), found);
+        }
+        found
+    };
+    channels
+        .iter()
+        .zip(selected)
+        .map(|(ch, &sel)| {
+            let Some(n) = node_of(ch) else { return false };
+            let own_driver = sel && ch.target == Target::Translation;
+            if own_driver {
+                // Its own translation leads; it follows only a driver above it.
+                let parent = hierarchy.as_ref().and_then(|h| h.parent(n));
+                parent.is_some_and(|p| under_driver(ch.animation, p))
+            } else {
+                under_driver(ch.animation, n)
+            }
         })
         .collect()
 }
@@ -351,8 +413,7 @@ fn retime_one(
 ) -> Result<Work, ErrorKind> {
     let (keys, accessor_type) = read_keys_from(cache, ch)?;
     let kind = kind_of(ch);
-    let max_keys = (4 * keys.len() + EXTRA_KEYS).min(MAX_KEYS);
-    let out = retime(&keys, kind, warp, max_keys);
+    let out = retime(&keys, kind, warp, key_limit(keys.len()));
     let encoded = sampler::keys_accessors(&out.keys, &accessor_type);
     let (t0, t1) = (keys.times[0], keys.times[keys.len() - 1]);
     Ok(Work {
