@@ -314,17 +314,18 @@ impl Document {
         }
     }
 
+    /// The original text, and the elements of the top-level array `key` to edit.
+    fn text_and_array_mut(&mut self, key: &str) -> Option<(&Bytes, &mut Vec<Item>)> {
+        let text = &self.text;
+        match self.members.iter_mut().find(|(k, _)| k == key) {
+            Some((_, Member::Array(items))) => Some((text, items)),
+            _ => None,
+        }
+    }
+
     /// Element `index` of the top-level array `key`, to edit (parsed once, then kept).
     pub(crate) fn item_mut(&mut self, key: &str, index: usize) -> Option<&mut Value> {
-        let text = &self.text;
-        let Some(Member::Array(items)) = self
-            .members
-            .iter_mut()
-            .find(|(k, _)| k == key)
-            .map(|(_, m)| m)
-        else {
-            return None;
-        };
+        let (text, items) = self.text_and_array_mut(key)?;
         let item = items.get_mut(index)?;
         let parsed = match item {
             Item::Raw(r) => Some(serde_json::from_slice(&text[r.clone()]).unwrap_or(Value::Null)),
@@ -358,16 +359,10 @@ impl Document {
         indices: &[usize],
         mut edit: impl FnMut(usize, &mut Value),
     ) -> bool {
-        let text = &self.text;
-        let Some(Member::Array(items)) = self
-            .members
-            .iter_mut()
-            .find(|(k, _)| k == key)
-            .map(|(_, m)| m)
+        let Some((text, item)) = self
+            .text_and_array_mut(key)
+            .and_then(|(text, items)| Some((text, items.get_mut(index)?)))
         else {
-            return false;
-        };
-        let Some(item) = items.get_mut(index) else {
             return false;
         };
         let source: &[u8] = match item {

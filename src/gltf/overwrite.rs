@@ -289,6 +289,19 @@ pub(crate) struct JobFiles {
     pub also: Vec<Write>,
 }
 
+impl JobFiles {
+    /// Every file the job may write, with what it is: its output, its sidecar (unless it is
+    /// told to embed; an embedded input's may then not be written), and the others.
+    pub(crate) fn writes(&self) -> impl Iterator<Item = (PathBuf, &'static str)> + '_ {
+        let side = (self.embed != Some(true))
+            .then(|| sidecar_of(&self.output))
+            .flatten();
+        std::iter::once((self.output.clone(), "output"))
+            .chain(side.map(|s| (s, "sidecar")))
+            .chain(self.also.iter().map(|w| (w.path.clone(), w.label)))
+    }
+}
+
 /// What a written file would overwrite.
 enum Overwritten<'a> {
     Input(usize),
@@ -310,14 +323,8 @@ pub(crate) fn check_run(jobs: &[JobFiles], extra: &[Write]) -> Result<(), (PathB
     // (identity, path, label, job)
     let mut writes: Vec<(PathBuf, PathBuf, &'static str, Option<usize>)> = Vec::new();
     for (j, job) in jobs.iter().enumerate() {
-        writes.push((entry(&job.output), job.output.clone(), "output", Some(j)));
-        if job.embed != Some(true) {
-            if let Some(side) = sidecar_of(&job.output) {
-                writes.push((entry(&side), side, "sidecar", Some(j)));
-            }
-        }
-        for w in &job.also {
-            writes.push((entry(&w.path), w.path.clone(), w.label, Some(j)));
+        for (path, label) in job.writes() {
+            writes.push((entry(&path), path, label, Some(j)));
         }
     }
     for w in extra {

@@ -45,6 +45,10 @@ pub const DEFAULT_MAX_OUTPUT: u64 = 4 << 30;
 ///
 /// [`ErrorKind::OutputLimit`] with the bound, the limit and the largest contributor; the error
 /// of a sampler whose times cannot be read.
+#[allow(
+    clippy::too_many_arguments,
+    reason = "what the bake will do, each a different input"
+)]
 pub(crate) fn check(
     asset: &Asset,
     channels: &[ChannelInfo],

@@ -212,14 +212,7 @@ fn refuse_report_over_writes(
     extra: &[overwrite::Write],
 ) -> Result<(), Error> {
     let id = overwrite::entry(report);
-    let outputs = files.iter().flat_map(|f| {
-        let side = (f.embed != Some(true))
-            .then(|| overwrite::sidecar_of(&f.output))
-            .flatten();
-        std::iter::once((f.output.clone(), "output"))
-            .chain(side.map(|s| (s, "sidecar")))
-            .chain(f.also.iter().map(|w| (w.path.clone(), w.label)))
-    });
+    let outputs = files.iter().flat_map(overwrite::JobFiles::writes);
     let others = extra.iter().map(|w| (w.path.clone(), w.label));
     for (path, label) in outputs.chain(others) {
         if overwrite::entry(&path) == id {

@@ -70,11 +70,7 @@ pub(super) fn may_lead(doc: &Document, channels: &[ChannelInfo], mode: Retime) -
         return vec![false; channels.len()];
     }
     let node_count = doc.len("nodes");
-    // As `plan`: a hierarchy that cannot be read has no subtrees, only nodes.
-    let hierarchy = match mode {
-        Retime::Subtree => Hierarchy::new(doc).ok(),
-        _ => None,
-    };
+    let hierarchy = subtrees(doc, mode);
     // (animation, node) → channels of the animation on the node or below it, counted to 2.
     // A node's count is never below a descendant's, so a walk stops at a count of 2.
     let mut count: HashMap<(usize, usize), u8> = HashMap::new();
@@ -114,10 +110,7 @@ pub(super) fn may_follow(
         return vec![false; channels.len()];
     }
     let node_count = doc.len("nodes");
-    let hierarchy = match mode {
-        Retime::Subtree => Hierarchy::new(doc).ok(),
-        _ => None,
-    };
+    let hierarchy = subtrees(doc, mode);
     let mut drivers: BTreeSet<(usize, usize)> = BTreeSet::new();
     for (ch, &sel) in channels.iter().zip(selected) {
         if let (true, Target::Translation, Some(n)) = (sel, &ch.target, ch.node) {
@@ -162,6 +155,15 @@ pub(super) fn may_follow(
             }
         })
         .collect()
+}
+
+/// The hierarchy whose subtrees follow a driver with [`Retime::Subtree`], `None` otherwise. As
+/// in [`plan`], a hierarchy that cannot be read has no subtrees, only nodes.
+fn subtrees(doc: &Document, mode: Retime) -> Option<Hierarchy> {
+    match mode {
+        Retime::Subtree => Hierarchy::new(doc).ok(),
+        _ => None,
+    }
 }
 
 /// Whether a channel's values are rotations.

@@ -25,7 +25,7 @@ mod roots;
 
 use std::collections::BTreeSet;
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use glam::DVec3;
 
@@ -238,15 +238,6 @@ fn bead_radius(beads: &beads::Beads, diagonal: f64) -> f64 {
     }
 }
 
-/// The `<stem>.bin` sidecar a `.gltf` output writes.
-fn sidecar_of(output: &Path) -> Option<PathBuf> {
-    let gltf = output
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("gltf"));
-    let stem = output.file_stem()?.to_string_lossy().into_owned();
-    gltf.then(|| output.with_file_name(format!("{stem}.bin")))
-}
-
 impl Compared {
     /// The comparison as an asset (the input with the copies, the `compare` animation and the
     /// beads added).
@@ -294,7 +285,7 @@ impl Compared {
             embed: self.asset.is_embedded(),
             ..SaveOptions::default()
         };
-        let sidecar = sidecar_of(output).filter(|_| !options.embed);
+        let sidecar = overwrite::sidecar_of(output).filter(|_| !options.embed);
         let mut written: Vec<(&Path, &str)> = vec![(output, "output")];
         if let Some(s) = &sidecar {
             written.push((s, "sidecar"));
