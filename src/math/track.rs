@@ -405,23 +405,24 @@ impl Track {
     /// [`Track::corner_keys`] for LINEAR tracks, without normalizing: the directions are the
     /// key differences, and a turn of angle θ shows as `a·b ≤ 0` or `|a×b|² > sin²θ·|a|²|b|²`.
     fn polyline_corners(&self) -> Vec<usize> {
-        let d: Vec<glam::DVec3> = self
-            .values
-            .windows(2)
-            .map(|w| (w[1] - w[0]).as_dvec3())
-            .collect();
+        let values = &self.values;
+        let d = |k: usize| (values[k + 1] - values[k]).as_dvec3();
         let mut out = Vec::new();
-        // The last moving direction before key k, looking across holds.
+        // The last moving direction before key k, looking across holds; each difference is
+        // taken once, as the next key's incoming one.
         let mut before: Option<glam::DVec3> = None;
-        for k in 1..self.values.len() - 1 {
-            if d[k - 1] != glam::DVec3::ZERO {
-                before = Some(d[k - 1]);
+        let mut incoming = d(0);
+        for k in 1..values.len() - 1 {
+            if incoming != glam::DVec3::ZERO {
+                before = Some(incoming);
             }
+            let outgoing = d(k);
+            incoming = outgoing;
             let Some(a) = before else { continue };
-            if d[k] == glam::DVec3::ZERO {
+            if outgoing == glam::DVec3::ZERO {
                 continue;
             }
-            if turned(a, d[k]) {
+            if turned(a, outgoing) {
                 out.push(k);
             }
         }

@@ -34,6 +34,23 @@ impl ChordTable {
         u.push(0.0);
         s.push(0.0);
         let mut total = 0.0;
+        if steps == 1 {
+            // One chord per segment (a polyline's table): the coarse table is the same one, so
+            // each chord is measured once, and the estimate `(total − coarse)/3` is 0 (NaN for
+            // a length that overflowed).
+            for (k, seg) in path.segments().iter().enumerate() {
+                total += (seg.eval(1.0) - seg.eval(0.0)).length();
+                u.push(k as f64 + 1.0);
+                s.push(total);
+            }
+            return ChordTable {
+                u,
+                s,
+                error: if total.is_finite() { 0.0 } else { f64::NAN },
+                budget: usize::MAX,
+                steps: Some(steps),
+            };
+        }
         let mut coarse = 0.0;
         for (k, seg) in path.segments().iter().enumerate() {
             let mut prev = seg.eval(0.0);

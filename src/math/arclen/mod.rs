@@ -134,6 +134,16 @@ impl ArclenTable {
         }
     }
 
+    /// `u(s)` as [`ArclenTable::inv_arclen_near`], with the arc-length residual `|s(u) − s|` of
+    /// the inversion (0 for chord tables): one step of [`ArclenTable::inv_arclen_all`], the
+    /// same `u` and residual for the same lengths in the same order from a hint of 0.
+    pub fn inv_arclen_residual(&self, s: f64, hint: &mut usize) -> (f64, f64) {
+        match self {
+            ArclenTable::Chord(t) => (t.inv_arclen_hinted(s, hint), 0.0),
+            ArclenTable::Gauss(t) => t.inv_arclen_hinted(s, hint),
+        }
+    }
+
     /// Inverts every length of `s` into `out` (cleared first). Fastest when `s` is
     /// non-decreasing, as resampling produces, but correct in any order.
     ///

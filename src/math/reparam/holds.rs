@@ -47,7 +47,7 @@ impl Holds {
 pub(crate) fn hold_keys(path: &Path, times: &[f64]) -> Vec<(usize, usize)> {
     let mut runs: Vec<(usize, usize)> = Vec::new();
     for (k, seg) in path.segments().iter().enumerate() {
-        if !seg.c[1..].iter().all(|c| *c == glam::DVec3::ZERO) {
+        if !stands_still(seg) {
             continue;
         }
         match runs.last_mut() {
@@ -57,6 +57,11 @@ pub(crate) fn hold_keys(path: &Path, times: &[f64]) -> Vec<(usize, usize)> {
     }
     runs.retain(|&(a, b)| times[b] > times[a]);
     runs
+}
+
+/// Whether `seg` is a single point: it does not move at all.
+fn stands_still(seg: &crate::math::curve::cubic::Cubic) -> bool {
+    seg.c[1..].iter().all(|c| *c == glam::DVec3::ZERO)
 }
 
 /// The moving stretches between `holds` (as [`hold_keys`] finds them) of a track of `n` keys,
@@ -100,6 +105,10 @@ pub(super) fn by_stretch(
     warp: bool,
 ) -> Option<Result<Reparameterized, Skip>> {
     if options.holds == Holds::Drop {
+        return None;
+    }
+    // Most tracks have no hold: no segment that stands still, found without a copy of times.
+    if !path.segments().iter().any(stands_still) {
         return None;
     }
     let times: Vec<f64> = track.times().iter().map(|&t| f64::from(t)).collect();

@@ -57,22 +57,27 @@ pub(super) fn schedule(
 ) -> Result<(Vec<(f64, Kind)>, usize), Skip> {
     let frame = 1.0 / fps;
     let merge = MERGE_FRACTION * frame;
-    let mut keys: Vec<(f64, Kind)> = Vec::with_capacity((duration * fps) as usize + 2);
-    keys.push((t0, Kind::Start));
-    for i in 1.. {
-        let t = t0 + i as f64 * frame;
-        if t >= t1 - merge {
-            break;
-        }
-        keys.push((t, Kind::Grid));
-    }
-    keys.push((t1, Kind::End));
-    let corner_times = reach_times(corners, t0, duration, table, length, speed);
-    let mut extra = corner_times.clone();
-    extra.extend(reach_times(reach, t0, duration, table, length, speed));
-    merge_sorted(&mut keys, extra);
-    let keys = dedupe(keys, merge);
-    check_corners(&keys, corner_times, table, length)?;
+    let grid = (1_usize..)
+        .map(|i| t0 + i as f64 * frame)
+        .take_while(|&t| t < t1 - merge)
+        .map(|t| (t, Kind::Grid));
+    let base = std::iter::once((t0, Kind::Start))
+        .chain(grid)
+        .chain(std::iter::once((t1, Kind::End)));
+    let mut corner_times = reach_times(corners, t0, duration, table, length, speed);
+    sort_by_time(&mut corner_times);
+    let capacity = (duration * fps) as usize + 2 + corner_times.len() + reach.len();
+    // The grid, the corners and the reached keys are merged and deduplicated in one pass,
+    // without a list of each beside the result.
+    let keys = if reach.is_empty() {
+        dedupe_from(merged(base, corner_times.iter().copied()), capacity, merge)
+    } else {
+        let mut extra = corner_times.clone();
+        extra.extend(reach_times(reach, t0, duration, table, length, speed));
+        sort_by_time(&mut extra);
+        dedupe_from(merged(base, extra.into_iter()), capacity, merge)
+    };
+    check_sorted_corners(&keys, &corner_times, table, length)?;
     // The keys refinement may add: as many again as the grid and corners, plus a few.
     let budget = (keys.len() + REFINE_EXTRA).min(MAX_KEYS.saturating_sub(keys.len()));
     Ok((keys, budget))
@@ -114,6 +119,17 @@ pub(super) fn check_corners(
     table: &ArclenTable,
     length: f64,
 ) -> Result<(), Skip> {
+    sort_by_time(&mut corners);
+    check_sorted_corners(keys, &corners, table, length)
+}
+
+/// [`check_corners`] of `corners` already in time order ([`sort_by_time`]).
+fn check_sorted_corners(
+    keys: &[(f64, Kind)],
+    corners: &[(f64, Kind)],
+    table: &ArclenTable,
+    length: f64,
+) -> Result<(), Skip> {
     let place = |kind: Kind| match kind {
         Kind::Start => 0.0,
         Kind::End => length,
@@ -121,9 +137,8 @@ pub(super) fn check_corners(
         Kind::Grid => f64::NAN,
     };
     // Both lists are walked once, in time order.
-    corners.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut j = 0;
-    for (t, kind) in corners {
+    for &(t, kind) in corners {
         let t = t as f32;
         while j < keys.len() && (keys[j].0 as f32) < t {
             j += 1;
@@ -139,12 +154,31 @@ pub(super) fn check_corners(
     Ok(())
 }
 
-/// Merges the (sorted) `extra` keys into the sorted `keys`.
+/// Sorts `keys` by time, stably (keys at one time keep their order).
+fn sort_by_time(keys: &mut [(f64, Kind)]) {
+    keys.sort_by(|a, b| a.0.total_cmp(&b.0));
+}
+
+/// The sorted `keys` and the sorted `extra` in one sorted order, a key of `keys` before a key of
+/// `extra` at the same time: the order [`merge_sorted`] leaves them in.
+fn merged(
+    keys: impl Iterator<Item = (f64, Kind)>,
+    extra: impl Iterator<Item = (f64, Kind)>,
+) -> impl Iterator<Item = (f64, Kind)> {
+    let (mut keys, mut extra) = (keys.peekable(), extra.peekable());
+    std::iter::from_fn(move || match (keys.peek(), extra.peek()) {
+        (Some(k), Some(e)) if e.0 < k.0 => extra.next(),
+        (Some(_), _) => keys.next(),
+        (None, _) => extra.next(),
+    })
+}
+
+/// Merges the `extra` keys (sorted here, stably) into the sorted `keys`.
 pub(super) fn merge_sorted(keys: &mut Vec<(f64, Kind)>, mut extra: Vec<(f64, Kind)>) {
     if extra.is_empty() {
         return;
     }
-    extra.sort_by(|a, b| a.0.total_cmp(&b.0));
+    sort_by_time(&mut extra);
     let mut out = Vec::with_capacity(keys.len() + extra.len());
     let (mut i, mut j) = (0, 0);
     while i < keys.len() || j < extra.len() {
@@ -169,7 +203,17 @@ pub(super) fn merge_sorted(keys: &mut Vec<(f64, Kind)>, mut extra: Vec<(f64, Kin
 /// than it, and only moves further from the key kept before; the result has no close pair left
 /// (dedupe of it changes nothing).
 pub(super) fn dedupe(keys: Vec<(f64, Kind)>, merge: f64) -> Vec<(f64, Kind)> {
-    let mut out: Vec<(f64, Kind)> = Vec::with_capacity(keys.len());
+    let capacity = keys.len();
+    dedupe_from(keys.into_iter(), capacity, merge)
+}
+
+/// [`dedupe`] of the keys `keys` yields (sorted), into a list of `capacity` to start with.
+fn dedupe_from(
+    keys: impl Iterator<Item = (f64, Kind)>,
+    capacity: usize,
+    merge: f64,
+) -> Vec<(f64, Kind)> {
+    let mut out: Vec<(f64, Kind)> = Vec::with_capacity(capacity);
     for key in keys {
         if let Some(last) = out.last_mut() {
             let grid = key.1 == Kind::Grid || last.1 == Kind::Grid;

@@ -644,25 +644,24 @@ impl Span {
 /// the start, the end and the corners, exactly. Also returns the inversion's residual.
 fn place(motion: &Motion<'_>, keys: &[(f64, Kind)], vertices: &[Vec3]) -> (Vec<Sample>, f64) {
     let (t0, duration, length) = (motion.t0, motion.duration, motion.length);
-    let tau_of = |t: f32| ((f64::from(t) - t0) / duration).clamp(0.0, 1.0);
-    let times: Vec<f32> = keys.iter().map(|&(t, _)| t as f32).collect();
-    let targets: Vec<f64> = keys
-        .iter()
-        .zip(&times)
-        .map(|(&(_, kind), &t)| match kind {
-            Kind::Start => 0.0,
-            Kind::End => length,
-            Kind::Corner(k) => motion.table.arclen_at_key(k),
-            Kind::Grid => motion.speed.eval(tau_of(t)) * length,
-        })
-        .collect();
-    let mut params = Vec::new();
-    let residual = motion.table.inv_arclen_all(&targets, &mut params);
     let last = vertices.len() - 1;
+    // One pass over the keys: every length is inverted in key order (non-decreasing), from
+    // the place the previous one was found.
+    let mut hint = 0;
+    let mut residual: f64 = 0.0;
     let samples = keys
         .iter()
-        .zip(times.iter().zip(targets.iter().zip(&params)))
-        .map(|(&(_, kind), (&time, (&s, &u)))| {
+        .map(|&(t, kind)| {
+            let time = t as f32;
+            let tau = ((f64::from(time) - t0) / duration).clamp(0.0, 1.0);
+            let s = match kind {
+                Kind::Start => 0.0,
+                Kind::End => length,
+                Kind::Corner(k) => motion.table.arclen_at_key(k),
+                Kind::Grid => motion.speed.eval(tau) * length,
+            };
+            let (u, r) = motion.table.inv_arclen_residual(s, &mut hint);
+            residual = residual.max(r);
             let (u, value) = match kind {
                 Kind::Start => (0.0, vertices[0]),
                 Kind::End => (motion.path.end(), vertices[last]),
@@ -671,7 +670,7 @@ fn place(motion: &Motion<'_>, keys: &[(f64, Kind)], vertices: &[Vec3]) -> (Vec<S
             };
             Sample {
                 time,
-                tau: tau_of(time),
+                tau,
                 s,
                 u,
                 value,
