@@ -213,9 +213,35 @@ pub(crate) fn open_regular(path: &Path) -> io::Result<(File, u64)> {
 /// As [`open_regular`], or the read's error.
 pub(crate) fn read_regular(path: &Path) -> io::Result<Vec<u8>> {
     let (mut file, size) = open_regular(path)?;
-    let mut bytes = Vec::with_capacity(usize::try_from(size).unwrap_or(0));
+    let mut bytes = buffer_for(usize::try_from(size).unwrap_or(0));
     file.read_to_end(&mut bytes)?;
     Ok(bytes)
+}
+
+/// Files at least this large are read into memory backed by huge pages where the system
+/// offers them.
+const HUGE_READ: usize = 4 << 20;
+
+/// An empty buffer with room for `size` bytes. From [`HUGE_READ`] up, on Linux, the kernel is
+/// asked to back it with transparent huge pages (in `madvise` mode it does only when asked),
+/// so that reading a large file faults in one page per 2 MiB instead of one per 4 KiB: about
+/// 4 % of the processor time of a bake of a 16 MB file. Where it is refused nothing changes.
+fn buffer_for(size: usize) -> Vec<u8> {
+    let bytes: Vec<u8> = Vec::with_capacity(size);
+    #[cfg(target_os = "linux")]
+    if size >= HUGE_READ {
+        const HUGE: usize = 2 << 20;
+        let start = bytes.as_ptr() as usize;
+        let (first, end) = (start.next_multiple_of(HUGE), (start + size) / HUGE * HUGE);
+        if end > first {
+            // SAFETY: `madvise` only advises the kernel about pages of this allocation (the
+            // whole 2 MiB blocks inside it); it changes no memory, and a refusal is ignored.
+            unsafe {
+                libc::madvise(first as *mut libc::c_void, end - first, libc::MADV_HUGEPAGE);
+            }
+        }
+    }
+    bytes
 }
 
 /// [`read_regular`] as UTF-8 text.

@@ -212,7 +212,7 @@ pub(super) fn by_stretch(
         let source = Source {
             path: &sub,
             corners: &sub_corners,
-            vertex: &|k| values[a + k],
+            vertices: &values[a..=b],
             key_time: &|k| times[a + k],
             start: new_time[a] as f32,
             end: new_time[b] as f32,

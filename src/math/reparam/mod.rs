@@ -410,11 +410,10 @@ pub(crate) fn reparameterize_with(
         return Ok(out);
     }
     let corners = track.corner_keys(&path);
-    let values = track.values();
     let source = Source {
         path: &path,
         corners: &corners,
-        vertex: &|k| values[k],
+        vertices: track.values(),
         key_time: &|k| f64::from(track.times()[k]),
         start: track.start(),
         end: track.end(),
@@ -448,10 +447,13 @@ pub fn reparameterize_path(
     options: &ReparamOptions,
 ) -> Result<Reparameterized, Skip> {
     let end = (f64::from(start) + path.end()) as f32;
+    let vertices: Vec<Vec3> = (0..=path.segment_count())
+        .map(|k| path.eval(k as f64).as_vec3())
+        .collect();
     let source = Source {
         path,
         corners,
-        vertex: &|k| path.eval(k as f64).as_vec3(),
+        vertices: &vertices,
         key_time: &|k| f64::from(start) + k as f64,
         start,
         end,
@@ -466,7 +468,8 @@ pub fn reparameterize_path(
 struct Source<'a> {
     path: &'a Path,
     corners: &'a [usize],
-    vertex: &'a dyn Fn(usize) -> Vec3,
+    /// The position of every key (one per segment, and the end), exactly as stored.
+    vertices: &'a [Vec3],
     /// The source time of each key (for the warp).
     key_time: &'a dyn Fn(usize) -> f64,
     start: f32,
@@ -490,8 +493,8 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
     if !(length > 0.0) {
         return Err(Skip::ZeroLength);
     }
-    let vertices: Vec<Vec3> = (0..n).map(source.vertex).collect();
-    if below_precision(&vertices) {
+    let vertices = source.vertices;
+    if below_precision(vertices) {
         return Err(Skip::BelowPrecision);
     }
     let span = Span::new(source, options, length, n)?;
@@ -532,11 +535,11 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
         }
         KeyMode::Fit => {
             let (keys, error) =
-                fitted::fit_keys(&motion, source.corners, &reach, &span, options, &vertices)?;
+                fitted::fit_keys(&motion, source.corners, &reach, &span, options, vertices)?;
             (keys, Some(error), 0)
         }
     };
-    let (samples, mut residual) = place(&motion, &keys, &vertices);
+    let (samples, mut residual) = place(&motion, &keys, vertices);
     let refine = options.keys == KeyMode::Grid;
     let (new_track, refined, params) = match options.interpolation {
         OutputInterpolation::Linear => linear_track(&motion, samples, &mut budget, refine),
@@ -695,9 +698,15 @@ fn linear_track(
         let (refined, r) = motion.refine_linear(samples, budget);
         (refined, Some(r))
     };
-    let times = samples.iter().map(|k| k.time).collect();
-    let values = samples.iter().map(|k| k.value).collect();
-    let params = samples.iter().map(|k| k.u).collect();
+    // One pass over the samples for the three lists.
+    let mut times = Vec::with_capacity(samples.len());
+    let mut values = Vec::with_capacity(samples.len());
+    let mut params = Vec::with_capacity(samples.len());
+    for k in &samples {
+        times.push(k.time);
+        values.push(k.value);
+        params.push(k.u);
+    }
     Ok((Track::linear(times, values)?, residual, params))
 }
 
