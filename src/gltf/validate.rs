@@ -5,6 +5,7 @@
 //! object at fault, rather than passed through half-read. Buffers without data (a `uri`-less
 //! buffer beyond the GLB one, as `EXT_meshopt_compression` fallbacks are) are not range-checked.
 
+use rayon::prelude::*;
 use serde_json::Value;
 
 use super::buffer::Buffer;
@@ -153,18 +154,34 @@ pub(crate) fn integers(doc: &Document) -> Result<(), ErrorKind> {
         // Only the members the paths start with are parsed.
         let mut first: Vec<&str> = paths.iter().filter_map(|p| p.split('/').next()).collect();
         first.dedup();
-        for i in 0..doc.len(key) {
+        let steps: Vec<Vec<&str>> = paths.iter().map(|p| p.split('/').collect()).collect();
+        let check = |i: usize| -> Result<(), ErrorKind> {
             let Some(item) = doc.item_pick(key, i, &first) else {
-                continue;
+                return Ok(());
             };
-            for path in *paths {
-                let steps: Vec<&str> = path.split('/').collect();
-                check_path(&item, &steps, &mut format!("/{key}/{i}"))?;
+            for steps in &steps {
+                check_path(&item, steps, &mut format!("/{key}/{i}"))?;
             }
+            Ok(())
+        };
+        // Many items (a file of thousands of accessors) are checked on all cores, in chunks;
+        // the first error in item order is the one told, as in one pass.
+        let n = doc.len(key);
+        if n < PARALLEL_ITEMS {
+            (0..n).try_for_each(check)?;
+        } else {
+            let chunks: Vec<Result<(), ErrorKind>> = (0..n.div_ceil(PARALLEL_ITEMS))
+                .into_par_iter()
+                .map(|c| (c * PARALLEL_ITEMS..n.min((c + 1) * PARALLEL_ITEMS)).try_for_each(check))
+                .collect();
+            chunks.into_iter().collect::<Result<(), ErrorKind>>()?;
         }
     }
     Ok(())
 }
+
+/// Items of one kind checked by [`integers`] on one thread before the rest go to others.
+const PARALLEL_ITEMS: usize = 256;
 
 fn check_path(v: &Value, steps: &[&str], at: &mut String) -> Result<(), ErrorKind> {
     let Some((step, rest)) = steps.split_first() else {
@@ -392,5 +409,34 @@ impl Fit {
                  bufferView {view} ({view_len} bytes)"
             )),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gltf::buffer::Bytes;
+
+    /// A file of many accessors is checked in chunks on several threads; the error told is
+    /// still the first in file order, wherever the chunks end.
+    #[test]
+    fn the_first_bad_integer_of_many_items_is_the_one_told() {
+        let accessors: Vec<String> = (0..1000)
+            .map(|i| match i {
+                300 => r#"{"count": -1}"#.to_string(),
+                700 | 999 => r#"{"count": 1.5}"#.to_string(),
+                _ => format!(r#"{{"count": {i}, "componentType": 5126}}"#),
+            })
+            .collect();
+        let text = format!(
+            r#"{{"asset": {{"version": "2.0"}}, "accessors": [{}]}}"#,
+            accessors.join(",")
+        );
+        let doc = Document::parse(Bytes::new(text.into_bytes())).unwrap();
+        let err = integers(&doc).unwrap_err().to_string();
+        assert!(err.contains("/accessors/300/count is -1"), "{err}");
+        let good = r#"{"asset": {"version": "2.0"}, "accessors": [{"count": 3}]}"#;
+        let doc = Document::parse(Bytes::new(good.as_bytes().to_vec())).unwrap();
+        assert!(integers(&doc).is_ok());
     }
 }
