@@ -362,9 +362,10 @@ impl Reader<'_> {
 
 /// Little-endian bytes of `values`.
 pub(crate) fn encode(values: &[f32]) -> Vec<u8> {
-    let mut out = Vec::with_capacity(values.len() * 4);
-    for v in values {
-        out.extend_from_slice(&v.to_le_bytes());
+    // Written in place (a loop the compiler turns into a copy on little-endian machines).
+    let mut out = vec![0; values.len() * 4];
+    for (bytes, v) in out.chunks_exact_mut(4).zip(values) {
+        bytes.copy_from_slice(&v.to_le_bytes());
     }
     out
 }

@@ -57,11 +57,12 @@ impl NewAccessor {
     /// A `VEC3` accessor of `values`.
     pub(crate) fn vec3s(values: impl ExactSizeIterator<Item = glam::Vec3>) -> Self {
         let count = values.len();
-        let mut bytes = Vec::with_capacity(count * 12);
-        for v in values {
-            for c in v.to_array() {
-                bytes.extend_from_slice(&c.to_le_bytes());
-            }
+        // Written in place, element by element (a loop the compiler can vectorize).
+        let mut bytes = vec![0; count * 12];
+        for (element, v) in bytes.chunks_exact_mut(12).zip(values) {
+            element[..4].copy_from_slice(&v.x.to_le_bytes());
+            element[4..8].copy_from_slice(&v.y.to_le_bytes());
+            element[8..].copy_from_slice(&v.z.to_le_bytes());
         }
         NewAccessor {
             kind: "VEC3",

@@ -539,15 +539,23 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
             (keys, Some(error), 0)
         }
     };
-    let (samples, mut residual) = place(&motion, &keys, vertices);
     let refine = options.keys == KeyMode::Grid;
-    let (new_track, refined, params) = match options.interpolation {
-        OutputInterpolation::Linear => linear_track(&motion, samples, &mut budget, refine),
-        OutputInterpolation::Cubic => cubic_track(&motion, samples, &mut budget, refine),
-    }
+    let straight = !refine || path.segments().iter().all(Cubic::is_line);
+    let (built, mut residual) = if options.interpolation == OutputInterpolation::Linear && straight
+    {
+        // Nothing to refine: the keys go straight into the track's lists.
+        placed_linear(&motion, &keys, vertices)
+    } else {
+        let (samples, residual) = place(&motion, &keys, vertices);
+        let built = match options.interpolation {
+            OutputInterpolation::Linear => linear_track(&motion, samples, &mut budget, refine),
+            OutputInterpolation::Cubic => cubic_track(&motion, samples, &mut budget, refine),
+        };
+        (built, residual)
+    };
     // Keys are strictly increasing and counted per interpolation by construction; a value or
     // tangent can still overflow f32 on a path near the ends of its range.
-    .map_err(|_| Skip::OutOfRange)?;
+    let (new_track, refined, params) = built.map_err(|_| Skip::OutOfRange)?;
     if let Some(r) = refined {
         residual = residual.max(r);
     }
@@ -646,41 +654,73 @@ impl Span {
 /// parameter there (by one sorted inversion), and its position: the source's own vertices at
 /// the start, the end and the corners, exactly. Also returns the inversion's residual.
 fn place(motion: &Motion<'_>, keys: &[(f64, Kind)], vertices: &[Vec3]) -> (Vec<Sample>, f64) {
+    let mut samples = Vec::with_capacity(keys.len());
+    let residual = place_each(motion, keys, vertices, |sample| samples.push(sample));
+    (samples, residual)
+}
+
+/// [`place`] and [`linear_track`] of a motion that is not refined: the LINEAR track of the
+/// samples, and their path parameters, without the list of samples between.
+#[allow(
+    clippy::type_complexity,
+    reason = "the residual, and what linear_track returns"
+)]
+fn placed_linear(
+    motion: &Motion<'_>,
+    keys: &[(f64, Kind)],
+    vertices: &[Vec3],
+) -> (Result<(Track, Option<f64>, Vec<f64>), TrackError>, f64) {
+    let mut times = Vec::with_capacity(keys.len());
+    let mut values = Vec::with_capacity(keys.len());
+    let mut params = Vec::with_capacity(keys.len());
+    let residual = place_each(motion, keys, vertices, |k| {
+        times.push(k.time);
+        values.push(k.value);
+        params.push(k.u);
+    });
+    let track = Track::linear(times, values).map(|track| (track, None, params));
+    (track, residual)
+}
+
+/// The samples of [`place`], handed to `sink` in key order; returns the residual.
+fn place_each(
+    motion: &Motion<'_>,
+    keys: &[(f64, Kind)],
+    vertices: &[Vec3],
+    mut sink: impl FnMut(Sample),
+) -> f64 {
     let (t0, duration, length) = (motion.t0, motion.duration, motion.length);
     let last = vertices.len() - 1;
     // One pass over the keys: every length is inverted in key order (non-decreasing), from
     // the place the previous one was found.
     let mut hint = 0;
     let mut residual: f64 = 0.0;
-    let samples = keys
-        .iter()
-        .map(|&(t, kind)| {
-            let time = t as f32;
-            let tau = ((f64::from(time) - t0) / duration).clamp(0.0, 1.0);
-            let s = match kind {
-                Kind::Start => 0.0,
-                Kind::End => length,
-                Kind::Corner(k) => motion.table.arclen_at_key(k),
-                Kind::Grid => motion.speed.eval(tau) * length,
-            };
-            let (u, r) = motion.table.inv_arclen_residual(s, &mut hint);
-            residual = residual.max(r);
-            let (u, value) = match kind {
-                Kind::Start => (0.0, vertices[0]),
-                Kind::End => (motion.path.end(), vertices[last]),
-                Kind::Corner(k) => (k as f64, vertices[k]),
-                Kind::Grid => (u, motion.path.eval(u).as_vec3()),
-            };
-            Sample {
-                time,
-                tau,
-                s,
-                u,
-                value,
-            }
-        })
-        .collect();
-    (samples, residual)
+    for &(t, kind) in keys {
+        let time = t as f32;
+        let tau = ((f64::from(time) - t0) / duration).clamp(0.0, 1.0);
+        let s = match kind {
+            Kind::Start => 0.0,
+            Kind::End => length,
+            Kind::Corner(k) => motion.table.arclen_at_key(k),
+            Kind::Grid => motion.speed.eval(tau) * length,
+        };
+        let (u, r) = motion.table.inv_arclen_residual(s, &mut hint);
+        residual = residual.max(r);
+        let (u, value) = match kind {
+            Kind::Start => (0.0, vertices[0]),
+            Kind::End => (motion.path.end(), vertices[last]),
+            Kind::Corner(k) => (k as f64, vertices[k]),
+            Kind::Grid => (u, motion.path.eval(u).as_vec3()),
+        };
+        sink(Sample {
+            time,
+            tau,
+            s,
+            u,
+            value,
+        });
+    }
+    residual
 }
 
 /// LINEAR output: chords of a straight path lie on it; on a curved one, keys are added where a
