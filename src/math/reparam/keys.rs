@@ -363,6 +363,57 @@ mod tests {
         );
     }
 
+    /// The schedule merges and deduplicates in one pass what `merge_sorted` then `dedupe` did in
+    /// two: the same keys, in the same order, whatever the corners (ties with grid keys, keys
+    /// closer than the merge distance, several on one f32 time, out of order).
+    #[test]
+    fn one_pass_merge_keeps_the_keys_of_two() {
+        let merge = 1e-3 / 30.0;
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for round in 0..200 {
+            let (t0, t1) = (0.25, 0.25 + 2.0 * next() + 0.01);
+            let frame = 1.0 / 30.0;
+            let mut base = vec![(t0, Kind::Start)];
+            base.extend(
+                (1..)
+                    .map(|i| t0 + f64::from(i) * frame)
+                    .take_while(|&t| t < t1 - merge)
+                    .map(|t| (t, Kind::Grid)),
+            );
+            base.push((t1, Kind::End));
+            let mut extra: Vec<(f64, Kind)> = (0..(round % 40))
+                .map(|k| {
+                    let t = match k % 4 {
+                        // On a grid key, a hair from one, or anywhere.
+                        0 => base[(k * 7) % base.len()].0,
+                        1 => base[(k * 5) % base.len()].0 + merge * 0.5,
+                        2 => t0 + (t1 - t0) * next(),
+                        _ => base[(k * 3) % base.len()].0 + 1e-9,
+                    };
+                    (t, Kind::Corner(k + 1))
+                })
+                .collect();
+            // Out of order: the one pass sorts first too.
+            extra.reverse();
+            let mut two = base.clone();
+            merge_sorted(&mut two, extra.clone());
+            let two = dedupe(two, merge);
+            sort_by_time(&mut extra);
+            let one = dedupe_from(
+                merged(base.iter().copied(), extra.iter().copied()),
+                0,
+                merge,
+            );
+            assert_eq!(one, two, "round {round}");
+        }
+    }
+
     /// The keys of a 0.2 s clip at 30 fps.
     fn grid() -> Vec<(f64, Kind)> {
         let mut keys = vec![(0.0, Kind::Start)];
