@@ -1,6 +1,7 @@
 //! The animation channels of a glTF document, checked once at the boundary.
 
 use serde_json::Value;
+use serde_json::value::RawValue;
 
 use crate::error::ErrorKind;
 use crate::gltf::document::Document;
@@ -88,34 +89,45 @@ pub(crate) fn animation_place(index: usize, name: Option<&str>) -> String {
 /// [`ErrorKind::Animation`] naming the animation, channel or sampler at fault.
 pub(crate) fn channels(doc: &Document) -> Result<Vec<ChannelInfo>, ErrorKind> {
     let mut out = Vec::new();
-    for (a, anim) in doc.items("animations").enumerate() {
-        let anim = &*anim;
-        let name = anim.get("name").and_then(Value::as_str).map(str::to_string);
+    for a in 0..doc.len("animations") {
+        let text = doc.element_text("animations", a).unwrap_or_default();
+        // Each channel and sampler is parsed alone: an animation of many is never one tree.
+        let lists = serde_json::from_str::<Lists<'_>>(&text).ok();
+        let name = lists
+            .as_ref()
+            .and_then(|l| l.name.as_ref())
+            .and_then(Value::as_str)
+            .map(str::to_string);
         let here = animation_place(a, name.as_deref());
-        if !anim.is_object() {
+        let Some(lists) = lists else {
             return Err(ErrorKind::Animation {
                 place: here,
                 problem: "is not an object".into(),
             });
-        }
-        let samplers = json::array(anim, "samplers");
-        for (c, ch) in json::array(anim, "channels").iter().enumerate() {
+        };
+        let samplers = elements(lists.samplers);
+        for (c, ch) in elements(lists.channels).into_iter().enumerate() {
+            let ch: Value = serde_json::from_str(ch.get()).unwrap_or(Value::Null);
             let place = format!("{here} channel {c}");
             let fail = |problem: String| ErrorKind::Animation {
                 place: place.clone(),
                 problem,
             };
-            let s = json::index_field(ch, "sampler")
+            let s = json::index_field(&ch, "sampler")
                 .ok_or_else(|| fail("has no valid sampler index".into()))?;
-            let sampler = samplers.get(s).filter(|v| v.is_object()).ok_or_else(|| {
-                fail(format!(
-                    "sampler {s} does not exist ({} samplers)",
-                    samplers.len()
-                ))
-            })?;
-            let (target, node) = target(doc, ch).map_err(fail)?;
+            let sampler = samplers
+                .get(s)
+                .and_then(|raw| serde_json::from_str::<Value>(raw.get()).ok())
+                .filter(Value::is_object)
+                .ok_or_else(|| {
+                    fail(format!(
+                        "sampler {s} does not exist ({} samplers)",
+                        samplers.len()
+                    ))
+                })?;
+            let (target, node) = target(doc, &ch).map_err(fail)?;
             let (interpolation, input, output) =
-                sampler_of(doc, sampler, &target).map_err(|problem| ErrorKind::Animation {
+                sampler_of(doc, &sampler, &target).map_err(|problem| ErrorKind::Animation {
                     place: format!("{here} sampler {s}"),
                     problem,
                 })?;
@@ -134,6 +146,22 @@ pub(crate) fn channels(doc: &Document) -> Result<Vec<ChannelInfo>, ErrorKind> {
         }
     }
     Ok(out)
+}
+
+/// The members of an animation [`channels`] reads, the lists as their text.
+#[derive(serde::Deserialize)]
+struct Lists<'a> {
+    name: Option<Value>,
+    #[serde(borrow)]
+    channels: Option<&'a RawValue>,
+    #[serde(borrow)]
+    samplers: Option<&'a RawValue>,
+}
+
+/// The elements of a list's text, none when it is absent or not an array.
+fn elements(list: Option<&RawValue>) -> Vec<&RawValue> {
+    list.and_then(|l| serde_json::from_str(l.get()).ok())
+        .unwrap_or_default()
 }
 
 /// What channel `ch` animates, and its node.

@@ -202,6 +202,23 @@ impl Document {
         }
     }
 
+    /// The JSON text of element `index` of the top-level array `key` (an edited element's
+    /// written anew), for a reader that parses only parts of it.
+    pub(crate) fn element_text(&self, key: &str, index: usize) -> Option<Cow<'_, str>> {
+        let Member::Array(items) = self.member(key)? else {
+            return None;
+        };
+        let item = items.get(index)?;
+        Some(match self.item_text(item) {
+            // Raw slices are of text checked as UTF-8 at parse; compacted ones are strings.
+            Some(t) => Cow::Borrowed(std::str::from_utf8(t).ok()?),
+            None => match item {
+                Item::Value(v) => Cow::Owned(serde_json::to_string(&**v).ok()?),
+                _ => return None,
+            },
+        })
+    }
+
     /// Element `index` of the top-level array `key`, whatever its type.
     pub(crate) fn element(&self, key: &str, index: usize) -> Option<Cow<'_, Value>> {
         match self.member(key)? {
@@ -735,6 +752,12 @@ fn edit_text_within(
     }
     out.push('}');
     Some(out)
+}
+
+/// The members of the JSON object `text`, in order, each value as its raw text; `None` when
+/// `text` is not an object.
+pub(crate) fn members(text: &str) -> Option<Vec<(String, &RawValue)>> {
+    serde_json::from_str::<Top<'_>>(text).ok().map(|t| t.0)
 }
 
 /// The top level of a document: members in order, each value's raw text borrowed.

@@ -7,9 +7,10 @@
 
 use rayon::prelude::*;
 use serde_json::Value;
+use serde_json::value::RawValue;
 
 use super::buffer::Buffer;
-use super::document::Document;
+use super::document::{Document, members};
 use super::json;
 use crate::error::ErrorKind;
 
@@ -151,16 +152,21 @@ pub(crate) fn integers(doc: &Document) -> Result<(), ErrorKind> {
         }
     }
     for (key, paths) in INTEGER_FIELDS {
-        // Only the members the paths start with are parsed.
-        let mut first: Vec<&str> = paths.iter().filter_map(|p| p.split('/').next()).collect();
-        first.dedup();
         let steps: Vec<Vec<&str>> = paths.iter().map(|p| p.split('/').collect()).collect();
         let check = |i: usize| -> Result<(), ErrorKind> {
-            let Some(item) = doc.item_pick(key, i, &first) else {
+            // Walked in its text, only the fields on the paths parsed: an item of many parts
+            // (an animation of thousands of channels) is never one tree.
+            let Some(text) = doc.element_text(key, i) else {
                 return Ok(());
             };
+            let Ok(item) = serde_json::from_str::<&RawValue>(&text) else {
+                return Ok(());
+            };
+            if !item.get().starts_with('{') {
+                return Ok(());
+            }
             for steps in &steps {
-                check_path(&item, steps, &mut format!("/{key}/{i}"))?;
+                check_raw(item, steps, &mut format!("/{key}/{i}"))?;
             }
             Ok(())
         };
@@ -182,6 +188,46 @@ pub(crate) fn integers(doc: &Document) -> Result<(), ErrorKind> {
 
 /// Items of one kind checked by [`integers`] on one thread before the rest go to others.
 const PARALLEL_ITEMS: usize = 256;
+
+/// [`check_path`] on the text of a value, parsing only what the path reaches.
+fn check_raw(v: &RawValue, steps: &[&str], at: &mut String) -> Result<(), ErrorKind> {
+    let text = v.get();
+    let value = || serde_json::from_str::<Value>(text).unwrap_or(Value::Null);
+    let Some((step, rest)) = steps.split_first() else {
+        return check_path(&value(), &[], at);
+    };
+    let len = at.len();
+    let result = if *step == "*" {
+        if text.starts_with('[') {
+            let items: Vec<&RawValue> = serde_json::from_str(text).unwrap_or_default();
+            items.iter().enumerate().try_for_each(|(i, x)| {
+                at.truncate(len);
+                at.push_str(&format!("/{i}"));
+                check_raw(x, rest, at)
+            })
+        } else if let Some(map) = members(text) {
+            map.iter().try_for_each(|(k, x)| {
+                at.truncate(len);
+                at.push('/');
+                at.push_str(&k.replace('~', "~0").replace('/', "~1"));
+                check_raw(x, rest, at)
+            })
+        } else {
+            check_path(&value(), steps, at)
+        }
+    } else {
+        match members(text).and_then(|m| m.into_iter().find(|(k, _)| k == step)) {
+            None => Ok(()),
+            Some((_, x)) => {
+                at.push('/');
+                at.push_str(step);
+                check_raw(x, rest, at)
+            }
+        }
+    };
+    at.truncate(len);
+    result
+}
 
 fn check_path(v: &Value, steps: &[&str], at: &mut String) -> Result<(), ErrorKind> {
     let Some((step, rest)) = steps.split_first() else {
@@ -438,5 +484,45 @@ mod tests {
         let good = r#"{"asset": {"version": "2.0"}, "accessors": [{"count": 3}]}"#;
         let doc = Document::parse(Bytes::new(good.as_bytes().to_vec())).unwrap();
         assert!(integers(&doc).is_ok());
+    }
+
+    /// Paths through arrays and objects are walked in the text: the first bad field of the
+    /// first bad element is told with its pointer, whatever surrounds it.
+    #[test]
+    fn nested_integer_fields_are_told_by_their_pointer() {
+        let bad = |text: &str| {
+            let doc = Document::parse(Bytes::new(text.as_bytes().to_vec())).unwrap();
+            integers(&doc).err().map(|e| e.to_string())
+        };
+        let anim = |channels: &str, samplers: &str| {
+            format!(
+                r#"{{"asset":{{"version":"2.0"}},"animations":[{{"name":"a"}},{{"channels":{channels},"samplers":{samplers},"extras":{{"x":[1.5]}}}}]}}"#
+            )
+        };
+        let ok = r#"[{"sampler":0,"target":{"node":1,"path":"rotation"}}]"#;
+        let samplers = r#"[{"input":0,"output":1}]"#;
+        assert_eq!(bad(&anim(ok, samplers)), None);
+        let e = bad(&anim(
+            r#"[{"sampler":0,"target":{"node":1}},{"sampler":1,"target":{"node":"2"}}]"#,
+            samplers,
+        ))
+        .unwrap();
+        assert!(
+            e.contains(r#"/animations/1/channels/1/target/node is "2""#),
+            "{e}"
+        );
+        let e = bad(&anim(
+            ok,
+            r#"[{"input":0,"output":1},{"input":-3,"output":1.5}]"#,
+        ))
+        .unwrap();
+        assert!(e.contains("/animations/1/samplers/1/input is -3"), "{e}");
+        let e = bad(&anim("5", samplers)).unwrap();
+        assert!(
+            e.contains("/animations/1/channels is 5, not an array or object"),
+            "{e}"
+        );
+        // A channel that is not an object has no fields to check (the channel list says so).
+        assert_eq!(bad(&anim("[7]", samplers)), None);
     }
 }

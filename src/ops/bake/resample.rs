@@ -23,12 +23,13 @@ use crate::ops::record::Record;
 
 /// One resampling of one source.
 pub(super) struct Work {
-    /// The first channel (in file order) that reads it.
-    pub info: ChannelInfo,
+    /// The first channel (in file order) that reads it, as its index among the bake's channels.
+    pub channel: usize,
     pub source: Option<SourceSummary>,
     pub result: Result<Summary, Skip>,
-    /// The new input and output accessors, encoded while resampling.
-    pub encoded: Option<[NewAccessor; 2]>,
+    /// The new input and output accessors, encoded while resampling (boxed: with many
+    /// channels, most of the works' memory would otherwise be this slot).
+    pub encoded: Option<Box<[NewAccessor; 2]>>,
     /// The time warp of the bake, kept when channels may follow it.
     pub warp: Option<TimeWarp>,
     /// For a re-timed sampler: how.
@@ -102,7 +103,7 @@ impl Groups {
         let mut works = Vec::with_capacity(selected.iter().filter(|&&s| s).count());
         let mut work_of = BTreeMap::new();
         let mut by_source: HashMap<(usize, usize, Interpolation), usize> = HashMap::new();
-        for (ch, &sel) in channels.iter().zip(selected) {
+        for (c, (ch, &sel)) in channels.iter().zip(selected).enumerate() {
             if !sel || work_of.contains_key(&(ch.animation, ch.sampler)) {
                 continue;
             }
@@ -110,7 +111,7 @@ impl Groups {
                 .entry((ch.input, ch.output, ch.interpolation))
                 .or_insert_with(|| {
                     works.push(Work {
-                        info: ch.clone(),
+                        channel: c,
                         source: None,
                         result: Err(Skip::Step),
                         encoded: None,
@@ -167,7 +168,7 @@ pub(super) fn resample(
     let plan = groups
         .works
         .iter()
-        .flat_map(|w| [w.info.input, w.info.output])
+        .flat_map(|w| [channels[w.channel].input, channels[w.channel].output])
         .chain(data::unselected_reads(channels, selected));
     let cache = AccessorCache::new(asset.reader(), plan);
     data::check(&cache, channels, selected)?;
@@ -176,7 +177,10 @@ pub(super) fn resample(
         .par_iter_mut()
         .zip(&movers)
         .zip(&keep)
-        .map(|((work, movers), &keep)| resample_one(&cache, work, options, movers, keep))
+        .map(|((work, movers), &keep)| {
+            let ch = &channels[work.channel];
+            resample_one(&cache, ch, work, options, movers, keep)
+        })
         .collect();
     drop(cache);
     outcomes.into_iter().collect::<Result<(), ErrorKind>>()?;
@@ -188,6 +192,7 @@ pub(super) fn resample(
 /// multiply the memory of the bake.
 fn resample_one(
     cache: &AccessorCache<'_>,
+    info: &ChannelInfo,
     work: &mut Work,
     bake: &BakeOptions,
     movers: &[Mover],
@@ -195,7 +200,7 @@ fn resample_one(
 ) -> Result<(), ErrorKind> {
     let (options, orient) = (&bake.reparam, &bake.orient);
     let (record, stats) = (!bake.no_record, !bake.no_speed_stats);
-    let track = read_track_from(cache, &work.info)?;
+    let track = read_track_from(cache, info)?;
     let result = reparameterize_with(&track, options, stats, keep_warp);
     // What the caller's options make impossible is refused, not skipped.
     if let Some(why) = result
@@ -203,12 +208,12 @@ fn resample_one(
         .err()
         .and_then(|skip| options.refusal(*skip))
     {
-        return Err(ErrorKind::Output(format!("{}: {why}", work.info.place())));
+        return Err(ErrorKind::Output(format!("{}: {why}", info.place())));
     }
     work.source = Some(source_summary(&track, &result, stats));
     work.result = result.map(|r| {
         work.turns = rotate::turns(movers, &track, &r, options, orient);
-        work.encoded = Some(sampler::accessors(&r.track));
+        work.encoded = Some(Box::new(sampler::accessors(&r.track)));
         if record {
             work.record = Some(Record::of_bake(options, &r).to_text());
         }

@@ -394,7 +394,7 @@ pub(super) fn apply(
     };
     let done: Vec<Result<Work, ErrorKind>> = jobs
         .par_iter()
-        .map(|&(f, d)| retime_one(&cache, &channels[f], warp_of(d)))
+        .map(|&(f, d)| retime_one(&cache, channels, f, warp_of(d)))
         .collect();
     drop(cache);
     for ((f, _), work) in jobs.into_iter().zip(done) {
@@ -407,19 +407,21 @@ pub(super) fn apply(
     Ok(())
 }
 
-/// Reads and re-times the sampler of `ch` by its driver's `warp`.
+/// Reads and re-times the sampler of channel `c` by its driver's `warp`.
 fn retime_one(
     cache: &AccessorCache<'_>,
-    ch: &ChannelInfo,
+    channels: &[ChannelInfo],
+    c: usize,
     warp: &TimeWarp,
 ) -> Result<Work, ErrorKind> {
+    let ch = &channels[c];
     let (keys, accessor_type) = read_keys_from(cache, ch)?;
     let kind = kind_of(ch);
     let out = retime(&keys, kind, warp, key_limit(keys.len()));
     let encoded = sampler::keys_accessors(&out.keys, &accessor_type);
     let (t0, t1) = (keys.times[0], keys.times[keys.len() - 1]);
     Ok(Work {
-        info: ch.clone(),
+        channel: c,
         source: Some(SourceSummary {
             keys: keys.len(),
             t0,
@@ -437,7 +439,7 @@ fn retime_one(
             corners: 0,
             max_error: None,
         }),
-        encoded: Some(encoded),
+        encoded: Some(Box::new(encoded)),
         record: None,
         turns: Vec::new(),
         warp: None,

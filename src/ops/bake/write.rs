@@ -38,7 +38,7 @@ pub(super) fn in_place(
     let candidates: BTreeSet<usize> = in_place
         .iter()
         .flat_map(|k| {
-            let info = &groups.works[groups.work_of[k]].info;
+            let info = &channels[groups.works[groups.work_of[k]].channel];
             [info.input, info.output]
         })
         .collect();
@@ -162,7 +162,7 @@ pub(super) fn requests(works: &mut [Work]) -> (Vec<NewAccessor>, Vec<Option<usiz
     for (w, work) in works.iter_mut().enumerate() {
         if let Some(encoded) = work.encoded.take() {
             slot[w] = Some(requests.len() / 2);
-            requests.extend(encoded);
+            requests.extend(*encoded);
         }
     }
     (requests, slot)
