@@ -159,14 +159,17 @@ pub(crate) fn integers(doc: &Document) -> Result<(), ErrorKind> {
             let Some(text) = doc.element_text(key, i) else {
                 return Ok(());
             };
-            let Ok(item) = serde_json::from_str::<&RawValue>(&text) else {
+            // Not an object: nothing to check here (its own reader says what it is).
+            let Some(top) = members(&text) else {
                 return Ok(());
             };
-            if !item.get().starts_with('{') {
-                return Ok(());
-            }
             for steps in &steps {
-                check_raw(item, steps, &mut format!("/{key}/{i}"))?;
+                let Some((first, rest)) = steps.split_first() else {
+                    continue;
+                };
+                if let Some((_, x)) = top.iter().find(|(k, _)| k == first) {
+                    check_raw(x, rest, &mut format!("/{key}/{i}/{first}"))?;
+                }
             }
             Ok(())
         };
