@@ -8,13 +8,27 @@ use crate::gltf::document::Document;
 use crate::gltf::json;
 
 /// Parents and local and world matrices of every node.
+/// The parent of every node and an order from the roots down, checked: no node is a child
+/// twice, no child index dangles, no node is its own ancestor. Transforms are not read.
 #[derive(Debug, Clone)]
-pub(crate) struct Hierarchy {
+pub(crate) struct Links {
     parent: Vec<Option<usize>>,
-    /// World matrices in the rest pose, computed once from the roots down.
-    world: Vec<DMat4>,
     /// Every node, each after its parent.
     order: Vec<usize>,
+}
+
+/// The node hierarchy with every node's world matrix in the rest pose.
+#[derive(Debug, Clone)]
+pub(crate) struct Hierarchy {
+    links: Links,
+    world: Vec<DMat4>,
+}
+
+impl std::ops::Deref for Hierarchy {
+    type Target = Links;
+    fn deref(&self) -> &Links {
+        &self.links
+    }
 }
 
 fn vec_of<const N: usize>(v: Option<&Value>, default: [f64; N]) -> Option<[f64; N]> {
@@ -53,24 +67,21 @@ fn local_matrix(node: &Value) -> Option<DMat4> {
     ))
 }
 
-impl Hierarchy {
-    /// Reads the nodes and their `children`, and composes every world matrix, in time linear in
-    /// the number of nodes and children (a chain of 300,000 nodes takes milliseconds).
+impl Links {
+    /// Reads every node's `children` (only those), in time linear in the number of nodes and
+    /// children (a chain of 300,000 nodes takes milliseconds).
     ///
     /// # Errors
     ///
-    /// [`ErrorKind::NotGltf`] when a node is listed as a child twice, a child index is dangling,
-    /// a node is its own ancestor, or a transform is malformed.
+    /// [`ErrorKind::NotGltf`] when a node is listed as a child twice, a child index is dangling
+    /// or a node is its own ancestor.
     pub(crate) fn new(doc: &Document) -> Result<Self, ErrorKind> {
         let count = doc.len("nodes");
         let mut parent = vec![None; count];
-        let mut local = Vec::with_capacity(count);
-        for (i, node) in doc.items("nodes").enumerate() {
-            local.push(local_matrix(&node).ok_or_else(|| {
-                ErrorKind::NotGltf(format!(
-                    "node {i} has a malformed matrix, translation, rotation or scale"
-                ))
-            })?);
+        for i in 0..count {
+            let Some(node) = doc.item_pick("nodes", i, &["children"]) else {
+                continue;
+            };
             for c in json::array(&node, "children") {
                 let c = c
                     .as_u64()
@@ -95,24 +106,18 @@ impl Hierarchy {
                 children[p].push(c);
             }
         }
-        let mut world = vec![DMat4::IDENTITY; count];
         let mut reached = vec![false; count];
         let mut order = Vec::with_capacity(count);
         let mut stack: Vec<usize> = (0..count).filter(|&i| parent[i].is_none()).collect();
         while let Some(n) = stack.pop() {
             reached[n] = true;
             order.push(n);
-            world[n] = parent[n].map_or(DMat4::IDENTITY, |p| world[p]) * local[n];
             stack.extend(children[n].iter().copied());
         }
         if let Some(i) = reached.iter().position(|r| !r) {
             return Err(ErrorKind::NotGltf(format!("node {i} is its own ancestor")));
         }
-        Ok(Hierarchy {
-            parent,
-            world,
-            order,
-        })
+        Ok(Links { parent, order })
     }
 
     /// The node's parent.
@@ -132,11 +137,6 @@ impl Hierarchy {
         false
     }
 
-    /// The node's world matrix in the rest pose.
-    pub(crate) fn world(&self, node: usize) -> DMat4 {
-        self.world[node]
-    }
-
     /// For every node, the nearest of itself and its ancestors for which `marked` is true, found
     /// in one pass from the roots down.
     pub(crate) fn nearest_marked(&self, marked: &[bool]) -> Vec<Option<usize>> {
@@ -149,6 +149,36 @@ impl Hierarchy {
             };
         }
         out
+    }
+}
+
+impl Hierarchy {
+    /// Reads the nodes' `children` (see [`Links::new`]) and transforms, and composes every
+    /// world matrix, in time linear in the number of nodes and children.
+    ///
+    /// # Errors
+    ///
+    /// As [`Links::new`], and [`ErrorKind::NotGltf`] when a transform is malformed.
+    pub(crate) fn new(doc: &Document) -> Result<Self, ErrorKind> {
+        let links = Links::new(doc)?;
+        let mut local = Vec::with_capacity(links.parent.len());
+        for (i, node) in doc.items("nodes").enumerate() {
+            local.push(local_matrix(&node).ok_or_else(|| {
+                ErrorKind::NotGltf(format!(
+                    "node {i} has a malformed matrix, translation, rotation or scale"
+                ))
+            })?);
+        }
+        let mut world = vec![DMat4::IDENTITY; local.len()];
+        for &n in &links.order {
+            world[n] = links.parent[n].map_or(DMat4::IDENTITY, |p| world[p]) * local[n];
+        }
+        Ok(Hierarchy { links, world })
+    }
+
+    /// The node's world matrix in the rest pose.
+    pub(crate) fn world(&self, node: usize) -> DMat4 {
+        self.world[node]
     }
 
     /// The world matrix of the node's parent (identity for a root).

@@ -20,6 +20,7 @@ use std::collections::BTreeSet;
 use crate::error::{Error, ErrorKind, Result};
 use crate::gltf::Asset;
 use crate::gltf::animation::{self, Target};
+use crate::gltf::scene::Links;
 use crate::math::frame::along::OrientOptions;
 use crate::math::reparam::ReparamOptions;
 use crate::ops::estimate::{self, DEFAULT_MAX_OUTPUT};
@@ -87,13 +88,15 @@ pub struct BakeOptions {
 pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
     let file = asset.path.clone();
     let fail = |kind: ErrorKind| Error::new(&file, kind);
-    let followed = follow_first(asset, options).map_err(fail)?;
+    // Read once: which channels follow which driver depends on it throughout.
+    let subtrees = retime::subtrees(&asset.doc, options.retime);
+    let followed = follow_first(asset, options, subtrees.as_ref()).map_err(fail)?;
     let channels = animation::channels(&asset.doc).map_err(fail)?;
     let mut selected = select::after_bindings(&asset.doc, &channels, options, &followed.generated)
         .map_err(fail)?;
     let named = select::named_nodes(&asset.doc, options);
     let joints = select::skin_joints(&asset.doc, &channels, &mut selected, &named);
-    let keep_warps = retime::may_lead(&asset.doc, &channels, options.retime);
+    let keep_warps = retime::may_lead(&asset.doc, &channels, options.retime, subtrees.as_ref());
     let mut groups =
         resample::resample(asset, &channels, &selected, options, &keep_warps).map_err(fail)?;
     // (animation, node) of every rotation `--orient` writes.
@@ -113,6 +116,7 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
         &named,
         &followed.generated,
         &oriented,
+        subtrees.as_ref(),
     )
     .map_err(fail)?;
     retime::apply(asset, &channels, &plan, &mut groups).map_err(fail)?;
@@ -157,7 +161,11 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
 
 /// The movers along splines, baked first (the channels they write are new motion, not
 /// re-timed), once the whole bake is bounded: nothing is resampled before the output is.
-fn follow_first(asset: &mut Asset, options: &BakeOptions) -> Result<follow::Outcome, ErrorKind> {
+fn follow_first(
+    asset: &mut Asset,
+    options: &BakeOptions,
+    subtrees: Option<&Links>,
+) -> Result<follow::Outcome, ErrorKind> {
     let before = animation::channels(&asset.doc)?;
     let planned = follow::plan(
         asset,
@@ -169,7 +177,7 @@ fn follow_first(asset: &mut Asset, options: &BakeOptions) -> Result<follow::Outc
     // A filter may name the animation a binding creates: before the bindings, it matches nothing.
     let selected = select::select(&asset.doc, &before, options, false)?;
     let limit = options.max_output.unwrap_or(DEFAULT_MAX_OUTPUT);
-    let followers = retime::may_follow(&asset.doc, &before, &selected, options.retime);
+    let followers = retime::may_follow(&asset.doc, &before, &selected, options.retime, subtrees);
     estimate::check(
         asset,
         &before,

@@ -22,7 +22,7 @@ use crate::gltf::animation::{ChannelInfo, Target};
 use crate::gltf::cache::AccessorCache;
 use crate::gltf::document::Document;
 use crate::gltf::sampler;
-use crate::gltf::scene::Hierarchy;
+use crate::gltf::scene::Links;
 use crate::gltf::tracks::read_keys_from;
 use crate::math::reparam::Skip;
 use crate::math::retime::{ValueKind, key_limit, retime};
@@ -65,12 +65,16 @@ fn node_of(ch: &ChannelInfo) -> Option<usize> {
 /// before anything is baked, so that only these channels' bakes keep their time warps (a warp
 /// holds the whole path and its arc-length table). Linear in channels and nodes: a walk up the
 /// hierarchy stops at the first node already counted twice.
-pub(super) fn may_lead(doc: &Document, channels: &[ChannelInfo], mode: Retime) -> Vec<bool> {
+pub(super) fn may_lead(
+    doc: &Document,
+    channels: &[ChannelInfo],
+    mode: Retime,
+    hierarchy: Option<&Links>,
+) -> Vec<bool> {
     if mode == Retime::None {
         return vec![false; channels.len()];
     }
     let node_count = doc.len("nodes");
-    let hierarchy = subtrees(doc, mode);
     // (animation, node) → channels of the animation on the node or below it, counted to 2.
     // A node's count is never below a descendant's, so a walk stops at a count of 2.
     let mut count: HashMap<(usize, usize), u8> = HashMap::new();
@@ -82,7 +86,7 @@ pub(super) fn may_lead(doc: &Document, channels: &[ChannelInfo], mode: Retime) -
                 break;
             }
             *c += 1;
-            at = hierarchy.as_ref().and_then(|h| h.parent(n));
+            at = hierarchy.and_then(|h| h.parent(n));
         }
     }
     channels
@@ -105,12 +109,12 @@ pub(super) fn may_follow(
     channels: &[ChannelInfo],
     selected: &[bool],
     mode: Retime,
+    hierarchy: Option<&Links>,
 ) -> Vec<bool> {
     if mode == Retime::None {
         return vec![false; channels.len()];
     }
     let node_count = doc.len("nodes");
-    let hierarchy = subtrees(doc, mode);
     let mut drivers: BTreeSet<(usize, usize)> = BTreeSet::new();
     for (ch, &sel) in channels.iter().zip(selected) {
         if let (true, Target::Translation, Some(n)) = (sel, &ch.target, ch.node) {
@@ -133,7 +137,7 @@ pub(super) fn may_follow(
             if drivers.contains(&(animation, n)) {
                 break true;
             }
-            at = hierarchy.as_ref().and_then(|h| h.parent(n));
+            at = hierarchy.and_then(|h| h.parent(n));
         };
         for n in path {
             moved.insert((animation, n), found);
@@ -148,7 +152,7 @@ pub(super) fn may_follow(
             let own_driver = sel && ch.target == Target::Translation;
             if own_driver {
                 // Its own translation leads; it follows only a driver above it.
-                let parent = hierarchy.as_ref().and_then(|h| h.parent(n));
+                let parent = hierarchy.and_then(|h| h.parent(n));
                 parent.is_some_and(|p| under_driver(ch.animation, p))
             } else {
                 under_driver(ch.animation, n)
@@ -157,11 +161,12 @@ pub(super) fn may_follow(
         .collect()
 }
 
-/// The hierarchy whose subtrees follow a driver with [`Retime::Subtree`], `None` otherwise. As
-/// in [`plan`], a hierarchy that cannot be read has no subtrees, only nodes.
-fn subtrees(doc: &Document, mode: Retime) -> Option<Hierarchy> {
+/// The hierarchy whose subtrees follow a driver with [`Retime::Subtree`], `None` otherwise: read
+/// once for a bake and given to [`may_follow`], [`may_lead`] and [`plan`]. A hierarchy that
+/// cannot be read (a node its own ancestor or a child of two) has no subtrees, only nodes.
+pub(super) fn subtrees(doc: &Document, mode: Retime) -> Option<Links> {
     match mode {
-        Retime::Subtree => Hierarchy::new(doc).ok(),
+        Retime::Subtree => Links::new(doc).ok(),
         _ => None,
     }
 }
@@ -201,6 +206,7 @@ pub(super) fn plan(
     named: &BTreeSet<usize>,
     generated: &BTreeSet<(usize, usize)>,
     oriented: &BTreeSet<(usize, usize)>,
+    hierarchy: Option<&Links>,
 ) -> Result<Plan, ErrorKind> {
     let mut plan = Plan {
         follower_of: BTreeMap::new(),
@@ -217,11 +223,11 @@ pub(super) fn plan(
     if mode == Retime::None || drivers.is_empty() {
         return Ok(plan);
     }
-    // A hierarchy that cannot be read (a node its own ancestor, a malformed transform) has no
-    // subtrees to follow: only the baked nodes' own channels are re-timed then.
-    let (hierarchy, mode) = match Hierarchy::new(doc) {
-        Ok(h) => (Some(h), mode),
-        Err(_) => (None, Retime::Node),
+    // Without a hierarchy (one that cannot be read has no subtrees to follow) only the baked
+    // nodes' own channels are re-timed.
+    let mode = match (mode, hierarchy) {
+        (Retime::Subtree, None) => Retime::Node,
+        _ => mode,
     };
     let node_count = doc.len("nodes");
     let animations: BTreeSet<usize> = drivers.keys().map(|k| k.0).collect();
@@ -233,7 +239,7 @@ pub(super) fn plan(
             debug_assert_eq!(da, a);
             marked[n] = true;
         }
-        if let (Retime::Subtree, Some(hierarchy)) = (mode, &hierarchy) {
+        if let (Retime::Subtree, Some(hierarchy)) = (mode, hierarchy) {
             // A driver under another stays one only when named.
             let nearest_above: Vec<Option<usize>> = hierarchy.nearest_marked(&marked);
             let mut keep = marked.clone();
