@@ -88,7 +88,7 @@ pub use ops::inspect::{Inspection, PathInfo, SplineInfo, inspect};
 pub use ops::orient::{MAX_ORIENTED_KEYS, OrientReport};
 #[cfg(feature = "plot")]
 pub use ops::plot::{PLOT_SIZE, TargetCurve, plot};
-pub use ops::record::Record;
+pub use ops::record::{Record, Records};
 pub use ops::report::{Reason, Status, VERSION};
 pub use ops::series::{AFTER_COLOR, BEFORE_COLOR};
 

@@ -2,9 +2,12 @@
 //! channel JSON that point at them. Every operation that writes keys (the bake of channels, the
 //! bake of movers along splines) writes them here, so they write alike.
 
-use serde_json::Value;
+use std::collections::HashMap;
 
-use super::document::Document;
+use serde_json::Value;
+use serde_json::value::RawValue;
+
+use super::document::{Document, members};
 use super::edit::NewAccessor;
 use super::json;
 use crate::math::retime::Keys;
@@ -106,14 +109,55 @@ pub(crate) fn set_record(sampler: &mut Value, record: Option<Value>) {
 }
 
 /// The record of the bake on sampler `sampler` of animation `animation` (`extras.arcbake`),
-/// if it has one.
+/// if it has one. Only that sampler is parsed.
 pub(crate) fn record(doc: &Document, animation: usize, sampler: usize) -> Option<Value> {
-    let anim = doc.item("animations", animation)?;
-    anim.get("samplers")?
-        .get(sampler)?
-        .get("extras")?
-        .get(RECORD)
-        .cloned()
+    let mut found = None;
+    each_sampler_text(doc, animation, |s, text| {
+        if s == sampler {
+            found = record_in(text);
+        }
+    });
+    found
+}
+
+/// The records of the bakes on the samplers of every animation (`extras.arcbake`), by
+/// `(animation, sampler)`: each sampler parsed alone, and only one whose text may hold a
+/// record, so that reading them all costs one pass over the animations' text.
+pub(crate) fn records(doc: &Document) -> HashMap<(usize, usize), Value> {
+    let mut out = HashMap::new();
+    for a in 0..doc.len("animations") {
+        each_sampler_text(doc, a, |s, text| {
+            if let Some(r) = record_in(text) {
+                out.insert((a, s), r);
+            }
+        });
+    }
+    out
+}
+
+/// Calls `f` with the index and JSON text of every sampler of animation `animation`.
+fn each_sampler_text(doc: &Document, animation: usize, mut f: impl FnMut(usize, &str)) {
+    let Some(text) = doc.element_text("animations", animation) else {
+        return;
+    };
+    let Some(samplers) = members(&text).and_then(|m| m.into_iter().find(|(k, _)| k == "samplers"))
+    else {
+        return;
+    };
+    let list: Vec<&RawValue> = serde_json::from_str(samplers.1.get()).unwrap_or_default();
+    for (s, raw) in list.iter().enumerate() {
+        f(s, raw.get());
+    }
+}
+
+/// The record in a sampler's JSON text, if it has one.
+fn record_in(text: &str) -> Option<Value> {
+    // A record's key appears in the text (perhaps escaped); most samplers have none.
+    if !text.contains(RECORD) && !text.contains('\\') {
+        return None;
+    }
+    let sampler: Value = serde_json::from_str(text).ok()?;
+    sampler.get("extras")?.get(RECORD).cloned()
 }
 
 /// A new channel that turns `node` (its `rotation`) with the animation's sampler `sampler`.

@@ -11,7 +11,7 @@ use crate::gltf::animation::Target;
 use crate::math::arclen::{ArclenTable, DEFAULT_ACCURACY, Method};
 use crate::math::speed::SpeedCurve;
 use crate::math::track::Interpolation;
-use crate::ops::record::Record;
+use crate::ops::record::Records;
 
 /// The default `--max-cv`.
 pub const DEFAULT_MAX_CV: f64 = 0.01;
@@ -59,7 +59,7 @@ pub struct ChannelCheck {
 
 /// Checks every translation channel of `asset` against a speed curve with the threshold
 /// `max_cv`: `speed` when given; else the curve its sampler's record says it was baked with
-/// (`extras.arcbake`, see [`Record`]); else, for the channel a binding writes (a mover's
+/// (`extras.arcbake`, see [`Record`](crate::Record)); else, for the channel a binding writes (a mover's
 /// `extras.follow_path`), the binding's curve; else constant speed.
 ///
 /// Ignored, not failed: STEP channels, single keys, paths that do not move (zero length or only
@@ -77,11 +77,12 @@ pub fn check(asset: &Asset, speed: Option<&SpeedCurve>, max_cv: f64) -> Result<V
     let bindings =
         crate::ops::follow::bindings(asset, &[], &crate::ops::follow::FollowOverrides::default())
             .map_err(|kind| crate::error::Error::new(asset.path(), kind))?;
+    let records = Records::of(asset);
     let curve_of = |ch: &crate::gltf::animation::ChannelInfo| -> SpeedCurve {
         if let Some(s) = speed {
             return s.clone();
         }
-        if let Some(curve) = Record::of(asset, ch).and_then(|r| r.curve().ok()) {
+        if let Some(curve) = records.get(ch).and_then(|r| r.curve().ok()) {
             return curve;
         }
         bindings

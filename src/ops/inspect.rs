@@ -12,7 +12,7 @@ use crate::math::arclen::{ArclenTable, DEFAULT_ACCURACY, Method};
 use crate::math::reparam::below_precision;
 use crate::math::track::SpeedStats;
 use crate::ops::follow::{self, BindingInfo};
-use crate::ops::record::Record;
+use crate::ops::record::{Record, Records};
 use crate::ops::series;
 
 /// One motion path (a translation channel) as `arcbake inspect` shows it.
@@ -134,6 +134,7 @@ fn motion_paths(asset: &Asset) -> Result<Vec<PathInfo>> {
         .filter(|c| c.target == Target::Translation)
         .collect();
     let joints = scene::skin_joints(&asset.doc);
+    let records = Records::of(asset);
     let mut out: Vec<Option<PathInfo>> = vec![None; translation.len()];
     // Samplers that read the same data are measured once.
     tracks_by_source(asset, &translation, |track, users| {
@@ -162,7 +163,7 @@ fn motion_paths(asset: &Asset) -> Result<Vec<PathInfo>> {
                 t1: track.end(),
                 length,
                 speed,
-                record: Record::of(asset, ch),
+                record: records.get(ch).cloned(),
                 noise: !track.is_still() && below_precision(track.values()),
                 skin_joint: ch
                     .node

@@ -3,6 +3,8 @@
 //! interpolation, how keys and holds were placed, the time span and the path length), so that
 //! `check`, `plot` and `inspect` know the target of a baked file without being told again.
 
+use std::collections::HashMap;
+
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
@@ -101,7 +103,8 @@ impl Record {
         serde_json::value::to_raw_value(self).expect("a record serializes")
     }
 
-    /// The record of the sampler of `channel`, when it has one that reads.
+    /// The record of the sampler of `channel`, when it has one that reads. For many channels,
+    /// [`Records::of`] reads every record in one pass.
     pub fn of(asset: &Asset, channel: &ChannelInfo) -> Option<Record> {
         let v = sampler::record(&asset.doc, channel.animation, channel.sampler)?;
         serde_json::from_value(v).ok()
@@ -123,6 +126,29 @@ impl Record {
         self.speed
             .parse()
             .map_err(|e: crate::math::speed::SpeedError| e.to_string())
+    }
+}
+
+/// The records of every baked sampler of an asset (those that read), read in one pass over its
+/// animations: what [`Record::of`] gives for each channel, without reading an animation again
+/// for each of its channels.
+#[derive(Clone, Debug, Default)]
+pub struct Records(HashMap<(usize, usize), Record>);
+
+impl Records {
+    /// Every record of `asset`'s samplers.
+    pub fn of(asset: &Asset) -> Records {
+        Records(
+            sampler::records(&asset.doc)
+                .into_iter()
+                .filter_map(|(k, v)| Some((k, serde_json::from_value(v).ok()?)))
+                .collect(),
+        )
+    }
+
+    /// The record of the sampler of `channel`, if it has one that reads.
+    pub fn get(&self, channel: &ChannelInfo) -> Option<&Record> {
+        self.0.get(&(channel.animation, channel.sampler))
     }
 }
 

@@ -244,3 +244,51 @@ fn plots_draw_the_curve_each_channel_was_baked_with() {
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(text.contains("target speed curve smoothstep"));
 }
+
+/// `inspect` of 2,000 channels read the record of each one's sampler by parsing its whole
+/// animation again (6.7 s for a 0.5 MB file); `Records` reads them all in one pass. What it
+/// finds is what `Record::of` finds for every channel, with or without a record, also when the
+/// record's key is written with an escape.
+#[test]
+fn all_records_at_once_are_each_channels_record() {
+    let dir = out_dir("record_all");
+    let output = dir.join("both.gltf");
+    bake(
+        &samples().join("extras_extensions.gltf"),
+        &output,
+        &["--keep-original", "--speed", "ease-in-out"],
+    );
+    let escaped = dir.join("escaped.gltf");
+    let text = std::fs::read_to_string(&output).unwrap();
+    assert!(text.contains("\"arcbake\":"), "a record is written");
+    // The sample's buffers are data: URIs, and so are the output's: one file each.
+    std::fs::write(
+        &escaped,
+        text.replacen("\"arcbake\":", "\"\\u0061rcbake\":", 1),
+    )
+    .unwrap();
+    let mut counts = Vec::new();
+    for file in [&output, &escaped] {
+        let asset = arcbake::load(file).unwrap();
+        let records = arcbake::Records::of(&asset);
+        let channels = asset.channels().unwrap();
+        let (mut with, mut without) = (0, 0);
+        for ch in &channels {
+            let one = arcbake::Record::of(&asset, ch);
+            assert_eq!(records.get(ch), one.as_ref(), "{}", ch.place());
+            match one {
+                Some(r) => {
+                    assert_eq!(r.speed, "ease-in-out");
+                    with += 1;
+                }
+                None => without += 1,
+            }
+        }
+        assert!(
+            with > 0 && without > 0,
+            "{with} with a record, {without} without"
+        );
+        counts.push(with);
+    }
+    assert_eq!(counts[0], counts[1], "the escaped key is a record too");
+}

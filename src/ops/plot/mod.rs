@@ -16,7 +16,7 @@ use crate::gltf::animation::Target;
 use crate::gltf::atomic::Staged;
 use crate::math::speed::SpeedCurve;
 use crate::math::track::Track;
-use crate::ops::record::Record;
+use crate::ops::record::Records;
 
 /// Page size in pixels: width and height.
 pub const PLOT_SIZE: (u32, u32) = (render::WIDTH, render::HEIGHT);
@@ -47,6 +47,7 @@ type Changed = (
 fn changed_channels(before: &Asset, after: &Asset) -> Result<Vec<Changed>> {
     let b_channels = before.channels()?;
     let a_channels = after.channels()?;
+    let records = Records::of(after);
     let b_names = crate::gltf::names::animation_names(&before.doc);
     let mut out = Vec::new();
     for ch in a_channels
@@ -89,7 +90,7 @@ fn changed_channels(before: &Asset, after: &Asset) -> Result<Vec<Changed>> {
             .clone()
             .or(ch.node.map(|n| format!("node {n}")))
             .unwrap_or_default();
-        let recorded = Record::of(after, ch).and_then(|r| r.curve().ok());
+        let recorded = records.get(ch).and_then(|r| r.curve().ok());
         let arrows = heading::headings(after, &a_channels, ch, &after_track)?;
         out.push((
             format!("{anim} / {node}"),
