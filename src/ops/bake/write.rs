@@ -9,7 +9,7 @@ use serde_json::Value;
 
 use super::resample::{Groups, Work, parse_record};
 use crate::error::ErrorKind;
-use crate::gltf::animation::ChannelInfo;
+use crate::gltf::animation::{ChannelInfo, animation_place};
 use crate::gltf::edit::{self, NewAccessor};
 use crate::gltf::{Asset, json, sampler};
 use crate::math::track::Interpolation;
@@ -71,9 +71,11 @@ pub(super) fn in_place(
     for (a, list) in &by_animation {
         let indices: Vec<usize> = list.iter().map(|&(s, _)| s).collect();
         let mut at = list.iter();
-        asset
+        let mut edited = 0;
+        let found = asset
             .doc
             .edit_within("animations", *a, "samplers", &indices, |s, sampler| {
+                edited += 1;
                 let &(_, w) = at.find(|&&(i, _)| i == s).expect("edited in order");
                 let n = slot[w].expect("baked");
                 let (input, output) = (placed.indices[2 * n], placed.indices[2 * n + 1]);
@@ -85,6 +87,14 @@ pub(super) fn in_place(
                 );
                 sampler::set_record(sampler, record_of(&mut groups.works, w));
             });
+        // The channel list found these samplers; if the animation no longer holds them, its
+        // accessors must not be left half rewritten.
+        if !found || edited != indices.len() {
+            return Err(ErrorKind::Animation {
+                place: animation_place(*a, None),
+                problem: "changed while its samplers were rewritten".into(),
+            });
+        }
     }
     // Baked channels of a sampler shared with a channel that is not baked: a new sampler.
     for (key, &w) in &groups.work_of {
