@@ -377,6 +377,8 @@ struct Exact {
     path: arcbake::Path,
     warp: arcbake::TimeWarp,
     length: f64,
+    /// Baked at constant speed.
+    constant: bool,
 }
 
 impl Exact {
@@ -393,7 +395,84 @@ impl Exact {
             source,
             warp: baked.warp,
             length: baked.length,
+            constant: speed == "constant",
         })
+    }
+
+    /// A lower bound of the keys of any LINEAR sampler that stays within `d` of this motion at
+    /// every time of it, for a motion that is straight at constant speed between the new times
+    /// of the source's keys (a LINEAR source at constant speed); `None` for any other motion.
+    ///
+    /// Each of these needs a key of its own when they are disjoint: the time until the motion
+    /// first leaves `2d` of where it starts (before its first key a sampler holds that key's
+    /// value, which must be within `d` of every position until then), the same at the end, and
+    /// around each corner whose velocity turns by `Δv` the open window of half-width
+    /// `τ = 4d/Δv` (no key inside it: the sampler is one straight line there, and the second
+    /// difference `f(T-τ) + f(T+τ) - 2f(T) = (v₂ - v₁)τ` is at most `4` times its largest
+    /// error). The bound is the most of these that are pairwise disjoint.
+    fn fewest_keys(&self, d: f64) -> Option<usize> {
+        if !self.constant || self.source.interpolation() != Interpolation::Linear || d <= 0.0 {
+            return None;
+        }
+        let times = self.source.times();
+        let t: Vec<f64> = times
+            .iter()
+            .map(|&x| self.warp.inverse(f64::from(x)))
+            .collect();
+        if t.len() < 2 || t.windows(2).any(|w| w[1] <= w[0]) {
+            return None;
+        }
+        let p: Vec<DVec3> = t.iter().map(|&x| self.at(x)).collect();
+        // Straight at constant speed between the keys, or no claim.
+        let off = 1e-10 * self.length.max(1.0);
+        for k in 1..t.len() {
+            for q in [0.25, 0.5, 0.75] {
+                let x = t[k - 1] + q * (t[k] - t[k - 1]);
+                if (self.at(x) - p[k - 1].lerp(p[k], q)).length() > off {
+                    return None;
+                }
+            }
+        }
+        let v: Vec<DVec3> = (1..t.len())
+            .map(|k| (p[k] - p[k - 1]) / (t[k] - t[k - 1]))
+            .collect();
+        // The first (last) time, on a fine grid, at which the motion is further than 2d from
+        // its start (end): the true time is no later (earlier), so the interval is a superset.
+        let samples: Vec<f64> = (1..t.len())
+            .flat_map(|k| (0..64).map(move |i| (k, i)))
+            .map(|(k, i)| t[k - 1] + (t[k] - t[k - 1]) * f64::from(i) / 64.0)
+            .chain([t[t.len() - 1]])
+            .collect();
+        let leaves = |from: DVec3, x: f64| (self.at(x) - from).length() > 2.0 * d;
+        let start = samples.iter().copied().find(|&x| leaves(p[0], x))?;
+        let end = samples
+            .iter()
+            .rev()
+            .copied()
+            .find(|&x| leaves(p[p.len() - 1], x))?;
+        // (low, high) of every set that needs a key.
+        let mut sets = vec![(f64::NEG_INFINITY, start), (end, f64::INFINITY)];
+        for k in 1..t.len() - 1 {
+            let dv = (v[k] - v[k - 1]).length();
+            if dv == 0.0 {
+                continue;
+            }
+            let tau = (4.0 * d + 4.0 * off) / dv * (1.0 + 1e-6);
+            if tau < t[k] - t[k - 1] && tau < t[k + 1] - t[k] {
+                sets.push((t[k] - tau, t[k] + tau));
+            }
+        }
+        // The most pairwise disjoint ones: earliest end first (strictly apart, to be safe).
+        sets.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let mut count = 0;
+        let mut last = f64::NEG_INFINITY;
+        for (lo, hi) in sets {
+            if count == 0 || lo > last {
+                count += 1;
+                last = hi;
+            }
+        }
+        Some(count)
     }
 
     /// Where the exact motion is at new time `t`: the source at source time `w(t)`, evaluated in
@@ -529,6 +608,9 @@ fn print_row(mode: &str, row: &Row, length: f64) {
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Verdict {
     Met,
+    /// As many keys as the other, within its error, and as few as any LINEAR sampler within
+    /// that error can have ([`Exact::fewest_keys`]): none can do better.
+    Fewest,
     /// As many keys as the other, within its error: no better, no worse.
     Tie,
     NotMet,
@@ -669,8 +751,21 @@ fn main() {
                 print_row("fit @ gltf-transform", &r, length);
                 // One f32 step at the file's largest coordinate: below it, errors are rounding.
                 let within = r.error <= t.error + ulp;
+                // The fewest keys any LINEAR output within glTF-Transform's error can have.
+                let fewest: Option<usize> = exact
+                    .values()
+                    .map(|e| e.fewest_keys(t.error))
+                    .sum::<Option<usize>>();
+                if let Some(n) = fewest {
+                    println!(
+                        "  fewest keys any LINEAR output within {:.2e} can have: {n}",
+                        t.error
+                    );
+                }
                 let verdict = if !within || r.keys > t.keys {
                     Verdict::NotMet
+                } else if r.keys == t.keys && fewest == Some(r.keys) {
+                    Verdict::Fewest
                 } else if r.keys == t.keys {
                     Verdict::Tie
                 } else {
@@ -698,6 +793,7 @@ fn main() {
                     t.error,
                     match verdict {
                         Verdict::Met => "met",
+                        Verdict::Fewest => "the same keys, the fewest possible",
                         Verdict::Tie => "tie (the same keys)",
                         Verdict::NotMet => "NOT met",
                     },
@@ -765,7 +861,11 @@ fn main() {
         let with = |v: Verdict| -> Vec<&str> {
             measured.iter().filter(|m| m.1 == v).map(|m| m.0).collect()
         };
-        let (ties, failed) = (with(Verdict::Tie), with(Verdict::NotMet));
+        let (fewest, ties, failed) = (
+            with(Verdict::Fewest),
+            with(Verdict::Tie),
+            with(Verdict::NotMet),
+        );
         if measured.is_empty() {
             return "not measured".to_string();
         }
@@ -774,6 +874,14 @@ fn main() {
             with(Verdict::Met).len(),
             measured.len()
         );
+        if !fewest.is_empty() {
+            out += &format!(
+                "; the same keys, the fewest any LINEAR output within that error can have, on \
+                 {}: {}",
+                fewest.len(),
+                fewest.join(", ")
+            );
+        }
         if !ties.is_empty() {
             out += &format!("; the same keys on {}: {}", ties.len(), ties.join(", "));
         }
