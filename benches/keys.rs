@@ -34,7 +34,9 @@
 //! The goals printed at the end: on every file, `fit @ gltf-transform` is within
 //! glTF-Transform's error (to one `f32` step at the file's largest coordinate, below which
 //! errors are the rounding of stored positions) with fewer keys than it (the same keys is a
-//! tie); and `fit cubic` at 1e-3 of the path length
+//! tie, told apart when it is also the fewest any LINEAR output within that error can have,
+//! [`Exact::fewest_keys`], for motion straight at constant speed between corners); and
+//! `fit cubic` at 1e-3 of the path length
 //! has at most a third of `grid cubic`'s keys. `ARCBAKE_BENCH_KEEP=DIR` keeps the outputs;
 //! `ARCBAKE_BENCH_CHANNELS=1` prints every channel's keys and error too.
 
