@@ -192,12 +192,21 @@ pub(crate) fn integers(doc: &Document) -> Result<(), ErrorKind> {
 /// Items of one kind checked by [`integers`] on one thread before the rest go to others.
 const PARALLEL_ITEMS: usize = 256;
 
-/// [`check_path`] on the text of a value, parsing only what the path reaches.
+/// Checks the fields `steps` reach in the value whose text is `v` (`*` is every element of an
+/// array or every member of an object; a missing field is fine): each must be an integer from
+/// 0 to 2⁶⁴ − 1. Only what the path reaches is parsed; `at` is the JSON pointer of `v`.
 fn check_raw(v: &RawValue, steps: &[&str], at: &mut String) -> Result<(), ErrorKind> {
     let text = v.get();
     let value = || serde_json::from_str::<Value>(text).unwrap_or(Value::Null);
     let Some((step, rest)) = steps.split_first() else {
-        return check_path(&value(), &[], at);
+        let v = value();
+        return match v.as_u64() {
+            Some(_) => Ok(()),
+            None => Err(ErrorKind::NotGltf(format!(
+                "{at} is {}, not a non-negative integer",
+                quote(&v)
+            ))),
+        };
     };
     let len = at.len();
     let result = if *step == "*" {
@@ -216,7 +225,10 @@ fn check_raw(v: &RawValue, steps: &[&str], at: &mut String) -> Result<(), ErrorK
                 check_raw(x, rest, at)
             })
         } else {
-            check_path(&value(), steps, at)
+            Err(ErrorKind::NotGltf(format!(
+                "{at} is {}, not an array or object",
+                quote(&value())
+            )))
         }
     } else {
         match members(text).and_then(|m| m.into_iter().find(|(k, _)| k == step)) {
@@ -225,49 +237,6 @@ fn check_raw(v: &RawValue, steps: &[&str], at: &mut String) -> Result<(), ErrorK
                 at.push('/');
                 at.push_str(step);
                 check_raw(x, rest, at)
-            }
-        }
-    };
-    at.truncate(len);
-    result
-}
-
-fn check_path(v: &Value, steps: &[&str], at: &mut String) -> Result<(), ErrorKind> {
-    let Some((step, rest)) = steps.split_first() else {
-        return match v.as_u64() {
-            Some(_) => Ok(()),
-            None => Err(ErrorKind::NotGltf(format!(
-                "{at} is {}, not a non-negative integer",
-                quote(v)
-            ))),
-        };
-    };
-    let len = at.len();
-    let result = if *step == "*" {
-        match v {
-            Value::Array(items) => items.iter().enumerate().try_for_each(|(i, x)| {
-                at.truncate(len);
-                at.push_str(&format!("/{i}"));
-                check_path(x, rest, at)
-            }),
-            Value::Object(map) => map.iter().try_for_each(|(k, x)| {
-                at.truncate(len);
-                at.push('/');
-                at.push_str(&k.replace('~', "~0").replace('/', "~1"));
-                check_path(x, rest, at)
-            }),
-            other => Err(ErrorKind::NotGltf(format!(
-                "{at} is {}, not an array or object",
-                quote(other)
-            ))),
-        }
-    } else {
-        match v.get(step) {
-            None => Ok(()),
-            Some(x) => {
-                at.push('/');
-                at.push_str(step);
-                check_path(x, rest, at)
             }
         }
     };

@@ -9,6 +9,7 @@ use std::collections::{BTreeSet, HashSet};
 
 use crate::error::ErrorKind;
 use crate::gltf::Asset;
+use crate::gltf::accessor::components;
 use crate::gltf::animation::{ChannelInfo, Target};
 use crate::gltf::cache::AccessorCache;
 use crate::gltf::document::Document;
@@ -136,13 +137,7 @@ fn follower_size(doc: &Document, ch: &ChannelInfo) -> Option<(usize, u64)> {
     let field = |i: usize| {
         let a = doc.item_pick("accessors", i, &["count", "type"])?;
         let count = a.get("count")?.as_u64()?;
-        let width: u64 = match a.get("type")?.as_str()? {
-            "SCALAR" => 1,
-            "VEC2" => 2,
-            "VEC3" => 3,
-            "VEC4" => 4,
-            _ => return None,
-        };
+        let width = components(a.get("type")?.as_str()?)? as u64;
         Some((count, width))
     };
     let (keys, _) = field(ch.input)?;
