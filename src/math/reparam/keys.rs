@@ -57,25 +57,18 @@ pub(super) fn schedule(
 ) -> Result<(Vec<(f64, Kind)>, usize), Skip> {
     let frame = 1.0 / fps;
     let merge = MERGE_FRACTION * frame;
-    let grid = (1_usize..)
-        .map(|i| t0 + i as f64 * frame)
-        .take_while(|&t| t < t1 - merge)
-        .map(|t| (t, Kind::Grid));
-    let base = std::iter::once((t0, Kind::Start))
-        .chain(grid)
-        .chain(std::iter::once((t1, Kind::End)));
     let mut corner_times = reach_times(corners, t0, duration, table, length, speed);
     sort_by_time(&mut corner_times);
     let capacity = (duration * fps) as usize + 2 + corner_times.len() + reach.len();
     // The grid, the corners and the reached keys are merged and deduplicated in one pass,
     // without a list of each beside the result.
     let keys = if reach.is_empty() {
-        dedupe_from(merged(base, corner_times.iter().copied()), capacity, merge)
+        grid_with(t0, t1, frame, merge, &corner_times, capacity)
     } else {
         let mut extra = corner_times.clone();
         extra.extend(reach_times(reach, t0, duration, table, length, speed));
         sort_by_time(&mut extra);
-        dedupe_from(merged(base, extra.into_iter()), capacity, merge)
+        grid_with(t0, t1, frame, merge, &extra, capacity)
     };
     check_sorted_corners(&keys, &corner_times, table, length)?;
     // The keys refinement may add: as many again as the grid and corners, plus a few.
@@ -94,16 +87,16 @@ pub(super) fn reach_times(
     length: f64,
     speed: &SpeedCurve,
 ) -> Vec<(f64, Kind)> {
-    keys.iter()
-        .filter_map(|&k| {
-            let sigma = table.arclen_at_key(k) / length;
-            if sigma <= 0.0 || sigma >= 1.0 {
-                return None;
-            }
-            let tau = speed.inverse(sigma);
-            Some((t0 + tau * duration, Kind::Corner(k)))
-        })
-        .collect()
+    let mut out = Vec::with_capacity(keys.len());
+    out.extend(keys.iter().filter_map(|&k| {
+        let sigma = table.arclen_at_key(k) / length;
+        if sigma <= 0.0 || sigma >= 1.0 {
+            return None;
+        }
+        let tau = speed.inverse(sigma);
+        Some((t0 + tau * duration, Kind::Corner(k)))
+    }));
+    out
 }
 
 /// Checks that every one of the `corners` (timed) is among the sorted `keys`, or shares its
@@ -154,23 +147,63 @@ fn check_sorted_corners(
     Ok(())
 }
 
+/// The start `t0`, a grid every `frame` from it (while more than `merge` before `t1`) and the
+/// end `t1`, merged with the sorted `extra` keys (a grid key before an extra key at the same
+/// time) and deduplicated ([`dedupe`]) as they come, into a list of `capacity` to start with.
+fn grid_with(
+    t0: f64,
+    t1: f64,
+    frame: f64,
+    merge: f64,
+    extra: &[(f64, Kind)],
+    capacity: usize,
+) -> Vec<(f64, Kind)> {
+    let mut out: Vec<(f64, Kind)> = Vec::with_capacity(capacity);
+    let mut extra = extra.iter().copied().peekable();
+    let mut push_before = |out: &mut Vec<(f64, Kind)>, key: (f64, Kind)| {
+        while let Some(e) = extra.next_if(|e| e.0 < key.0) {
+            dedupe_push(out, e, merge);
+        }
+        dedupe_push(out, key, merge);
+    };
+    push_before(&mut out, (t0, Kind::Start));
+    let last = t1 - merge;
+    let mut i = 1_usize;
+    loop {
+        let t = t0 + i as f64 * frame;
+        if !(t < last) {
+            break;
+        }
+        push_before(&mut out, (t, Kind::Grid));
+        i += 1;
+    }
+    push_before(&mut out, (t1, Kind::End));
+    for e in extra {
+        dedupe_push(&mut out, e, merge);
+    }
+    out
+}
+
+/// One step of [`dedupe`]: `key` (not before the last key of `out`) added to `out`, or merged
+/// with its last key.
+#[inline]
+fn dedupe_push(out: &mut Vec<(f64, Kind)>, key: (f64, Kind), merge: f64) {
+    if let Some(last) = out.last_mut() {
+        let grid = key.1 == Kind::Grid || last.1 == Kind::Grid;
+        let close = (grid && key.0 - last.0 < merge) || key.0 as f32 <= last.0 as f32;
+        if close {
+            if key.1.priority() > last.1.priority() {
+                *last = key;
+            }
+            return;
+        }
+    }
+    out.push(key);
+}
+
 /// Sorts `keys` by time, stably (keys at one time keep their order).
 fn sort_by_time(keys: &mut [(f64, Kind)]) {
     keys.sort_by(|a, b| a.0.total_cmp(&b.0));
-}
-
-/// The sorted `keys` and the sorted `extra` in one sorted order, a key of `keys` before a key of
-/// `extra` at the same time: the order [`merge_sorted`] leaves them in.
-fn merged(
-    keys: impl Iterator<Item = (f64, Kind)>,
-    extra: impl Iterator<Item = (f64, Kind)>,
-) -> impl Iterator<Item = (f64, Kind)> {
-    let (mut keys, mut extra) = (keys.peekable(), extra.peekable());
-    std::iter::from_fn(move || match (keys.peek(), extra.peek()) {
-        (Some(k), Some(e)) if e.0 < k.0 => extra.next(),
-        (Some(_), _) => keys.next(),
-        (None, _) => extra.next(),
-    })
 }
 
 /// Merges the `extra` keys (sorted here, stably) into the sorted `keys`.
@@ -203,29 +236,9 @@ pub(super) fn merge_sorted(keys: &mut Vec<(f64, Kind)>, mut extra: Vec<(f64, Kin
 /// than it, and only moves further from the key kept before; the result has no close pair left
 /// (dedupe of it changes nothing).
 pub(super) fn dedupe(keys: Vec<(f64, Kind)>, merge: f64) -> Vec<(f64, Kind)> {
-    let capacity = keys.len();
-    dedupe_from(keys.into_iter(), capacity, merge)
-}
-
-/// [`dedupe`] of the keys `keys` yields (sorted), into a list of `capacity` to start with.
-fn dedupe_from(
-    keys: impl Iterator<Item = (f64, Kind)>,
-    capacity: usize,
-    merge: f64,
-) -> Vec<(f64, Kind)> {
-    let mut out: Vec<(f64, Kind)> = Vec::with_capacity(capacity);
+    let mut out: Vec<(f64, Kind)> = Vec::with_capacity(keys.len());
     for key in keys {
-        if let Some(last) = out.last_mut() {
-            let grid = key.1 == Kind::Grid || last.1 == Kind::Grid;
-            let close = (grid && key.0 - last.0 < merge) || key.0 as f32 <= last.0 as f32;
-            if close {
-                if key.1.priority() > last.1.priority() {
-                    *last = key;
-                }
-                continue;
-            }
-        }
-        out.push(key);
+        dedupe_push(&mut out, key, merge);
     }
     out
 }
@@ -405,11 +418,7 @@ mod tests {
             merge_sorted(&mut two, extra.clone());
             let two = dedupe(two, merge);
             sort_by_time(&mut extra);
-            let one = dedupe_from(
-                merged(base.iter().copied(), extra.iter().copied()),
-                0,
-                merge,
-            );
+            let one = grid_with(t0, t1, frame, merge, &extra, 0);
             assert_eq!(one, two, "round {round}");
         }
     }

@@ -695,23 +695,27 @@ fn place_each(
     // the place the previous one was found.
     let mut hint = 0;
     let mut residual: f64 = 0.0;
+    // A chord table's inverse is exact (no residual) and its hint only speeds the search: the
+    // keys placed at source keys need no inversion.
+    let exact = matches!(motion.table, ArclenTable::Chord(_));
     for &(t, kind) in keys {
         let time = t as f32;
         let tau = ((f64::from(time) - t0) / duration).clamp(0.0, 1.0);
-        let s = match kind {
-            Kind::Start => 0.0,
-            Kind::End => length,
-            Kind::Corner(k) => motion.table.arclen_at_key(k),
-            Kind::Grid => motion.speed.eval(tau) * length,
+        let (s, u, value) = match kind {
+            Kind::Grid => {
+                let s = motion.speed.eval(tau) * length;
+                let (u, r) = motion.table.inv_arclen_residual(s, &mut hint);
+                residual = residual.max(r);
+                (s, u, motion.path.eval(u).as_vec3())
+            }
+            Kind::Start => (0.0, 0.0, vertices[0]),
+            Kind::End => (length, motion.path.end(), vertices[last]),
+            Kind::Corner(k) => (motion.table.arclen_at_key(k), k as f64, vertices[k]),
         };
-        let (u, r) = motion.table.inv_arclen_residual(s, &mut hint);
-        residual = residual.max(r);
-        let (u, value) = match kind {
-            Kind::Start => (0.0, vertices[0]),
-            Kind::End => (motion.path.end(), vertices[last]),
-            Kind::Corner(k) => (k as f64, vertices[k]),
-            Kind::Grid => (u, motion.path.eval(u).as_vec3()),
-        };
+        if kind != Kind::Grid && !exact {
+            let (_, r) = motion.table.inv_arclen_residual(s, &mut hint);
+            residual = residual.max(r);
+        }
         sink(Sample {
             time,
             tau,

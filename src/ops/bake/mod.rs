@@ -19,7 +19,7 @@ use std::collections::BTreeSet;
 
 use crate::error::{Error, ErrorKind, Result};
 use crate::gltf::Asset;
-use crate::gltf::animation::{self, Target};
+use crate::gltf::animation::{self, ChannelInfo, Target};
 use crate::gltf::scene::Links;
 use crate::math::frame::along::OrientOptions;
 use crate::math::reparam::ReparamOptions;
@@ -90,8 +90,11 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
     let fail = |kind: ErrorKind| Error::new(&file, kind);
     // Read once: which channels follow which driver depends on it throughout.
     let subtrees = retime::subtrees(&asset.doc, options.retime);
-    let followed = follow_first(asset, options, subtrees.as_ref()).map_err(fail)?;
-    let channels = animation::channels(&asset.doc).map_err(fail)?;
+    let (followed, unchanged) = follow_first(asset, options, subtrees.as_ref()).map_err(fail)?;
+    let channels = match unchanged {
+        Some(channels) => channels,
+        None => animation::channels(&asset.doc).map_err(fail)?,
+    };
     let mut selected = select::after_bindings(&asset.doc, &channels, options, &followed.generated)
         .map_err(fail)?;
     let named = select::named_nodes(&asset.doc, options);
@@ -160,12 +163,13 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
 }
 
 /// The movers along splines, baked first (the channels they write are new motion, not
-/// re-timed), once the whole bake is bounded: nothing is resampled before the output is.
+/// re-timed), once the whole bake is bounded: nothing is resampled before the output is. Also
+/// returns the file's channels when no mover changed them (none was planned).
 fn follow_first(
     asset: &mut Asset,
     options: &BakeOptions,
     subtrees: Option<&Links>,
-) -> Result<follow::Outcome, ErrorKind> {
+) -> Result<(follow::Outcome, Option<Vec<ChannelInfo>>), ErrorKind> {
     let before = animation::channels(&asset.doc)?;
     let planned = follow::plan(
         asset,
@@ -188,5 +192,9 @@ fn follow_first(
         &options.orient,
         limit,
     )?;
-    follow::apply(asset, planned, !options.no_record)
+    let unchanged = planned.is_empty().then_some(before);
+    Ok((
+        follow::apply(asset, planned, !options.no_record)?,
+        unchanged,
+    ))
 }
