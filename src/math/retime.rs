@@ -273,24 +273,38 @@ struct Candidate {
     key: Option<usize>,
 }
 
-/// Keys a re-timed sampler may gain beyond its own: four times its keys, plus this.
-pub(crate) const EXTRA_KEYS: usize = 4096;
+/// Keys a re-timed sampler may gain beyond four times its own and its driver's together: room
+/// for the halvings next to a cusp of the driver's path, where the warp stands vertical and no
+/// key interval is short enough (a wheel's spin under a bob that reverses at its 7 interior
+/// keys takes 800 keys for 17 of its own and 121 of its driver's).
+pub(crate) const EXTRA_KEYS: usize = 1024;
 
-/// The most keys the bake lets [`retime`] write for a source of `keys` keys: four times as many
-/// plus [`EXTRA_KEYS`], at most [`MAX_KEYS`](crate::math::reparam::MAX_KEYS).
-pub(crate) fn key_limit(keys: usize) -> usize {
-    keys.saturating_mul(4)
+/// The most keys the bake lets [`retime`] write for a source of `keys` keys re-timed by the warp
+/// of a motion of `driver_keys` keys (at least its source's keys; its new keys, or a bound of
+/// them): four times both together plus [`EXTRA_KEYS`], at most
+/// [`MAX_KEYS`](crate::math::reparam::MAX_KEYS), and never fewer than `keys + 2 × driver_keys`.
+///
+/// Re-timing writes the source keys and a key where the warp bends (the new time of each
+/// interior key of the driver's source, and both ends of each hold frame: at most twice its
+/// source keys), then adds keys where the output strays, up to the limit. So what it writes is
+/// at most this, and a re-timed channel gets keys in proportion to its own motion and its
+/// driver's, however many channels follow one driver.
+pub(crate) fn key_limit(keys: usize, driver_keys: usize) -> usize {
+    let moved = keys.saturating_add(driver_keys.saturating_mul(2));
+    keys.saturating_add(driver_keys)
+        .saturating_mul(4)
         .saturating_add(EXTRA_KEYS)
         .min(crate::math::reparam::MAX_KEYS)
+        .max(moved)
 }
 
 /// Re-times `source` by `warp`: the result's value at every time `t` is the source's at `w(t)`,
 /// within [`ROTATION_TOLERANCE`] radians for rotations and [`VALUE_TOLERANCE`] of the channel's
-/// range otherwise, as measured between keys; `max_keys` bounds the keys added (at least the
-/// moved source keys are written). The interpolation and width stay; key times come out
-/// strictly increasing as `f32` (source keys that the warp sends to one stored time — inside a
-/// hold the warp passes in no time, or a jump of the source — become one key, the last of
-/// them).
+/// range otherwise, as measured between keys; `max_keys` bounds the keys written (at least the
+/// moved source keys and a key at each bend of the warp are written). The interpolation and
+/// width stay; key times come out strictly increasing as `f32` (source keys that the warp sends
+/// to one stored time — inside a hold the warp passes in no time, or a jump of the source —
+/// become one key, the last of them).
 ///
 /// # Panics
 ///

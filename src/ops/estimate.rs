@@ -5,7 +5,7 @@
 //! million keys): the bake refuses such a file with the estimate in the message, instead of
 //! running for minutes and ending in a failed allocation.
 
-use std::collections::{BTreeSet, HashSet};
+use std::collections::{BTreeSet, HashMap, HashSet};
 
 use crate::error::ErrorKind;
 use crate::gltf::Asset;
@@ -36,9 +36,10 @@ pub const DEFAULT_MAX_OUTPUT: u64 = 4 << 30;
 /// and a position) or 40 bytes (CUBICSPLINE: a time, a position and two tangents); with the
 /// `uniform:M` method, the largest chord table (16 bytes an entry, `M` entries a segment) is
 /// added; with `orient`, each oriented node's rotation keys (see `rotation_bytes`); and for
-/// every distinct sampler of the channels that may follow a baked node's warp (`followers`,
-/// see `retime::may_follow`), the most keys re-timing may write ([`key_limit`] of its keys),
-/// each a time and its values as `f32`s. It reads only the samplers' key times (and with a
+/// every sampler (of an animation) of the channels that may follow a baked node's warp
+/// (`followers`: given the bound of each channel's new keys, that of the drivers each channel
+/// may follow, see `retime::may_follow`), the most keys re-timing may write ([`key_limit`] of
+/// its keys and its driver's), each a time and its values as `f32`s. It reads only the samplers' key times (and with a
 /// velocity their values, for an upper bound of the length) and the followers' accessor
 /// counts and types; nothing is resampled.
 ///
@@ -54,7 +55,7 @@ pub(crate) fn check(
     asset: &Asset,
     channels: &[ChannelInfo],
     selected: &[bool],
-    followers: &[bool],
+    followers: impl FnOnce(&[usize]) -> Vec<Option<usize>>,
     planned: &[Planned],
     options: &ReparamOptions,
     orient: &OrientOptions,
@@ -81,6 +82,8 @@ pub(crate) fn check(
             .flatten()
     });
     let cache = AccessorCache::new(asset.reader(), plan);
+    // The bound of each source's new keys, for the channels that follow it.
+    let mut lead_of: HashMap<(usize, usize, Interpolation), usize> = HashMap::new();
     for ch in sources {
         let (keys, duration) = keys_and_duration(&cache, ch, options.timing)?;
         if keys < 2 {
@@ -90,6 +93,7 @@ pub(crate) fn check(
             || options.speed != SpeedCurve::Constant
             || ch.interpolation == Interpolation::CubicSpline;
         let most = key_bound(duration, options.fps, keys, refines);
+        lead_of.insert((ch.input, ch.output, ch.interpolation), most);
         let turned = if orient.mode == Orient::None {
             0
         } else {
@@ -111,15 +115,24 @@ pub(crate) fn check(
             keys - 1,
         );
     }
+    let lead: Vec<usize> = channels
+        .iter()
+        .map(|ch| {
+            let source = (ch.input, ch.output, ch.interpolation);
+            lead_of.get(&source).copied().unwrap_or(0)
+        })
+        .collect();
+    // One re-timing per sampler of an animation, as the bake does.
     let mut seen = HashSet::new();
-    for (ch, _) in channels.iter().zip(followers).filter(|(_, f)| **f) {
-        if !seen.insert((ch.input, ch.output, ch.interpolation)) {
+    for (ch, driver) in channels.iter().zip(followers(&lead)) {
+        let Some(driver_keys) = driver else { continue };
+        if !seen.insert((ch.animation, ch.sampler)) {
             continue;
         }
         let Some((keys, per_key)) = follower_size(&asset.doc, ch) else {
             continue;
         };
-        let most = key_limit(keys);
+        let most = key_limit(keys, driver_keys);
         bound.add(
             (most as u64).saturating_mul(per_key),
             &|| format!("{} (re-timed)", ch.place()),

@@ -186,23 +186,23 @@ fn max_output_flag_and_config_key_set_the_limit() {
 }
 
 /// `--max-output` bounded the keys of baked channels but not those of the channels re-timed by
-/// a baked node's warp, which may each gain four times their keys and 4,096 more: a file of
-/// many followers could write far more than the limit. The bound now counts them, naming a
-/// re-timed channel; `--retime none` leaves them as they are and the bake passes.
+/// a baked node's warp: a file of many followers could write far more than the limit. The bound
+/// now counts them (four times their keys and their driver's, plus 1,024), naming a re-timed
+/// channel; `--retime none` leaves them as they are and the bake passes.
 #[test]
 fn retimed_channels_count_against_the_output_limit() {
     let dir = scratch("limits_retimed");
     let input = dir.join("followers.glb");
-    // One driver of at most 304 keys (16 bytes each, under 5 kB); 50 followers of at most
-    // 4,104 keys of 20 bytes each (82 kB each, 4.1 MB in all).
+    // One driver of at most 304 keys (16 bytes each, under 5 kB); 50 followers of 2 keys, each
+    // of at most 4 × (2 + 304) + 1,024 = 2,248 keys of 20 bytes (45 kB each, 2.2 MB in all).
     hostile::many_followers(50).write_glb(&input);
     let out = dir.join("out.glb");
     let (i, o) = (input.to_str().unwrap(), out.to_str().unwrap());
     let line = refused(&input, &out, &["bake", i, "-o", o, "--max-output", "1MB"]);
     assert!(
-        line.contains("could need up to 3.9 MiB")
+        line.contains("could need up to 2.1 MiB")
             && line.contains("more than the limit of 976.6 KiB")
-            && line.contains("(re-timed): up to 4104 keys"),
+            && line.contains("(re-timed): up to 2248 keys"),
         "{line}"
     );
     let ok = out_dir("limits_retimed");
@@ -212,8 +212,35 @@ fn retimed_channels_count_against_the_output_limit() {
         &["--max-output", "1MB", "--retime", "none"],
     );
     assert_eq!(v["channels"][0]["status"], "baked");
-    let v = bake_report(&input, &ok.join("subtree.glb"), &["--max-output", "5MB"]);
+    let v = bake_report(&input, &ok.join("subtree.glb"), &["--max-output", "3MB"]);
     assert_eq!(v["channels"][1]["status"], "retimed");
+}
+
+/// The re-timed bound counted a follower's own keys only (four times them, plus 4,096), but its
+/// warp bends at every key of the driver, and each bend is a key: a 2-key follower of a
+/// 6,000-key driver writes about 6,000 keys, past that bound, so the limit did not hold. The
+/// bound a refusal names for a re-timed channel now covers the keys the bake writes for it.
+#[test]
+fn the_retimed_bound_covers_a_driver_of_many_keys() {
+    let dir = scratch("limits_retimed_driver");
+    let input = dir.join("driver.glb");
+    hostile::follower_of_many_keys(6000).write_glb(&input);
+    let out = dir.join("out.glb");
+    let (i, o) = (input.to_str().unwrap(), out.to_str().unwrap());
+    let line = refused(&input, &out, &["bake", i, "-o", o, "--max-output", "1kB"]);
+    let bound: usize = line
+        .split("(re-timed): up to ")
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("a re-timed channel is the largest part: {line}"));
+    let ok = out_dir("limits_retimed_driver");
+    let v = bake_report(&input, &ok.join("out.glb"), &[]);
+    let kid = &v["channels"][1];
+    assert_eq!(kid["status"], "retimed", "{kid}");
+    let written = kid["keys_out"].as_u64().unwrap() as usize;
+    assert!(written > 4 * 2 + 4096, "{written} keys written");
+    assert!(written <= bound, "{written} keys written, bound {bound}");
 }
 
 /// 2,000 channels over accessors without buffer views (all zeros, 300,000 keys each, in a

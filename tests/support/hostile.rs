@@ -153,6 +153,32 @@ pub fn one_channel(times: &[f32], points: &[[f32; 3]]) -> Builder {
     b
 }
 
+/// A node moving straight along `keys` LINEAR keys (30 a second, each step a different length,
+/// so that every key is a bend of its warp), with one child turning along 2 rotation keys over
+/// the same time in the same animation.
+pub fn follower_of_many_keys(keys: usize) -> Builder {
+    let mut b = Builder::new("arcbake tests");
+    let kid = b.node(json!({ "name": "Kid" }));
+    let n = b.node(json!({ "name": "Mover", "children": [kid] }));
+    let times: Vec<f32> = (0..keys).map(|i| i as f32 / 30.0).collect();
+    let points: Vec<[f32; 3]> = (0..keys)
+        .map(|i| [i as f32 + 0.3 * ((i * 7919) % 13) as f32, 0.0, 0.0])
+        .collect();
+    let t = b.times(&times);
+    let p = b.vec3s(&points);
+    let t2 = b.times(&[0.0, times[keys - 1]]);
+    let q = b.quats(&[[0.0, 0.0, 0.0, 1.0], [0.0, 0.38268343, 0.0, 0.9238795]]);
+    b.push(
+        "animations",
+        json!({ "name": "Move", "channels": [
+            { "sampler": 0, "target": { "node": n, "path": "translation" } },
+            { "sampler": 1, "target": { "node": kid, "path": "rotation" } }],
+        "samplers": [Builder::sampler(t, p, "LINEAR"), Builder::sampler(t2, q, "LINEAR")] }),
+    );
+    b.scene(&[n]);
+    b
+}
+
 /// A node moving along two keys over 10 s, with `children` child nodes each turning along two
 /// rotation keys of its own in the same animation: with `--retime subtree` every child's rotation follows
 /// the parent's warp.

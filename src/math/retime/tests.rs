@@ -202,3 +202,46 @@ fn keys_inside_a_dropped_hold_happen_over_one_frame_and_none_is_lost() {
     assert!(d(&at(b), &source.sample(w.eval(b), ValueKind::Rotation)) < 1e-3);
     assert!(r.max_deviation < ROTATION_TOLERANCE);
 }
+
+/// A warp bends at the new time of every interior key of its driver, and every bend is a key
+/// of the re-timed output: a 2-key spin under a driver of 6,000 uneven LINEAR keys gets about
+/// 6,000 keys, more than a bound of its own keys alone (four times them plus 4,096) allowed.
+/// `key_limit` of its keys and its driver's bounds what is written, also with every halving
+/// the budget allows.
+#[test]
+fn the_key_limit_counts_the_bends_of_the_drivers_warp() {
+    let n = 6000;
+    let times: Vec<f32> = (0..n).map(|i| i as f32 / 30.0).collect();
+    // Straight along x, each step a different length: every interior key is a bend of the warp.
+    let values: Vec<Vec3> = (0..n)
+        .map(|i| Vec3::X * (i as f32 + 0.3 * ((i * 7919) % 13) as f32))
+        .collect();
+    let track = Track::linear(times, values).unwrap();
+    for speed in [SpeedCurve::Constant, SpeedCurve::EaseInOut] {
+        let options = ReparamOptions {
+            speed: speed.clone(),
+            ..ReparamOptions::default()
+        };
+        let r = reparameterize(&track, &options).unwrap();
+        let driver_keys = n.max(r.track.len());
+        let mut source = spin(2, 0.25);
+        source.times = vec![0.0, (n - 1) as f32 / 30.0];
+        let limit = key_limit(source.len(), driver_keys);
+        let out = retime(&source, ValueKind::Rotation, &r.warp, limit);
+        assert!(
+            out.keys.len() <= limit,
+            "{speed:?}: {} > {limit}",
+            out.keys.len()
+        );
+        assert!(
+            out.keys.len() > 4 * 2 + 4096,
+            "{speed:?}: {}",
+            out.keys.len()
+        );
+        assert!(
+            out.max_deviation < ROTATION_TOLERANCE,
+            "{speed:?}: {}",
+            out.max_deviation
+        );
+    }
+}

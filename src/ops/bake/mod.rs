@@ -181,12 +181,21 @@ fn follow_first(
     // A filter may name the animation a binding creates: before the bindings, it matches nothing.
     let selected = select::select(&asset.doc, &before, options, false)?;
     let limit = options.max_output.unwrap_or(DEFAULT_MAX_OUTPUT);
-    let followers = retime::may_follow(&asset.doc, &before, &selected, options.retime, subtrees);
+    let followers = |lead: &[usize]| {
+        retime::may_follow(
+            &asset.doc,
+            &before,
+            &selected,
+            options.retime,
+            subtrees,
+            lead,
+        )
+    };
     estimate::check(
         asset,
         &before,
         &selected,
-        &followers,
+        followers,
         &planned,
         &options.reparam,
         &options.orient,

@@ -99,48 +99,55 @@ pub(super) fn may_lead(
         .collect()
 }
 
-/// For every channel, whether it could follow a driver's warp once the `selected` channels are
-/// baked (movers along splines lead nothing): it is not a selected translation of its own node, and a selected translation of its animation
-/// moves its node (with [`Retime::Subtree`], its node or an ancestor). An upper bound of what
-/// [`plan`] decides, known before anything is baked, for bounding the output. Linear in
-/// channels and nodes: each (animation, node) is looked up once.
+/// For every channel that could follow a driver's warp once the `selected` channels are baked
+/// (movers along splines lead nothing), the largest `lead` of the drivers it could follow: it
+/// is not a selected translation of its own node, and a selected translation of its animation
+/// moves its node (with [`Retime::Subtree`], its node or an ancestor); `lead` is given for
+/// every channel (what matters is a selected translation's: the bound of its new keys). An
+/// upper bound of what [`plan`] decides, known before anything is baked, for bounding the
+/// output; `None` for a channel that follows nothing. Linear in channels and nodes: each
+/// (animation, node) is looked up once.
 pub(super) fn may_follow(
     doc: &Document,
     channels: &[ChannelInfo],
     selected: &[bool],
     mode: Retime,
     hierarchy: Option<&Links>,
-) -> Vec<bool> {
+    lead: &[usize],
+) -> Vec<Option<usize>> {
     if mode == Retime::None {
-        return vec![false; channels.len()];
+        return vec![None; channels.len()];
     }
     let node_count = doc.len("nodes");
-    let mut drivers: BTreeSet<(usize, usize)> = BTreeSet::new();
-    for (ch, &sel) in channels.iter().zip(selected) {
+    // (animation, node) of every driver → the largest lead of its translations.
+    let mut drivers: HashMap<(usize, usize), usize> = HashMap::new();
+    for ((ch, &sel), &l) in channels.iter().zip(selected).zip(lead) {
         if let (true, Target::Translation, Some(n)) = (sel, &ch.target, ch.node) {
-            drivers.insert((ch.animation, n));
+            let d = drivers.entry((ch.animation, n)).or_insert(0);
+            *d = (*d).max(l);
         }
     }
-    // (animation, node) → whether a driver is at the node or above it.
-    let mut moved: HashMap<(usize, usize), bool> = HashMap::new();
-    let mut under_driver = |animation: usize, node: usize| -> bool {
+    // (animation, node) → the largest lead of the drivers at the node and above it.
+    let mut above: HashMap<(usize, usize), Option<usize>> = HashMap::new();
+    let mut lead_at = |animation: usize, node: usize| -> Option<usize> {
         let mut path = Vec::new();
         let mut at = Some(node);
-        let found = loop {
+        let mut found = loop {
             let Some(n) = at.filter(|&n| n < node_count) else {
-                break false;
+                break None;
             };
-            if let Some(&known) = moved.get(&(animation, n)) {
+            if let Some(&known) = above.get(&(animation, n)) {
                 break known;
             }
             path.push(n);
-            if drivers.contains(&(animation, n)) {
-                break true;
-            }
             at = hierarchy.and_then(|h| h.parent(n));
         };
-        for n in path {
-            moved.insert((animation, n), found);
+        // From the top of the walk down: each node's drivers and everything above it.
+        for &n in path.iter().rev() {
+            if let Some(&d) = drivers.get(&(animation, n)) {
+                found = Some(found.map_or(d, |f| f.max(d)));
+            }
+            above.insert((animation, n), found);
         }
         found
     };
@@ -148,14 +155,14 @@ pub(super) fn may_follow(
         .iter()
         .zip(selected)
         .map(|(ch, &sel)| {
-            let Some(n) = node_of(ch) else { return false };
+            let n = node_of(ch)?;
             let own_driver = sel && ch.target == Target::Translation;
             if own_driver {
                 // Its own translation leads; it follows only a driver above it.
-                let parent = hierarchy.and_then(|h| h.parent(n));
-                parent.is_some_and(|p| under_driver(ch.animation, p))
+                let parent = hierarchy.and_then(|h| h.parent(n))?;
+                lead_at(ch.animation, parent)
             } else {
-                under_driver(ch.animation, n)
+                lead_at(ch.animation, n)
             }
         })
         .collect()
@@ -392,15 +399,21 @@ pub(super) fn apply(
         .iter()
         .flat_map(|&(f, _)| [channels[f].input, channels[f].output]);
     let cache = AccessorCache::new(asset.reader(), plan_reads);
-    let warp_of = |d: usize| -> &TimeWarp {
-        groups
-            .of(&channels[d])
-            .and_then(|w| w.warp.as_ref())
-            .expect("drivers keep their warp")
+    let warp_of = |d: usize| -> (&TimeWarp, usize) {
+        let work = groups.of(&channels[d]).expect("drivers are baked");
+        let warp = work.warp.as_ref().expect("drivers keep their warp");
+        // The driver's source keys, or its new keys if more: what its warp bends at, and the
+        // resolution it moves at.
+        let source = work.source.as_ref().map_or(0, |s| s.keys);
+        let baked = work.result.as_ref().map_or(0, |r| r.keys);
+        (warp, source.max(baked))
     };
     let done: Vec<Result<Work, ErrorKind>> = jobs
         .par_iter()
-        .map(|&(f, d)| retime_one(&cache, channels, f, warp_of(d)))
+        .map(|&(f, d)| {
+            let (warp, driver_keys) = warp_of(d);
+            retime_one(&cache, channels, f, warp, driver_keys)
+        })
         .collect();
     drop(cache);
     for ((f, _), work) in jobs.into_iter().zip(done) {
@@ -413,17 +426,19 @@ pub(super) fn apply(
     Ok(())
 }
 
-/// Reads and re-times the sampler of channel `c` by its driver's `warp`.
+/// Reads and re-times the sampler of channel `c` by its driver's `warp` (of a motion of
+/// `driver_keys` keys, see [`key_limit`]).
 fn retime_one(
     cache: &AccessorCache<'_>,
     channels: &[ChannelInfo],
     c: usize,
     warp: &TimeWarp,
+    driver_keys: usize,
 ) -> Result<Work, ErrorKind> {
     let ch = &channels[c];
     let (keys, accessor_type) = read_keys_from(cache, ch)?;
     let kind = kind_of(ch);
-    let out = retime(&keys, kind, warp, key_limit(keys.len()));
+    let out = retime(&keys, kind, warp, key_limit(keys.len(), driver_keys));
     let encoded = sampler::keys_accessors(&out.keys, &accessor_type);
     let (t0, t1) = (keys.times[0], keys.times[keys.len() - 1]);
     Ok(Work {
