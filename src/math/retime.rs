@@ -8,10 +8,15 @@
 //! keys, so the moved keys are exact. CUBICSPLINE tangents are the source's, scaled by `dw/dt`.
 
 use glam::DVec4;
+use smallvec::{SmallVec, smallvec};
 
 use crate::math::curve::cubic::Side;
 use crate::math::track::Interpolation;
 use crate::math::warp::TimeWarp;
+
+/// The components of one value (a key's, or an interpolated one): on the stack for up to four
+/// (a translation, rotation or scale), as re-timing measures millions of them.
+type Value = SmallVec<[f64; 4]>;
 
 /// Largest angle a re-timed rotation may be from the source at the warped time, radians.
 pub const ROTATION_TOLERANCE: f64 = 1e-3;
@@ -95,7 +100,7 @@ impl Keys {
     }
 
     /// The value of key `k`.
-    fn value(&self, k: usize) -> Vec<f64> {
+    fn value(&self, k: usize) -> Value {
         let which = usize::from(self.interpolation == Interpolation::CubicSpline);
         self.element(k, which)
             .iter()
@@ -103,7 +108,7 @@ impl Keys {
             .collect()
     }
 
-    fn tangent(&self, k: usize, which: usize) -> Vec<f64> {
+    fn tangent(&self, k: usize, which: usize) -> Value {
         self.element(k, which)
             .iter()
             .map(|&x| f64::from(x))
@@ -124,6 +129,11 @@ impl Keys {
     /// normalization of rotations (CUBICSPLINE quaternions are normalized by the viewer; see
     /// [`distance`]).
     pub fn sample(&self, t: f64, kind: ValueKind) -> Vec<f64> {
+        self.at(t, kind).into_vec()
+    }
+
+    /// [`Keys::sample`], on the stack for up to four components.
+    fn at(&self, t: f64, kind: ValueKind) -> Value {
         let n = self.times.len();
         let Some(k) = self.interval(t) else {
             return if n == 0 || t < f64::from(self.times[0]) {
@@ -155,9 +165,9 @@ impl Keys {
 
     /// The derivative at `t` (units per second) on `side` of a key, for CUBICSPLINE: a key's own
     /// in- or out-tangent at its time, the Hermite's derivative between keys; zero outside.
-    fn derivative(&self, t: f64, side: Side) -> Vec<f64> {
+    fn derivative(&self, t: f64, side: Side) -> Value {
         let n = self.times.len();
-        let zero = vec![0.0; self.width];
+        let zero: Value = smallvec![0.0; self.width];
         if n < 2 {
             return zero;
         }
@@ -212,7 +222,7 @@ impl Keys {
 
 /// The glTF spherical linear interpolation of two quaternions (shortest path, Appendix C of the
 /// specification), falling back to a normalized lerp when they are nearly equal.
-fn slerp(p: &[f64], q: &[f64], x: f64) -> Vec<f64> {
+fn slerp(p: &[f64], q: &[f64], x: f64) -> Value {
     let a = DVec4::from_slice(p);
     let mut b = DVec4::from_slice(q);
     let mut d = a.dot(b);
@@ -227,12 +237,12 @@ fn slerp(p: &[f64], q: &[f64], x: f64) -> Vec<f64> {
         let s = theta.sin();
         a * ((1.0 - x) * theta).sin() / s + b * (x * theta).sin() / s
     };
-    out.to_array().to_vec()
+    Value::from_slice(&out.to_array())
 }
 
 /// The cubic Hermite segment of glTF's CUBICSPLINE at local `x`, tangents per second over an
 /// interval of `h` seconds.
-fn hermite(p0: &[f64], m0: &[f64], p1: &[f64], m1: &[f64], h: f64, x: f64) -> Vec<f64> {
+fn hermite(p0: &[f64], m0: &[f64], p1: &[f64], m1: &[f64], h: f64, x: f64) -> Value {
     let (x2, x3) = (x * x, x * x * x);
     let h00 = 2.0 * x3 - 3.0 * x2 + 1.0;
     let h10 = x3 - 2.0 * x2 + x;
@@ -333,7 +343,7 @@ pub fn retime(source: &Keys, kind: ValueKind, warp: &TimeWarp, max_keys: usize) 
     }
     candidates.sort_by(|a, b| a.time.total_cmp(&b.time));
     let candidates = strictly_increasing(candidates);
-    let truth = |t: f64| source.sample(warp.eval(t), kind);
+    let truth = |t: f64| source.at(warp.eval(t), kind);
     let budget = max_keys.saturating_sub(candidates.len());
     let keys = match source.interpolation {
         Interpolation::Step => step_keys(source, &candidates),
@@ -426,7 +436,7 @@ fn step_keys(source: &Keys, candidates: &[Candidate]) -> Keys {
 
 /// Adds keys where the output strays from the truth, and builds the output.
 struct Refiner<'a> {
-    truth: &'a dyn Fn(f64) -> Vec<f64>,
+    truth: &'a dyn Fn(f64) -> Value,
     kind: ValueKind,
     range: f64,
     limit: f64,
@@ -436,14 +446,14 @@ struct Refiner<'a> {
 /// A CUBICSPLINE key of the output: time (as stored), value and tangents per second.
 struct CubicKey {
     time: f32,
-    value: Vec<f64>,
-    in_tangent: Vec<f64>,
-    out_tangent: Vec<f64>,
+    value: Value,
+    in_tangent: Value,
+    out_tangent: Value,
 }
 
 impl Refiner<'_> {
     fn linear(&mut self, source: &Keys, candidates: &[Candidate]) -> Keys {
-        let keys: Vec<(f32, Vec<f64>)> = candidates
+        let keys: Vec<(f32, Value)> = candidates
             .iter()
             .map(|c| {
                 let t = c.time as f32;
@@ -474,10 +484,10 @@ impl Refiner<'_> {
 
     fn split_linear(
         &mut self,
-        a: &(f32, Vec<f64>),
-        b: &(f32, Vec<f64>),
+        a: &(f32, Value),
+        b: &(f32, Value),
         depth: u32,
-        out: &mut Vec<(f32, Vec<f64>)>,
+        out: &mut Vec<(f32, Value)>,
     ) {
         let (ta, tb) = (f64::from(a.0), f64::from(b.0));
         let mid = (0.5 * (ta + tb)) as f32;
@@ -493,7 +503,7 @@ impl Refiner<'_> {
         let off = CHECK_POINTS.iter().any(|&f| {
             let t = ta + f * (tb - ta);
             distance(
-                &two.sample(t, self.kind),
+                &two.at(t, self.kind),
                 &(self.truth)(t),
                 self.kind,
                 self.range,
@@ -521,9 +531,9 @@ impl Refiner<'_> {
             };
             let value = match source_key {
                 Some(k) => source.value(k),
-                None => source.sample(ts, ValueKind::Vector),
+                None => source.at(ts, ValueKind::Vector),
             };
-            let scale = |d: Vec<f64>, r: f64| d.into_iter().map(|x| x * r).collect::<Vec<_>>();
+            let scale = |d: Value, r: f64| d.into_iter().map(|x| x * r).collect::<Value>();
             CubicKey {
                 time: t,
                 value,
@@ -605,7 +615,7 @@ impl Refiner<'_> {
 
 /// The largest deviation of `keys` from `truth`, at every key and at [`MEASURE_POINTS`] points
 /// inside every interval.
-fn measure(keys: &Keys, truth: &dyn Fn(f64) -> Vec<f64>, kind: ValueKind, range: f64) -> f64 {
+fn measure(keys: &Keys, truth: &dyn Fn(f64) -> Value, kind: ValueKind, range: f64) -> f64 {
     let mut worst: f64 = 0.0;
     let n = keys.len();
     // A STEP key's stored time may round to either side of the source key's warped time, where
@@ -614,7 +624,7 @@ fn measure(keys: &Keys, truth: &dyn Fn(f64) -> Vec<f64>, kind: ValueKind, range:
     for k in 0..n {
         let t = f64::from(keys.times[k]);
         if at_keys {
-            worst = worst.max(distance(&keys.sample(t, kind), &truth(t), kind, range));
+            worst = worst.max(distance(&keys.at(t, kind), &truth(t), kind, range));
         }
         if k + 1 == n {
             break;
@@ -623,7 +633,7 @@ fn measure(keys: &Keys, truth: &dyn Fn(f64) -> Vec<f64>, kind: ValueKind, range:
         for i in 1..=MEASURE_POINTS {
             let x = i as f64 / (MEASURE_POINTS + 1) as f64;
             let t = t + x * h;
-            worst = worst.max(distance(&keys.sample(t, kind), &truth(t), kind, range));
+            worst = worst.max(distance(&keys.at(t, kind), &truth(t), kind, range));
         }
     }
     worst
