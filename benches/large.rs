@@ -4,6 +4,8 @@
 //!
 //! - `big.glb`: about 500 MB, nearly all of it one mesh's vertex data, with 4 animated nodes;
 //! - `crowd.glb`: 10,000 animated nodes with 300 LINEAR translation keys each;
+//! - `rigs.glb`: 1,000 characters of 52 joints, each root walking along 60 LINEAR keys and each
+//!   joint turning along 60 (52,000 channels re-timed by the bake);
 //!
 //! and small files that ask for a lot (`tests/support/hostile.rs`), each baked and inspected:
 //!
@@ -24,6 +26,8 @@ mod builder;
 mod crowd;
 #[path = "../tests/support/hostile.rs"]
 mod hostile;
+#[path = "support/rigs.rs"]
+mod rigs;
 
 use std::path::Path;
 use std::process::Command;
@@ -127,6 +131,7 @@ fn main() {
             Box::new(move |p: &Path| big(p, megabytes)) as Box<dyn Fn(&Path)>,
         ),
         ("crowd.glb", Box::new(|p: &Path| crowd::crowd(p))),
+        ("rigs.glb", Box::new(|p: &Path| rigs::rigs(p, 1000, 52, 60))),
     ] {
         let input = dir.path().join(name);
         make(&input);

@@ -69,9 +69,10 @@ pub struct Keys {
 pub struct Retimed {
     /// The new keys (same interpolation and width), times strictly increasing.
     pub keys: Keys,
-    /// The largest deviation from `source(w(t))` measured: on [`MEASURE_POINTS`] points inside
-    /// every output interval and at every key; radians for rotations, a fraction of the range
-    /// otherwise.
+    /// The largest deviation from `source(w(t))` measured: at every key, and on
+    /// [`MEASURE_POINTS`] points inside every output interval but those of a LINEAR source where
+    /// the warp is linear ([`TimeWarp::linear_between`]: there the output is the source's own
+    /// interpolation, re-timed); radians for rotations, a fraction of the range otherwise.
     pub max_deviation: f64,
 }
 
@@ -344,12 +345,17 @@ pub fn retime(source: &Keys, kind: ValueKind, warp: &TimeWarp, max_keys: usize) 
     candidates.sort_by(|a, b| a.time.total_cmp(&b.time));
     let candidates = strictly_increasing(candidates);
     let truth = |t: f64| source.at(warp.eval(t), kind);
+    // A LINEAR source re-timed where the warp is linear is the same interpolation between the
+    // re-timed keys: only the keys are measured there.
+    let linear = source.interpolation == Interpolation::Linear;
+    let exact = |a: f64, b: f64| linear && warp.linear_between(a, b);
     let budget = max_keys.saturating_sub(candidates.len());
     let keys = match source.interpolation {
         Interpolation::Step => step_keys(source, &candidates),
         Interpolation::Linear => {
             let mut r = Refiner {
                 truth: &truth,
+                exact: &exact,
                 kind,
                 range,
                 limit: REFINE_FRACTION * tolerance,
@@ -360,6 +366,7 @@ pub fn retime(source: &Keys, kind: ValueKind, warp: &TimeWarp, max_keys: usize) 
         Interpolation::CubicSpline => {
             let mut r = Refiner {
                 truth: &truth,
+                exact: &exact,
                 kind,
                 range,
                 limit: REFINE_FRACTION * tolerance,
@@ -368,7 +375,7 @@ pub fn retime(source: &Keys, kind: ValueKind, warp: &TimeWarp, max_keys: usize) 
             r.cubic(source, warp, &candidates)
         }
     };
-    let max_deviation = measure(&keys, &truth, kind, range);
+    let max_deviation = measure(&keys, &truth, &exact, kind, range);
     Retimed {
         keys,
         max_deviation,
@@ -437,6 +444,8 @@ fn step_keys(source: &Keys, candidates: &[Candidate]) -> Keys {
 /// Adds keys where the output strays from the truth, and builds the output.
 struct Refiner<'a> {
     truth: &'a dyn Fn(f64) -> Value,
+    /// Whether the output between two key times is known to be the truth (up to rounding).
+    exact: &'a dyn Fn(f64, f64) -> bool,
     kind: ValueKind,
     range: f64,
     limit: f64,
@@ -492,6 +501,9 @@ impl Refiner<'_> {
         let (ta, tb) = (f64::from(a.0), f64::from(b.0));
         let mid = (0.5 * (ta + tb)) as f32;
         if self.budget == 0 || depth >= MAX_DEPTH || mid <= a.0 || mid >= b.0 {
+            return;
+        }
+        if (self.exact)(ta, tb) {
             return;
         }
         let two = Keys {
@@ -614,8 +626,15 @@ impl Refiner<'_> {
 }
 
 /// The largest deviation of `keys` from `truth`, at every key and at [`MEASURE_POINTS`] points
-/// inside every interval.
-fn measure(keys: &Keys, truth: &dyn Fn(f64) -> Value, kind: ValueKind, range: f64) -> f64 {
+/// inside every interval that is not `exact` (where the output is known to be the truth up to
+/// rounding, the keys alone are measured).
+fn measure(
+    keys: &Keys,
+    truth: &dyn Fn(f64) -> Value,
+    exact: &dyn Fn(f64, f64) -> bool,
+    kind: ValueKind,
+    range: f64,
+) -> f64 {
     let mut worst: f64 = 0.0;
     let n = keys.len();
     // A STEP key's stored time may round to either side of the source key's warped time, where
@@ -629,7 +648,11 @@ fn measure(keys: &Keys, truth: &dyn Fn(f64) -> Value, kind: ValueKind, range: f6
         if k + 1 == n {
             break;
         }
-        let h = f64::from(keys.times[k + 1]) - t;
+        let next = f64::from(keys.times[k + 1]);
+        if exact(t, next) {
+            continue;
+        }
+        let h = next - t;
         for i in 1..=MEASURE_POINTS {
             let x = i as f64 / (MEASURE_POINTS + 1) as f64;
             let t = t + x * h;

@@ -41,6 +41,11 @@ pub struct TimeWarp {
     pieces: Vec<Piece>,
 }
 
+/// How far past the times a straight segment starts and ends (in `f32` steps of time) an
+/// interval may reach for [`TimeWarp::linear_between`] to count it as on the segment: key
+/// times are stored as `f32`, so the keys at two bends of the warp are a rounding off them.
+pub(crate) const LINEAR_SLACK: f64 = 2.0;
+
 /// The warp of one motion along one path.
 #[derive(Clone, Debug)]
 struct Piece {
@@ -157,6 +162,27 @@ impl TimeWarp {
             return wa + (t - a) / (b - a) * (wb - wa);
         }
         self.piece(t, false).eval(t)
+    }
+
+    /// Whether `w` is linear in `t` over `[a, b]` (new time): before or after the whole motion,
+    /// inside a gap between moving stretches (a hold that keeps its time), or inside one
+    /// stretch at constant speed where the motion stays on one straight segment of its path
+    /// (to within [`LINEAR_SLACK`] steps of `f32` time at either end) and crosses no hold frame. There
+    /// the source's LINEAR interpolation between two keys, re-timed, is the same interpolation
+    /// between the re-timed keys, up to rounding and the arc-length table's accuracy: nothing
+    /// between them need be measured.
+    pub(crate) fn linear_between(&self, a: f64, b: f64) -> bool {
+        if !(a <= b) || self.pieces.is_empty() {
+            return false;
+        }
+        let (start, end) = self.span();
+        if b <= start || a >= end || self.gaps().any(|g| g.0 <= a && b <= g.1) {
+            return true;
+        }
+        self.pieces
+            .iter()
+            .find(|p| p.span().0 <= a && b <= p.span().1)
+            .is_some_and(|p| p.linear_between(a, b))
     }
 
     /// `w⁻¹(t_source)`: the new time at which the new motion is where the source was at
@@ -307,6 +333,22 @@ impl Piece {
         let tau = (t - self.t0) / self.duration;
         let u = self.table.inv_arclen(self.speed.eval(tau) * self.length);
         self.time_at(u)
+    }
+
+    /// [`TimeWarp::linear_between`] for `[a, b]` inside this stretch's span.
+    fn linear_between(&self, a: f64, b: f64) -> bool {
+        if self.speed != SpeedCurve::Constant || self.frames.iter().any(|f| f.0 < b && a < f.1) {
+            return false;
+        }
+        // The segment the middle of the interval is on, and when the motion starts and ends it.
+        let tau = ((0.5 * (a + b) - self.t0) / self.duration).clamp(0.0, 1.0);
+        let u = self.table.inv_arclen(tau * self.length);
+        let segments = self.path.segments();
+        let k = (u.floor().max(0.0) as usize).min(segments.len() - 1);
+        let reached =
+            |key: usize| self.t0 + self.table.arclen_at_key(key) / self.length * self.duration;
+        let slack = LINEAR_SLACK * a.abs().max(b.abs()) * f64::from(f32::EPSILON);
+        segments[k].is_line() && a >= reached(k) - slack && b <= reached(k + 1) + slack
     }
 
     /// `w⁻¹(t_source)`: the new time at which the new motion is where the source was at
@@ -467,6 +509,51 @@ mod tests {
         assert_eq!(w.eval(4.0), 4.0);
         assert_eq!(w.inverse(5.0), 5.0);
         assert!(w.holds().is_empty());
+    }
+
+    /// `linear_between` says where nothing between two re-timed keys need be measured: it must
+    /// hold only where `w` is affine, and hold between the new times of consecutive source keys
+    /// of a straight LINEAR source at constant speed, also a rounding of `f32` time past them.
+    #[test]
+    fn the_warp_is_linear_between_bends_at_constant_speed_only() {
+        let w = &warp_of(&uneven(), SpeedCurve::Constant, None);
+        let f32_ish = |t: f64| f64::from(t as f32);
+        assert!(w.linear_between(0.1, 0.7));
+        assert!(w.linear_between(0.0, f32_ish(0.75)));
+        assert!(w.linear_between(f32_ish(0.75), 3.0));
+        assert!(!w.linear_between(0.7, 0.8), "across the bend at 0.75 s");
+        assert!(
+            w.linear_between(-2.0, 0.0) && w.linear_between(3.0, 5.0),
+            "outside"
+        );
+        assert!(!w.linear_between(-1.0, 0.5), "across the start");
+        assert!(!w.linear_between(0.5, 0.4), "backwards");
+        // Wherever it says so, w is affine there (to the table's accuracy).
+        for i in 0..300 {
+            let a = -0.5 + 4.0 * f64::from(i) / 300.0;
+            for h in [0.01, 0.1, 0.5, 1.5] {
+                let b = a + h;
+                if w.linear_between(a, b) {
+                    let mid = 0.5 * (w.eval(a) + w.eval(b));
+                    assert!((w.eval(0.5 * (a + b)) - mid).abs() < 1e-8, "[{a}, {b}]");
+                }
+            }
+        }
+        let eased = &warp_of(&uneven(), SpeedCurve::EaseInOut, None);
+        assert!(!eased.linear_between(0.1, 0.2));
+        assert!(
+            eased.linear_between(3.0, 4.0),
+            "outside the motion, a shift"
+        );
+        // A hold is crossed over a frame, where the warp is not the line of either segment.
+        let held = Track::linear(
+            vec![0.0, 1.0, 2.0, 3.0],
+            vec![Vec3::ZERO, Vec3::X, Vec3::X, Vec3::X * 2.0],
+        )
+        .unwrap();
+        let w = &warp_of(&held, SpeedCurve::Constant, None);
+        let (a, b) = w.hold_frames()[0];
+        assert!(!w.linear_between(a - 0.01, a + 0.01) && !w.linear_between(a, b));
     }
 
     #[test]

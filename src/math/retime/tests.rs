@@ -73,7 +73,14 @@ fn linear_rotation_under_constant_speed_moves_its_keys_exactly() {
     // 1 s goes: no key added.
     assert_eq!(r.keys.len(), 13);
     assert!(r.max_deviation < 1e-5, "{}", r.max_deviation);
-    assert!(dense(&r.keys, &source, &w, ValueKind::Rotation) < 1e-5);
+    // Only the keys are measured here (the warp is linear between them): measured densely,
+    // the output is no further off than that, but for rounding.
+    let d = dense(&r.keys, &source, &w, ValueKind::Rotation);
+    assert!(
+        d < 1e-5 && d <= r.max_deviation + 1e-6,
+        "{d} vs {}",
+        r.max_deviation
+    );
     // The source key at 1 s (a third of a turn) is now at 0.75 s, with its value exactly.
     let k = r.keys.times.iter().position(|&t| t == 0.75).unwrap();
     assert_eq!(&r.keys.outputs[4 * k..4 * k + 4], &source.outputs[16..20]);
