@@ -287,19 +287,20 @@ struct Candidate {
 /// Keys a re-timed sampler may gain beyond four times its own and its driver's together: room
 /// for the halvings next to a cusp of the driver's path, where the warp stands vertical and no
 /// key interval is short enough (a wheel's spin under a bob that reverses at its 7 interior
-/// keys takes 800 keys for 17 of its own and 121 of its driver's).
+/// keys takes 800 keys for 17 of its own and 9 of its driver's).
 pub(crate) const EXTRA_KEYS: usize = 1024;
 
 /// The most keys the bake lets [`retime`] write for a source of `keys` keys re-timed by the warp
-/// of a motion of `driver_keys` keys (at least its source's keys; its new keys, or a bound of
-/// them): four times both together plus [`EXTRA_KEYS`], at most
-/// [`MAX_KEYS`](crate::math::reparam::MAX_KEYS), and never fewer than `keys + 2 × driver_keys`.
+/// of a driver of `driver_keys` source keys: four times both together plus [`EXTRA_KEYS`], at
+/// most [`MAX_KEYS`](crate::math::reparam::MAX_KEYS), and never fewer than
+/// `keys + 2 × driver_keys`.
 ///
 /// Re-timing writes the source keys and a key where the warp bends (the new time of each
 /// interior key of the driver's source, and both ends of each hold frame: at most twice its
 /// source keys), then adds keys where the output strays, up to the limit. So what it writes is
-/// at most this, and a re-timed channel gets keys in proportion to its own motion and its
-/// driver's, however many channels follow one driver.
+/// at most this: in proportion to the channel's own motion and its driver's path, not to how
+/// finely the driver is resampled (an eased bake refines it), and however many channels follow
+/// one driver.
 pub(crate) fn key_limit(keys: usize, driver_keys: usize) -> usize {
     let moved = keys.saturating_add(driver_keys.saturating_mul(2));
     keys.saturating_add(driver_keys)

@@ -37,11 +37,11 @@ pub const DEFAULT_MAX_OUTPUT: u64 = 4 << 30;
 /// `uniform:M` method, the largest chord table (16 bytes an entry, `M` entries a segment) is
 /// added; with `orient`, each oriented node's rotation keys (see `rotation_bytes`); and for
 /// every sampler (of an animation) of the channels that may follow a baked node's warp
-/// (`followers`: given the bound of each channel's new keys, that of the drivers each channel
-/// may follow, see `retime::may_follow`), the most keys re-timing may write ([`key_limit`] of
-/// its keys and its driver's), each a time and its values as `f32`s. It reads only the samplers' key times (and with a
-/// velocity their values, for an upper bound of the length) and the followers' accessor
-/// counts and types; nothing is resampled.
+/// (`followers`: given each channel's source keys, the most among the drivers each channel may
+/// follow, see `retime::may_follow`), the most keys re-timing may write ([`key_limit`] of its
+/// keys and its driver's), each a time and its values as `f32`s. It reads only the samplers'
+/// key times (and with a velocity their values, for an upper bound of the length) and the
+/// followers' accessor counts and types; nothing is resampled.
 ///
 /// # Errors
 ///
@@ -82,7 +82,7 @@ pub(crate) fn check(
             .flatten()
     });
     let cache = AccessorCache::new(asset.reader(), plan);
-    // The bound of each source's new keys, for the channels that follow it.
+    // The keys of each source, for the channels that follow it.
     let mut lead_of: HashMap<(usize, usize, Interpolation), usize> = HashMap::new();
     for ch in sources {
         let (keys, duration) = keys_and_duration(&cache, ch, options.timing)?;
@@ -93,7 +93,7 @@ pub(crate) fn check(
             || options.speed != SpeedCurve::Constant
             || ch.interpolation == Interpolation::CubicSpline;
         let most = key_bound(duration, options.fps, keys, refines);
-        lead_of.insert((ch.input, ch.output, ch.interpolation), most);
+        lead_of.insert((ch.input, ch.output, ch.interpolation), keys);
         let turned = if orient.mode == Orient::None {
             0
         } else {

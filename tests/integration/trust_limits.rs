@@ -187,22 +187,23 @@ fn max_output_flag_and_config_key_set_the_limit() {
 
 /// `--max-output` bounded the keys of baked channels but not those of the channels re-timed by
 /// a baked node's warp: a file of many followers could write far more than the limit. The bound
-/// now counts them (four times their keys and their driver's, plus 1,024), naming a re-timed
-/// channel; `--retime none` leaves them as they are and the bake passes.
+/// now counts them (four times their keys and their driver's source keys, plus 1,024), naming a
+/// re-timed channel; `--retime none` leaves them as they are and the bake passes.
 #[test]
 fn retimed_channels_count_against_the_output_limit() {
     let dir = scratch("limits_retimed");
     let input = dir.join("followers.glb");
-    // One driver of at most 304 keys (16 bytes each, under 5 kB); 50 followers of 2 keys, each
-    // of at most 4 × (2 + 304) + 1,024 = 2,248 keys of 20 bytes (45 kB each, 2.2 MB in all).
+    // One driver of 2 keys, at most 304 new keys (16 bytes each, under 5 kB); 50 followers of
+    // 2 keys, each of at most 4 × (2 + 2) + 1,024 = 1,040 keys of 20 bytes (21 kB each, 1 MB in
+    // all).
     hostile::many_followers(50).write_glb(&input);
     let out = dir.join("out.glb");
     let (i, o) = (input.to_str().unwrap(), out.to_str().unwrap());
     let line = refused(&input, &out, &["bake", i, "-o", o, "--max-output", "1MB"]);
     assert!(
-        line.contains("could need up to 2.1 MiB")
+        line.contains("could need up to 1020.4 KiB")
             && line.contains("more than the limit of 976.6 KiB")
-            && line.contains("(re-timed): up to 2248 keys"),
+            && line.contains("(re-timed): up to 1040 keys"),
         "{line}"
     );
     let ok = out_dir("limits_retimed");
@@ -212,7 +213,7 @@ fn retimed_channels_count_against_the_output_limit() {
         &["--max-output", "1MB", "--retime", "none"],
     );
     assert_eq!(v["channels"][0]["status"], "baked");
-    let v = bake_report(&input, &ok.join("subtree.glb"), &["--max-output", "3MB"]);
+    let v = bake_report(&input, &ok.join("subtree.glb"), &["--max-output", "2MB"]);
     assert_eq!(v["channels"][1]["status"], "retimed");
 }
 

@@ -230,10 +230,9 @@ fn the_key_limit_counts_the_bends_of_the_drivers_warp() {
             ..ReparamOptions::default()
         };
         let r = reparameterize(&track, &options).unwrap();
-        let driver_keys = n.max(r.track.len());
         let mut source = spin(2, 0.25);
         source.times = vec![0.0, (n - 1) as f32 / 30.0];
-        let limit = key_limit(source.len(), driver_keys);
+        let limit = key_limit(source.len(), n);
         let out = retime(&source, ValueKind::Rotation, &r.warp, limit);
         assert!(
             out.keys.len() <= limit,

@@ -103,7 +103,7 @@ pub(super) fn may_lead(
 /// (movers along splines lead nothing), the largest `lead` of the drivers it could follow: it
 /// is not a selected translation of its own node, and a selected translation of its animation
 /// moves its node (with [`Retime::Subtree`], its node or an ancestor); `lead` is given for
-/// every channel (what matters is a selected translation's: the bound of its new keys). An
+/// every channel (what matters is a selected translation's: its source keys). An
 /// upper bound of what [`plan`] decides, known before anything is baked, for bounding the
 /// output; `None` for a channel that follows nothing. Linear in channels and nodes: each
 /// (animation, node) is looked up once.
@@ -402,11 +402,8 @@ pub(super) fn apply(
     let warp_of = |d: usize| -> (&TimeWarp, usize) {
         let work = groups.of(&channels[d]).expect("drivers are baked");
         let warp = work.warp.as_ref().expect("drivers keep their warp");
-        // The driver's source keys, or its new keys if more: what its warp bends at, and the
-        // resolution it moves at.
-        let source = work.source.as_ref().map_or(0, |s| s.keys);
-        let baked = work.result.as_ref().map_or(0, |r| r.keys);
-        (warp, source.max(baked))
+        // The driver's source keys: what its warp bends at.
+        (warp, work.source.as_ref().map_or(0, |s| s.keys))
     };
     let done: Vec<Result<Work, ErrorKind>> = jobs
         .par_iter()
@@ -426,8 +423,8 @@ pub(super) fn apply(
     Ok(())
 }
 
-/// Reads and re-times the sampler of channel `c` by its driver's `warp` (of a motion of
-/// `driver_keys` keys, see [`key_limit`]).
+/// Reads and re-times the sampler of channel `c` by its driver's `warp` (of a driver of
+/// `driver_keys` source keys, see [`key_limit`]).
 fn retime_one(
     cache: &AccessorCache<'_>,
     channels: &[ChannelInfo],
