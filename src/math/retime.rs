@@ -7,6 +7,8 @@
 //! LINEAR source under a constant-speed warp of a LINEAR driver, both are linear between these
 //! keys, so the moved keys are exact. CUBICSPLINE tangents are the source's, scaled by `dw/dt`.
 
+use std::cell::Cell;
+
 use glam::DVec4;
 use smallvec::{SmallVec, smallvec};
 
@@ -135,14 +137,47 @@ impl Keys {
 
     /// [`Keys::sample`], on the stack for up to four components.
     fn at(&self, t: f64, kind: ValueKind) -> Value {
+        match self.interval(t) {
+            Some(k) => self.within(k, t, kind),
+            None => self.outside(t),
+        }
+    }
+
+    /// [`Keys::at`], looking for `t`'s interval from `hint` (the interval found last, which it
+    /// is left at): for many times in order, a step or two instead of a search each.
+    fn at_near(&self, t: f64, kind: ValueKind, hint: &Cell<usize>) -> Value {
         let n = self.times.len();
-        let Some(k) = self.interval(t) else {
-            return if n == 0 || t < f64::from(self.times[0]) {
-                self.value(0)
-            } else {
-                self.value(n - 1)
-            };
+        // `times[k] ≤ t < times[k + 1]` makes `k` the interval `interval` finds.
+        let inside = |k: usize| {
+            k + 1 < n && f64::from(self.times[k]) <= t && t < f64::from(self.times[k + 1])
         };
+        for k in [hint.get(), hint.get() + 1] {
+            if inside(k) {
+                hint.set(k);
+                return self.within(k, t, kind);
+            }
+        }
+        match self.interval(t) {
+            Some(k) => {
+                hint.set(k);
+                self.within(k, t, kind)
+            }
+            None => self.outside(t),
+        }
+    }
+
+    /// The value outside the keys: the first key's before them, the last key's after.
+    fn outside(&self, t: f64) -> Value {
+        let n = self.times.len();
+        if n == 0 || t < f64::from(self.times[0]) {
+            self.value(0)
+        } else {
+            self.value(n - 1)
+        }
+    }
+
+    /// The value at `t` in key interval `k` (`times[k] ≤ t < times[k + 1]`).
+    fn within(&self, k: usize, t: f64, kind: ValueKind) -> Value {
         let (a, b) = (f64::from(self.times[k]), f64::from(self.times[k + 1]));
         let h = b - a;
         let x = (t - a) / h;
@@ -150,11 +185,7 @@ impl Keys {
             Interpolation::Step => self.value(k),
             Interpolation::Linear => {
                 let (p, q) = (self.value(k), self.value(k + 1));
-                if kind == ValueKind::Rotation && self.width == 4 {
-                    slerp(&p, &q, x)
-                } else {
-                    p.iter().zip(&q).map(|(p, q)| p + x * (q - p)).collect()
-                }
+                lerp_or_slerp(&p, &q, x, kind)
             }
             Interpolation::CubicSpline => {
                 let (p0, m0) = (self.value(k), self.tangent(k, 2));
@@ -218,6 +249,16 @@ impl Keys {
             range = range.max(hi - lo);
         }
         range
+    }
+}
+
+/// LINEAR interpolation as glTF plays it: spherical for rotations (quaternions), straight
+/// otherwise.
+fn lerp_or_slerp(p: &[f64], q: &[f64], x: f64, kind: ValueKind) -> Value {
+    if kind == ValueKind::Rotation && p.len() == 4 {
+        slerp(p, q, x)
+    } else {
+        p.iter().zip(q).map(|(p, q)| p + x * (q - p)).collect()
     }
 }
 
@@ -345,7 +386,9 @@ pub fn retime(source: &Keys, kind: ValueKind, warp: &TimeWarp, max_keys: usize) 
     }
     candidates.sort_by(|a, b| a.time.total_cmp(&b.time));
     let candidates = strictly_increasing(candidates);
-    let truth = |t: f64| source.at(warp.eval(t), kind);
+    // Times are asked for mostly in order: each lookup starts where the last one was found.
+    let hint = Cell::new(0);
+    let truth = |t: f64| source.at_near(warp.eval(t), kind, &hint);
     // A LINEAR source re-timed where the warp is linear is the same interpolation between the
     // re-timed keys: only the keys are measured there.
     let linear = source.interpolation == Interpolation::Linear;
@@ -507,20 +550,19 @@ impl Refiner<'_> {
         if (self.exact)(ta, tb) {
             return;
         }
-        let two = Keys {
-            interpolation: Interpolation::Linear,
-            times: vec![a.0, b.0],
-            width: a.1.len(),
-            outputs: a.1.iter().chain(&b.1).map(|&x| x as f32).collect(),
+        // The two keys as a sampler stores them (f32) and plays them.
+        let stored = |v: &Value| v.iter().map(|&x| f64::from(x as f32)).collect::<Value>();
+        let (p, q) = (stored(&a.1), stored(&b.1));
+        let played = |t: f64| {
+            if t < tb {
+                lerp_or_slerp(&p, &q, (t - ta) / (tb - ta), self.kind)
+            } else {
+                q.clone()
+            }
         };
         let off = CHECK_POINTS.iter().any(|&f| {
             let t = ta + f * (tb - ta);
-            distance(
-                &two.at(t, self.kind),
-                &(self.truth)(t),
-                self.kind,
-                self.range,
-            ) > self.limit
+            distance(&played(t), &(self.truth)(t), self.kind, self.range) > self.limit
         });
         if !off {
             return;
@@ -654,10 +696,16 @@ fn measure(
             continue;
         }
         let h = next - t;
+        let hint = Cell::new(k);
         for i in 1..=MEASURE_POINTS {
             let x = i as f64 / (MEASURE_POINTS + 1) as f64;
             let t = t + x * h;
-            worst = worst.max(distance(&keys.at(t, kind), &truth(t), kind, range));
+            worst = worst.max(distance(
+                &keys.at_near(t, kind, &hint),
+                &truth(t),
+                kind,
+                range,
+            ));
         }
     }
     worst

@@ -251,3 +251,30 @@ fn the_key_limit_counts_the_bends_of_the_drivers_warp() {
         );
     }
 }
+
+/// `at_near` is `at`, whatever the hint: the same value for times in and out of order, at keys,
+/// between keys, at a jump (two keys at one time) and outside the keys.
+#[test]
+fn a_lookup_from_a_hint_finds_what_a_search_finds() {
+    let mut source = spin(9, 0.7);
+    // A jump: keys 4 and 5 at one time.
+    source.times[5] = source.times[4];
+    let (a, b) = (f64::from(source.times[0]), f64::from(source.times[8]));
+    let mut state = 0x9E37_79B9_7F4A_7C15_u64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let hint = std::cell::Cell::new(0);
+    let mut times: Vec<f64> = source.times.iter().map(|&t| f64::from(t)).collect();
+    times.extend((0..400).map(|_| a - 0.5 + (b - a + 1.0) * next()));
+    for (i, &t) in times.iter().enumerate() {
+        if i % 7 == 0 {
+            hint.set((next() * 12.0) as usize);
+        }
+        let near = source.at_near(t, ValueKind::Rotation, &hint);
+        assert_eq!(near, source.at(t, ValueKind::Rotation), "t = {t}");
+    }
+}
