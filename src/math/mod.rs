@@ -12,5 +12,7 @@ pub(crate) mod reparam;
 pub(crate) mod retime;
 pub(crate) mod speed;
 pub(crate) mod spline;
+#[cfg(test)]
+pub(crate) mod test_rng;
 pub(crate) mod track;
 pub(crate) mod warp;

@@ -473,13 +473,8 @@ fn negative_nan_and_past_the_end_input_is_clamped() {
 /// The keyed path of `cargo bench --bench arclen`: Hermite segments through pseudo-random
 /// points with pseudo-random tangents; every 17th segment has a nearly zero tangent at one end.
 fn wandering(segments: usize) -> Path {
-    let mut state = 0x2545_F491_4F6C_DD1Du64;
-    let mut rnd = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    };
+    let mut uniform = crate::math::test_rng::uniform(0x2545_F491_4F6C_DD1D);
+    let mut rnd = move || uniform() * 2.0 - 1.0;
     let mut p = DVec3::ZERO;
     let mut m = DVec3::new(1.0, 0.0, 0.0);
     let mut out = Vec::with_capacity(segments);

@@ -382,13 +382,7 @@ mod tests {
     #[test]
     fn one_pass_merge_keeps_the_keys_of_two() {
         let merge = 1e-3 / 30.0;
-        let mut state = 0x2545_f491_4f6c_dd1d_u64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = crate::math::test_rng::uniform(0x2545_f491_4f6c_dd1d);
         for round in 0..200 {
             let (t0, t1) = (0.25, 0.25 + 2.0 * next() + 0.01);
             let frame = 1.0 / 30.0;

@@ -260,13 +260,7 @@ fn a_lookup_from_a_hint_finds_what_a_search_finds() {
     // A jump: keys 4 and 5 at one time.
     source.times[5] = source.times[4];
     let (a, b) = (f64::from(source.times[0]), f64::from(source.times[8]));
-    let mut state = 0x9E37_79B9_7F4A_7C15_u64;
-    let mut next = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut next = crate::math::test_rng::uniform(0x9E37_79B9_7F4A_7C15);
     let hint = std::cell::Cell::new(0);
     let mut times: Vec<f64> = source.times.iter().map(|&t| f64::from(t)).collect();
     times.extend((0..400).map(|_| a - 0.5 + (b - a + 1.0) * next()));
