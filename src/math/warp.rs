@@ -44,7 +44,7 @@ pub struct TimeWarp {
 /// How far past the times a straight segment starts and ends (in `f32` steps of time) an
 /// interval may reach for [`TimeWarp::linear_between`] to count it as on the segment: key
 /// times are stored as `f32`, so the keys at two bends of the warp are a rounding off them.
-pub(crate) const LINEAR_SLACK: f64 = 2.0;
+const LINEAR_SLACK: f64 = 2.0;
 
 /// The warp of one motion along one path.
 #[derive(Clone, Debug)]
@@ -167,10 +167,10 @@ impl TimeWarp {
     /// Whether `w` is linear in `t` over `[a, b]` (new time): before or after the whole motion,
     /// inside a gap between moving stretches (a hold that keeps its time), or inside one
     /// stretch at constant speed where the motion stays on one straight segment of its path
-    /// (to within [`LINEAR_SLACK`] steps of `f32` time at either end) and crosses no hold frame. There
-    /// the source's LINEAR interpolation between two keys, re-timed, is the same interpolation
-    /// between the re-timed keys, up to rounding and the arc-length table's accuracy: nothing
-    /// between them need be measured.
+    /// (to within [`LINEAR_SLACK`] steps of `f32` time at either end) and crosses no hold
+    /// frame. There the source's LINEAR interpolation between two keys, re-timed, is the same
+    /// interpolation between the re-timed keys, up to rounding and the arc-length table's
+    /// accuracy: nothing between them need be measured.
     pub(crate) fn linear_between(&self, a: f64, b: f64) -> bool {
         if !(a <= b) || self.pieces.is_empty() {
             return false;
@@ -345,10 +345,14 @@ impl Piece {
         let u = self.table.inv_arclen(tau * self.length);
         let segments = self.path.segments();
         let k = (u.floor().max(0.0) as usize).min(segments.len() - 1);
-        let reached =
-            |key: usize| self.t0 + self.table.arclen_at_key(key) / self.length * self.duration;
         let slack = LINEAR_SLACK * a.abs().max(b.abs()) * f64::from(f32::EPSILON);
-        segments[k].is_line() && a >= reached(k) - slack && b <= reached(k + 1) + slack
+        segments[k].is_line() && a >= self.reached(k) - slack && b <= self.reached(k + 1) + slack
+    }
+
+    /// The new time at which the motion reaches the path's key `key`.
+    fn reached(&self, key: usize) -> f64 {
+        let sigma = self.table.arclen_at_key(key) / self.length;
+        self.t0 + self.speed.inverse(sigma) * self.duration
     }
 
     /// `w⁻¹(t_source)`: the new time at which the new motion is where the source was at
@@ -427,10 +431,7 @@ impl Piece {
     fn bends(&self) -> Vec<f64> {
         let n = self.times.len();
         let mut out: Vec<f64> = (1..n.saturating_sub(1))
-            .map(|k| {
-                let sigma = self.table.arclen_at_key(k) / self.length;
-                self.t0 + self.speed.inverse(sigma) * self.duration
-            })
+            .map(|k| self.reached(k))
             .filter(|&t| !self.frames.iter().any(|f| f.0 < t && t < f.1))
             .collect();
         out.extend(self.frames.iter().flat_map(|f| [f.0, f.1]));
