@@ -404,7 +404,7 @@ impl Track {
 
     /// [`Track::corner_keys`] for LINEAR tracks, without normalizing: the directions are the
     /// key differences, and a turn of angle θ shows as `a·b ≤ 0` or `|a×b|² > sin²θ·|a|²|b|²`.
-    fn polyline_corners(&self) -> Vec<usize> {
+    pub(crate) fn polyline_corners(&self) -> Vec<usize> {
         let values = &self.values;
         let d = |k: usize| (values[k + 1] - values[k]).as_dvec3();
         let mut out = Vec::new();

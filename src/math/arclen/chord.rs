@@ -6,6 +6,9 @@
 //! a polyline: the length is underestimated by `O(h²)` and the inverse is only first-order
 //! accurate in speed, since `s` is treated as linear in `u` between entries.
 
+use glam::Vec3;
+
+use crate::math::curve::cubic::Cubic;
 use crate::math::curve::path::Path;
 
 /// A table of `(u, s)` pairs with `s` the cumulative chord length, inverted by linear
@@ -29,28 +32,14 @@ impl ChordTable {
     pub fn uniform(path: &Path, steps: u32) -> Self {
         let steps = steps.clamp(1, 1 << 16) as usize;
         let n = path.segment_count();
+        if steps == 1 {
+            return Self::one_chord_each(n, path.segments().iter().copied());
+        }
         let mut u = Vec::with_capacity(n * steps + 1);
         let mut s = Vec::with_capacity(n * steps + 1);
         u.push(0.0);
         s.push(0.0);
         let mut total = 0.0;
-        if steps == 1 {
-            // One chord per segment (a polyline's table): the coarse table is the same one, so
-            // each chord is measured once, and the estimate `(total − coarse)/3` is 0 (NaN for
-            // a length that overflowed).
-            for (k, seg) in path.segments().iter().enumerate() {
-                total += (seg.eval(1.0) - seg.eval(0.0)).length();
-                u.push(k as f64 + 1.0);
-                s.push(total);
-            }
-            return ChordTable {
-                u,
-                s,
-                error: if total.is_finite() { 0.0 } else { f64::NAN },
-                budget: usize::MAX,
-                steps: Some(steps),
-            };
-        }
         let mut coarse = 0.0;
         for (k, seg) in path.segments().iter().enumerate() {
             let mut prev = seg.eval(0.0);
@@ -74,6 +63,39 @@ impl ChordTable {
             error: ((total - coarse) / 3.0).abs(),
             budget: usize::MAX,
             steps: Some(steps),
+        }
+    }
+
+    /// The table of the polyline through `vertices` (at least two), one entry per vertex:
+    /// [`ChordTable::uniform`] with one step of the path of [`Cubic::line`] segments between
+    /// them (a LINEAR track's path), to the bit, without that path.
+    pub fn polyline(vertices: &[Vec3]) -> Self {
+        let lines = vertices
+            .windows(2)
+            .map(|w| Cubic::line(w[0].as_dvec3(), w[1].as_dvec3()));
+        Self::one_chord_each(vertices.len() - 1, lines)
+    }
+
+    /// One chord per segment of `segments` (`n` of them): the coarse table is the same one, so
+    /// each chord is measured once, and the estimate `(total − coarse)/3` is 0 (NaN for a
+    /// length that overflowed).
+    fn one_chord_each(n: usize, segments: impl Iterator<Item = Cubic>) -> Self {
+        let mut u = Vec::with_capacity(n + 1);
+        let mut s = Vec::with_capacity(n + 1);
+        u.push(0.0);
+        s.push(0.0);
+        let mut total = 0.0;
+        for (k, seg) in segments.enumerate() {
+            total += (seg.eval(1.0) - seg.eval(0.0)).length();
+            u.push(k as f64 + 1.0);
+            s.push(total);
+        }
+        ChordTable {
+            u,
+            s,
+            error: if total.is_finite() { 0.0 } else { f64::NAN },
+            budget: usize::MAX,
+            steps: Some(1),
         }
     }
 

@@ -66,16 +66,7 @@ impl Path {
     /// Integer `u` maps to the start of segment `u` (the end of the last segment for `u = n`).
     #[inline]
     pub fn locate(&self, u: f64) -> (usize, f64) {
-        let n = self.segments.len();
-        if u.is_nan() || u <= 0.0 {
-            return (0, 0.0);
-        }
-        let k = u.floor();
-        if k >= n as f64 {
-            return (n - 1, 1.0);
-        }
-        let k = k as usize;
-        (k, u - k as f64)
+        locate(self.segments.len(), u)
     }
 
     /// Position at `u` (clamped to the domain).
@@ -229,6 +220,21 @@ const CORNER_SIN2: f64 = 1e-12;
 pub(crate) fn turned(a: DVec3, b: DVec3) -> bool {
     a.dot(b) <= 0.0
         || a.cross(b).length_squared() > CORNER_SIN2 * a.length_squared() * b.length_squared()
+}
+
+/// [`Path::locate`] on a path of `segments` segments (at least one): `(segment, local x)` of
+/// the global parameter `u`, clamped to `[0, segments]`.
+#[inline]
+pub(crate) fn locate(segments: usize, u: f64) -> (usize, f64) {
+    if u.is_nan() || u <= 0.0 {
+        return (0, 0.0);
+    }
+    // `u` is positive here, so truncation is its floor (and a library call less per key).
+    let k = u as usize;
+    if k >= segments {
+        return (segments - 1, 1.0);
+    }
+    (k, u - k as f64)
 }
 
 #[cfg(test)]

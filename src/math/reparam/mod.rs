@@ -13,6 +13,7 @@ mod fitted;
 mod holds;
 mod keys;
 mod motion;
+mod polyline;
 
 use glam::Vec3;
 
@@ -28,7 +29,7 @@ pub use holds::Holds;
 pub(crate) use holds::{hold_keys, moving_stretches};
 pub use keys::key_bound;
 use keys::{Kind, refine_profile};
-use motion::{CubicKey, Motion, Sample, fix_infinite_rates};
+use motion::{CubicKey, Motion, Pace, Sample, fix_infinite_rates};
 
 /// Default output key rate, keys per second.
 pub const DEFAULT_FPS: f64 = 30.0;
@@ -382,14 +383,22 @@ pub(crate) fn reparameterize_with(
     stats: bool,
     warp: bool,
 ) -> Result<Reparameterized, Skip> {
+    first_checks(track, options)?;
+    if let Some(out) = polyline::constant_grid(track, options, stats, warp) {
+        return out;
+    }
+    by_path(track, options, stats, warp)
+}
+
+/// What the checks of `resample` would find, told before the path and its table are built:
+/// a file of many still or instant channels costs a pass over its keys, not a table each.
+fn first_checks(track: &Track, options: &ReparamOptions) -> Result<(), Skip> {
     if track.interpolation() == Interpolation::Step {
         return Err(Skip::Step);
     }
     if track.len() < 2 {
         return Err(Skip::SingleKey);
     }
-    // What the checks of `resample` would find, told before the path and its table are built:
-    // a file of many still or instant channels costs a pass over its keys, not a table each.
     if track.is_still() {
         return Err(Skip::ZeroLength);
     }
@@ -399,6 +408,17 @@ pub(crate) fn reparameterize_with(
     if options.timing == Timing::Keep && track.start() == track.end() {
         return Err(Skip::ZeroDuration);
     }
+    Ok(())
+}
+
+/// [`reparameterize_with`] of a track that passed [`first_checks`], along its [`Path`]: every
+/// case (the default one of a polyline too, which [`polyline::constant_grid`] takes faster).
+fn by_path(
+    track: &Track,
+    options: &ReparamOptions,
+    stats: bool,
+    warp: bool,
+) -> Result<Reparameterized, Skip> {
     let path = track.path();
     if let Some(out) = holds::by_stretch(track, &path, options, stats, warp) {
         let mut out = out?;
@@ -497,7 +517,7 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
     if below_precision(vertices) {
         return Err(Skip::BelowPrecision);
     }
-    let span = Span::new(source, options, length, n)?;
+    let span = Span::new(source.start, source.end, options, length, n)?;
     let speed = &options.speed;
     let motion = Motion {
         path,
@@ -613,16 +633,18 @@ pub(super) struct Span {
 }
 
 impl Span {
-    /// The time span of a motion along `source` (of `length`, `keys` keys) as `options` ask.
+    /// The time span of a motion from `start` (to `end` with `Timing::Keep`) along a path of
+    /// `length` and `keys` keys, as `options` ask.
     fn new(
-        source: &Source<'_>,
+        start: f32,
+        end: f32,
         options: &ReparamOptions,
         length: f64,
         keys: usize,
     ) -> Result<Span, Skip> {
-        let t0 = f64::from(source.start);
+        let t0 = f64::from(start);
         let t1_f32 = match options.timing {
-            Timing::Keep => source.end,
+            Timing::Keep => end,
             Timing::Duration(d) => (t0 + d) as f32,
             Timing::Velocity(v) => (t0 + length / v) as f32,
         };
@@ -670,10 +692,33 @@ fn placed_linear(
     keys: &[(f64, Kind)],
     vertices: &[Vec3],
 ) -> (Result<(Track, Option<f64>, Vec<f64>), TrackError>, f64) {
+    let path = motion.path;
+    placed_linear_along(
+        motion.pace(),
+        |u| path.eval(u).as_vec3(),
+        path.end(),
+        keys,
+        vertices,
+    )
+}
+
+/// [`placed_linear`] of a motion whose path is at `along(u)`, over `[0, end]`: the path's own
+/// evaluation, or the same arithmetic from the vertices of a polyline.
+#[allow(
+    clippy::type_complexity,
+    reason = "the residual, and what linear_track returns"
+)]
+fn placed_linear_along(
+    pace: Pace<'_>,
+    along: impl Fn(f64) -> Vec3,
+    end: f64,
+    keys: &[(f64, Kind)],
+    vertices: &[Vec3],
+) -> (Result<(Track, Option<f64>, Vec<f64>), TrackError>, f64) {
     let mut times = Vec::with_capacity(keys.len());
     let mut values = Vec::with_capacity(keys.len());
     let mut params = Vec::with_capacity(keys.len());
-    let residual = place_each(motion, keys, vertices, |k| {
+    let residual = place_each_along(pace, along, end, keys, vertices, |k| {
         times.push(k.time);
         values.push(k.value);
         params.push(k.u);
@@ -685,6 +730,20 @@ fn placed_linear(
 /// The samples of [`place`], handed to `sink` in key order; returns the residual.
 fn place_each(
     motion: &Motion<'_>,
+    keys: &[(f64, Kind)],
+    vertices: &[Vec3],
+    sink: impl FnMut(Sample),
+) -> f64 {
+    let path = motion.path;
+    let along = |u| path.eval(u).as_vec3();
+    place_each_along(motion.pace(), along, path.end(), keys, vertices, sink)
+}
+
+/// [`place_each`] along `along` over `[0, end]` (see [`placed_linear_along`]).
+fn place_each_along(
+    motion: Pace<'_>,
+    along: impl Fn(f64) -> Vec3,
+    end: f64,
     keys: &[(f64, Kind)],
     vertices: &[Vec3],
     mut sink: impl FnMut(Sample),
@@ -706,10 +765,10 @@ fn place_each(
                 let s = motion.speed.eval(tau) * length;
                 let (u, r) = motion.table.inv_arclen_residual(s, &mut hint);
                 residual = residual.max(r);
-                (s, u, motion.path.eval(u).as_vec3())
+                (s, u, along(u))
             }
             Kind::Start => (0.0, 0.0, vertices[0]),
-            Kind::End => (length, motion.path.end(), vertices[last]),
+            Kind::End => (length, end, vertices[last]),
             Kind::Corner(k) => (motion.table.arclen_at_key(k), k as f64, vertices[k]),
         };
         if kind != Kind::Grid && !exact {

@@ -63,6 +63,30 @@ pub(super) struct Motion<'a> {
     pub(super) length: f64,
 }
 
+/// What placing keys reads of a motion, without its path: its table, speed curve, start,
+/// duration and length.
+#[derive(Clone, Copy)]
+pub(super) struct Pace<'a> {
+    pub(super) table: &'a ArclenTable,
+    pub(super) speed: &'a SpeedCurve,
+    pub(super) t0: f64,
+    pub(super) duration: f64,
+    pub(super) length: f64,
+}
+
+impl<'a> Motion<'a> {
+    /// Its [`Pace`].
+    pub(super) fn pace(&self) -> Pace<'a> {
+        Pace {
+            table: self.table,
+            speed: self.speed,
+            t0: self.t0,
+            duration: self.duration,
+            length: self.length,
+        }
+    }
+}
+
 impl Motion<'_> {
     /// The key at the stored time `time` (a grid-like key: position by inversion).
     pub(super) fn sample_at(&self, time: f32) -> (Sample, f64) {
