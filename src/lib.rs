@@ -27,6 +27,7 @@
 mod error;
 mod gltf;
 mod math;
+mod memory;
 mod ops;
 mod pipeline;
 mod size;

@@ -29,11 +29,20 @@ impl Target {
     /// The name used in reports (`translation`, `rotation`, …, or the pointer).
     pub fn name(&self) -> &str {
         match self {
-            Target::Translation => "translation",
-            Target::Rotation => "rotation",
-            Target::Scale => "scale",
-            Target::Weights => "weights",
             Target::Pointer(p) | Target::Other(p) => p,
+            known => known.known_name().unwrap_or_default(),
+        }
+    }
+
+    /// The name of a node property glTF defines (`translation`, `rotation`, `scale`,
+    /// `weights`); `None` for a pointer or another path.
+    pub fn known_name(&self) -> Option<&'static str> {
+        match self {
+            Target::Translation => Some("translation"),
+            Target::Rotation => Some("rotation"),
+            Target::Scale => Some("scale"),
+            Target::Weights => Some("weights"),
+            Target::Pointer(_) | Target::Other(_) => None,
         }
     }
 }

@@ -11,6 +11,7 @@ use std::collections::HashMap;
 
 use super::Asset;
 use super::buffer::Bytes;
+use crate::memory;
 
 /// Moves the slices of every allocation of `asset` that is at most half in use (by the JSON
 /// text, the buffers and the extra GLB chunks) into allocations of their own, so that the
@@ -39,6 +40,12 @@ pub(crate) fn shed(asset: &mut Asset) -> usize {
                 **s = s.detached();
             }
         }
+    }
+    drop(slices);
+    // The file's bytes are most of what a bake lets go of, in one block that stays resident
+    // otherwise (see `memory::return_freed`).
+    if freed >= memory::WORTH_RETURNING {
+        memory::return_freed();
     }
     freed
 }

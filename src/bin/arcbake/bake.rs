@@ -274,7 +274,7 @@ fn print_channels(err: &mut impl Write, report: &Report) -> std::io::Result<()> 
                 "  baked    {anim} / {node}: {} → {}, {} → {} keys, length {}, speed cv {} → {}, \
                  arc-length error {:.1e}{}",
                 c.interpolation_in,
-                c.interpolation_out.as_deref().unwrap_or("?"),
+                c.interpolation_out.unwrap_or("?"),
                 c.keys_in.unwrap_or(0),
                 c.keys_out.unwrap_or(0),
                 fixed(c.path_length.unwrap_or(0.0), 6),

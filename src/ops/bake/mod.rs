@@ -123,6 +123,11 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
     )
     .map_err(fail)?;
     retime::apply(asset, &channels, &plan, &mut groups).map_err(fail)?;
+    // Re-timing many channels leaves their scratch lists freed in the workers' heaps, under the
+    // peak that writing them out is still to reach.
+    if !plan.follower_of.is_empty() {
+        crate::memory::return_freed();
+    }
     // Only the nodes still driving turn along their paths: a descendant's translation that
     // follows an ancestor's warp is no path of its own.
     let drivers: BTreeSet<(usize, usize)> = channels
@@ -152,6 +157,8 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
     // The edits are done: the animations (each of many samplers and their records) are kept
     // as text until the file is written.
     asset.doc.compact("animations");
+    // What the edits let go of is handed back before the report, the last thing to grow.
+    crate::memory::return_freed();
     let outcome = report::Decisions {
         selected: &selected,
         joints: &joints,

@@ -1,5 +1,6 @@
 //! What a bake did, channel by channel, as data (the CLI writes it as JSON with `--report`).
 
+use std::borrow::Cow;
 use std::collections::BTreeMap;
 
 use serde::Serialize;
@@ -27,7 +28,7 @@ pub struct ChannelReport {
     /// Target node name, if any.
     pub node_name: Option<String>,
     /// Animated property (`translation`, `rotation`, … or a pointer).
-    pub target: String,
+    pub target: Cow<'static, str>,
     /// Baked or skipped.
     pub status: Status,
     /// Why it was skipped.
@@ -35,9 +36,9 @@ pub struct ChannelReport {
     /// The reason in words.
     pub message: Option<String>,
     /// Interpolation of the source sampler.
-    pub interpolation_in: String,
+    pub interpolation_in: &'static str,
     /// Interpolation written.
-    pub interpolation_out: Option<String>,
+    pub interpolation_out: Option<&'static str>,
     /// Keys in the source sampler.
     pub keys_in: Option<usize>,
     /// Keys written.
@@ -66,8 +67,10 @@ pub struct ChannelReport {
     pub max_error: Option<f64>,
     /// Name of the animation written (with `--keep-original`, the `.baked` copy).
     pub written_to: Option<String>,
-    /// For a re-timed channel: the baked channel whose time warp it follows.
-    pub retimed_by: Option<RetimedBy>,
+    /// For a re-timed channel: the baked channel whose time warp it follows (boxed, as
+    /// `orientation`: most lines have neither, and a file may have a line for each of tens of
+    /// thousands of channels).
+    pub retimed_by: Option<Box<RetimedBy>>,
     /// For a baked channel: the channels (indices within the animation) re-timed with it.
     pub retimed: Option<Vec<usize>>,
     /// For a re-timed channel: the largest deviation from the source at the warped time
@@ -77,7 +80,7 @@ pub struct ChannelReport {
     /// channel's range).
     pub deviation_unit: Option<&'static str>,
     /// With `--orient`, the rotation channel written beside it for its node.
-    pub orientation: Option<OrientReport>,
+    pub orientation: Option<Box<OrientReport>>,
 }
 
 /// The baked channel a re-timed channel follows.
@@ -206,11 +209,11 @@ pub(super) fn build(
         if let Some(&d) = follows {
             let driver = &channels[d];
             line.status = Status::Retimed;
-            line.retimed_by = Some(RetimedBy {
+            line.retimed_by = Some(Box::new(RetimedBy {
                 channel: driver.channel,
                 node: driver.node,
                 node_name: driver.node_name.clone(),
-            });
+            }));
             let how = work.and_then(|w| w.retimed.as_ref());
             line.max_deviation = how.map(|r| r.max_deviation);
             line.deviation_unit = how.map(|r| if r.rotation { "rad" } else { "range" });
@@ -285,11 +288,15 @@ fn channel_report(
         channel: ch.channel,
         node: ch.node,
         node_name: ch.node_name.clone(),
-        target: ch.target.name().to_string(),
+        // The names of the usual targets are not copied for every channel of a large file.
+        target: ch
+            .target
+            .known_name()
+            .map_or_else(|| Cow::Owned(ch.target.name().to_string()), Cow::Borrowed),
         status: Status::Skipped,
         reason: None,
         message: None,
-        interpolation_in: ch.interpolation.as_gltf().to_string(),
+        interpolation_in: ch.interpolation.as_gltf(),
         interpolation_out: None,
         keys_in: None,
         keys_out: None,
@@ -338,7 +345,7 @@ fn channel_report(
         }
         Ok(baked) => {
             line.status = Status::Baked;
-            line.interpolation_out = Some(baked.interpolation.as_gltf().to_string());
+            line.interpolation_out = Some(baked.interpolation.as_gltf());
             line.keys_out = Some(baked.keys);
             line.t0_out = Some(baked.t0);
             line.t1_out = Some(baked.t1);
@@ -351,7 +358,7 @@ fn channel_report(
                 .turns
                 .iter()
                 .find(|t| t.animation == ch.animation && Some(t.node) == ch.node)
-                .map(|t| t.report.clone());
+                .map(|t| Box::new(t.report.clone()));
             line.written_to = written
                 .get(&ch.animation)
                 .cloned()

@@ -413,9 +413,17 @@ pub(super) fn apply(
         })
         .collect();
     drop(cache);
-    for ((f, _), work) in jobs.into_iter().zip(done) {
+    // The first error in file order, whatever the threads' timing.
+    if let Some(at) = done.iter().position(Result::is_err) {
+        return done.into_iter().nth(at).expect("found above").map(|_| ());
+    }
+    // Grown once to its size: with tens of thousands of followers, growing by doubling held up
+    // to twice the works' memory, and a copy of them at each step.
+    groups.works.reserve_exact(done.len());
+    // Every one is a work here (no error, checked above).
+    for ((f, _), work) in jobs.into_iter().zip(done.into_iter().flatten()) {
         let ch = &channels[f];
-        groups.works.push(work?);
+        groups.works.push(work);
         groups
             .work_of
             .insert((ch.animation, ch.sampler), groups.works.len() - 1);
