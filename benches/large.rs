@@ -16,7 +16,8 @@
 //! - `movers.glb`: 200 movers along a spline for 33,000 s each (refused by `--max-output`).
 //!
 //! Each is run by the release binary under `/usr/bin/time`, which reports the child's peak
-//! resident memory; the goal is a peak below twice the file size plus a small constant.
+//! resident memory; the goal is a peak below twice the file size plus a small constant, and
+//! (printed as met or not for the three large files) under 1.5 × the input and output together.
 //! `ARCBAKE_BENCH_BIG_MB` changes the size of the first file; `ARCBAKE_BENCH_KEEP=DIR` keeps a
 //! copy of the generated inputs.
 
@@ -122,9 +123,10 @@ fn main() {
         "large files: `arcbake bake` (release), median of 3 runs, peak RSS from /usr/bin/time"
     );
     println!(
-        "{:<12} {:>10} {:>10} {:>12} {:>12}",
-        "file", "size MB", "time s", "peak MB", "peak / size"
+        "{:<12} {:>10} {:>10} {:>12} {:>12} {:>16}",
+        "file", "size MB", "time s", "peak MB", "peak / size", "peak / (in+out)"
     );
+    let mut goals = Vec::new();
     for (name, make) in [
         (
             "big.glb",
@@ -144,14 +146,22 @@ fn main() {
         runs.sort_by(|a, b| a.0.total_cmp(&b.0));
         let secs = runs[1].0;
         let peak_max = runs.iter().map(|r| r.1).fold(0.0, f64::max);
+        let out = std::fs::metadata(&output).map_or(0.0, |m| m.len() as f64 / 1_048_576.0);
+        let both = peak_max / (size + out);
         println!(
-            "{:<12} {:>10.1} {:>10.2} {:>12.1} {:>12.2}",
+            "{:<12} {:>10.1} {:>10.2} {:>12.1} {:>12.2} {:>16.2}",
             name,
             size,
             secs,
             peak_max,
-            peak_max / size
+            peak_max / size,
+            both
         );
+        goals.push((name, both));
+    }
+    for (name, both) in goals {
+        let met = if both < 1.5 { "met" } else { "not met" };
+        println!("{name}: peak/(in+out) {both:.2} (goal: under 1.5): {met}");
     }
     hostile_files(dir.path());
 }
