@@ -7,7 +7,8 @@
 //! (`cargo bench --bench speed`). Buffers under 32 MiB come from the heap instead, which keeps
 //! up to 256 MiB free at its top and grows 64 MiB at a time. Peak resident memory is about the
 //! same (a page counts once it is touched); memory freed after the peak is kept until the
-//! process ends, which for a batch is its largest file's.
+//! process ends, which for a batch is its largest file's, except what a bake of thousands of
+//! channels hands back between its phases (`memory::return_freed` in the library).
 
 /// Applies the settings; nothing where the C library is not glibc. Call before any thread
 /// starts.

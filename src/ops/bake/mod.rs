@@ -67,6 +67,13 @@ pub struct BakeOptions {
     pub no_speed_stats: bool,
 }
 
+/// Channels from which a bake hands the memory a phase freed back to the system
+/// ([`crate::memory::return_freed`]) before the next phase adds to its peak: a line of the
+/// report and the work of a channel are each a few hundred bytes. Fewer, and the memory is
+/// kept for reuse, as the binary's allocator settings intend (a batch of small files would
+/// fault it in again for every file).
+const MANY_CHANNELS: usize = 4096;
+
 /// Bakes `asset` in place and reports what happened to every channel.
 ///
 /// Every LINEAR or CUBICSPLINE translation channel (including `KHR_animation_pointer` channels
@@ -125,7 +132,7 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
     retime::apply(asset, &channels, &plan, &mut groups).map_err(fail)?;
     // Re-timing many channels leaves their scratch lists freed in the workers' heaps, under the
     // peak that writing them out is still to reach.
-    if !plan.follower_of.is_empty() {
+    if plan.follower_of.len() >= MANY_CHANNELS {
         crate::memory::return_freed();
     }
     // Only the nodes still driving turn along their paths: a descendant's translation that
@@ -158,7 +165,9 @@ pub fn bake(asset: &mut Asset, options: &BakeOptions) -> Result<Report> {
     // as text until the file is written.
     asset.doc.compact("animations");
     // What the edits let go of is handed back before the report, the last thing to grow.
-    crate::memory::return_freed();
+    if channels.len() >= MANY_CHANNELS {
+        crate::memory::return_freed();
+    }
     let outcome = report::Decisions {
         selected: &selected,
         joints: &joints,
