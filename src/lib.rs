@@ -70,7 +70,7 @@ pub use math::warp::TimeWarp;
 pub use gltf::animation::{ChannelInfo, Target};
 pub use gltf::{
     Access, Asset, ChannelData, Resources, SaveOptions, load, load_bytes, load_bytes_with,
-    load_with, write_bytes as write_file,
+    load_with, write_bytes as write_file, write_streamed as write_file_streamed,
 };
 
 // Operations on one asset (`ops/`), each with its options and report.

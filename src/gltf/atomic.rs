@@ -44,6 +44,19 @@ pub fn write_bytes(path: &Path, bytes: &[u8]) -> io::Result<()> {
     prepare(path, |w| w.write_all(bytes))?.commit()
 }
 
+/// [`write_bytes`] of what `write` writes, streamed into the temporary file (buffered) rather
+/// than held whole first: for a large report, the text is never in memory at once.
+///
+/// # Errors
+///
+/// As [`write_bytes`], or the error `write` returns (the file is then left as it was).
+pub fn write_streamed(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> io::Result<()> {
+    prepare(path, |w| write(w))?.commit()
+}
+
 /// Whether `path` goes through the process's open files: it is, or a chain of symlinks from it
 /// reaches, `/proc/<pid>/fd/N` or `/dev/fd/N` (as `/dev/stdout` does).
 fn through_open_file(path: &Path) -> bool {
@@ -374,6 +387,26 @@ mod tests {
         assert_eq!(temp_owner(".arcbake--x.tmp"), None);
         assert_eq!(temp_owner("arcbake-12-x.tmp"), None);
         assert_eq!(temp_owner(".arcbake-12-x.tmpx"), None);
+    }
+
+    #[test]
+    fn a_streamed_write_replaces_the_file_or_leaves_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("report.json");
+        fs::write(&path, "old").unwrap();
+        let failed = write_streamed(&path, |w| {
+            w.write_all(b"half of it")?;
+            Err(io::Error::other("the writer failed"))
+        });
+        assert_eq!(failed.unwrap_err().to_string(), "the writer failed");
+        assert_eq!(fs::read_to_string(&path).unwrap(), "old");
+        write_streamed(&path, |w| w.write_all(b"new")).unwrap();
+        assert_eq!(fs::read_to_string(&path).unwrap(), "new");
+        let names: Vec<_> = fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, ["report.json"], "no temporary file is left");
     }
 
     #[test]

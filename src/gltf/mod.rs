@@ -49,7 +49,7 @@ use crate::math::track::{Interpolation, Track};
 use animation::ChannelInfo;
 
 pub use access::Access;
-pub use atomic::write_bytes;
+pub use atomic::{write_bytes, write_streamed};
 use document::{Document, Layout};
 pub use load::{load, load_bytes, load_bytes_with, load_with};
 pub use resources::Resources;

@@ -143,27 +143,46 @@ impl Keys {
         }
     }
 
-    /// [`Keys::at`], looking for `t`'s interval from `hint` (the interval found last, which it
-    /// is left at): for many times in order, a step or two instead of a search each.
-    fn at_near(&self, t: f64, kind: ValueKind, hint: &Cell<usize>) -> Value {
+    /// [`Keys::at`], looking for `t`'s interval from `cursor` (the interval found last, which it
+    /// is left at): for many times in order, a step or two instead of a search each, and for a
+    /// LINEAR rotation the interpolation of an interval set up once. The same values, to the
+    /// bit.
+    fn at_near(&self, t: f64, kind: ValueKind, cursor: &Cursor) -> Value {
         let n = self.times.len();
         // `times[k] ≤ t < times[k + 1]` makes `k` the interval `interval` finds.
         let inside = |k: usize| {
             k + 1 < n && f64::from(self.times[k]) <= t && t < f64::from(self.times[k + 1])
         };
-        for k in [hint.get(), hint.get() + 1] {
-            if inside(k) {
-                hint.set(k);
-                return self.within(k, t, kind);
-            }
+        let hint = cursor.interval.get();
+        let k = match [hint, hint + 1].into_iter().find(|&k| inside(k)) {
+            Some(k) => k,
+            None => match self.interval(t) {
+                Some(k) => k,
+                None => return self.outside(t),
+            },
+        };
+        cursor.interval.set(k);
+        if self.interpolation == Interpolation::Linear
+            && kind == ValueKind::Rotation
+            && self.width == 4
+        {
+            let slerp = match cursor.slerp.get() {
+                Some((at, slerp)) if at == k => slerp,
+                _ => {
+                    let slerp = Slerp::new(&self.value(k), &self.value(k + 1));
+                    cursor.slerp.set(Some((k, slerp)));
+                    slerp
+                }
+            };
+            return slerp.at(self.fraction(k, t));
         }
-        match self.interval(t) {
-            Some(k) => {
-                hint.set(k);
-                self.within(k, t, kind)
-            }
-            None => self.outside(t),
-        }
+        self.within(k, t, kind)
+    }
+
+    /// Where `t` is in key interval `k`, from 0 at its start to 1 at its end.
+    fn fraction(&self, k: usize, t: f64) -> f64 {
+        let (a, b) = (f64::from(self.times[k]), f64::from(self.times[k + 1]));
+        (t - a) / (b - a)
     }
 
     /// The value outside the keys: the first key's before them, the last key's after.
@@ -265,21 +284,65 @@ fn lerp_or_slerp(p: &[f64], q: &[f64], x: f64, kind: ValueKind) -> Value {
 /// The glTF spherical linear interpolation of two quaternions (shortest path, Appendix C of the
 /// specification), falling back to a normalized lerp when they are nearly equal.
 fn slerp(p: &[f64], q: &[f64], x: f64) -> Value {
-    let a = DVec4::from_slice(p);
-    let mut b = DVec4::from_slice(q);
-    let mut d = a.dot(b);
-    if d < 0.0 {
-        b = -b;
-        d = -d;
+    Slerp::new(p, q).at(x)
+}
+
+/// [`slerp`] between two quaternions, set up once for any number of fractions: the angle
+/// between them and its sine (an arc cosine and a sine) do not depend on the fraction.
+#[derive(Clone, Copy, Debug)]
+struct Slerp {
+    a: DVec4,
+    /// The second quaternion, on the first one's side.
+    b: DVec4,
+    /// The angle between them, and its sine; `None` when they are nearly equal (a normalized
+    /// lerp then).
+    angle: Option<(f64, f64)>,
+}
+
+impl Slerp {
+    fn new(p: &[f64], q: &[f64]) -> Self {
+        let a = DVec4::from_slice(p);
+        let mut b = DVec4::from_slice(q);
+        let mut d = a.dot(b);
+        if d < 0.0 {
+            b = -b;
+            d = -d;
+        }
+        let angle = (d <= 1.0 - 1e-12).then(|| {
+            let theta = d.min(1.0).acos();
+            (theta, theta.sin())
+        });
+        Slerp { a, b, angle }
     }
-    let out = if d > 1.0 - 1e-12 {
-        a.lerp(b, x)
-    } else {
-        let theta = d.min(1.0).acos();
-        let s = theta.sin();
-        a * ((1.0 - x) * theta).sin() / s + b * (x * theta).sin() / s
-    };
-    Value::from_slice(&out.to_array())
+
+    /// The rotation at fraction `x` from the first quaternion to the second.
+    fn at(&self, x: f64) -> Value {
+        let (a, b) = (self.a, self.b);
+        let out = match self.angle {
+            None => a.lerp(b, x),
+            Some((theta, s)) => a * ((1.0 - x) * theta).sin() / s + b * (x * theta).sin() / s,
+        };
+        Value::from_slice(&out.to_array())
+    }
+}
+
+/// Where the last lookup in a sampler was ([`Keys::at_near`]): its key interval, and the
+/// rotation interpolation set up in an interval (for LINEAR rotations), so that many times in
+/// one interval cost a step each and set the interpolation up once.
+#[derive(Debug, Default)]
+pub(crate) struct Cursor {
+    interval: Cell<usize>,
+    slerp: Cell<Option<(usize, Slerp)>>,
+}
+
+impl Cursor {
+    /// A cursor at key interval `k`.
+    pub(crate) fn at(k: usize) -> Self {
+        Cursor {
+            interval: Cell::new(k),
+            slerp: Cell::new(None),
+        }
+    }
 }
 
 /// The cubic Hermite segment of glTF's CUBICSPLINE at local `x`, tangents per second over an
@@ -387,8 +450,8 @@ pub fn retime(source: &Keys, kind: ValueKind, warp: &TimeWarp, max_keys: usize) 
     candidates.sort_by(|a, b| a.time.total_cmp(&b.time));
     let candidates = strictly_increasing(candidates);
     // Times are asked for mostly in order: each lookup starts where the last one was found.
-    let hint = Cell::new(0);
-    let truth = |t: f64| source.at_near(warp.eval(t), kind, &hint);
+    let cursor = Cursor::default();
+    let truth = |t: f64| source.at_near(warp.eval(t), kind, &cursor);
     // A LINEAR source re-timed where the warp is linear is the same interpolation between the
     // re-timed keys: only the keys are measured there.
     let linear = source.interpolation == Interpolation::Linear;
@@ -553,11 +616,14 @@ impl Refiner<'_> {
         // The two keys as a sampler stores them (f32) and plays them.
         let stored = |v: &Value| v.iter().map(|&x| f64::from(x as f32)).collect::<Value>();
         let (p, q) = (stored(&a.1), stored(&b.1));
+        let rotation =
+            (self.kind == ValueKind::Rotation && p.len() == 4).then(|| Slerp::new(&p, &q));
         let played = |t: f64| {
-            if t < tb {
-                lerp_or_slerp(&p, &q, (t - ta) / (tb - ta), self.kind)
-            } else {
-                q.clone()
+            let x = (t - ta) / (tb - ta);
+            match (t < tb, &rotation) {
+                (false, _) => q.clone(),
+                (true, Some(slerp)) => slerp.at(x),
+                (true, None) => lerp_or_slerp(&p, &q, x, self.kind),
             }
         };
         let off = CHECK_POINTS.iter().any(|&f| {
@@ -696,12 +762,12 @@ fn measure(
             continue;
         }
         let h = next - t;
-        let hint = Cell::new(k);
+        let cursor = Cursor::at(k);
         for i in 1..=MEASURE_POINTS {
             let x = i as f64 / (MEASURE_POINTS + 1) as f64;
             let t = t + x * h;
             worst = worst.max(distance(
-                &keys.at_near(t, kind, &hint),
+                &keys.at_near(t, kind, &cursor),
                 &truth(t),
                 kind,
                 range,

@@ -116,12 +116,14 @@ fn signal_exit_code(signal: usize) -> Option<ExitCode> {
     (signal != 0).then(|| ExitCode::from(u8::try_from(128 + signal).unwrap_or(u8::MAX)))
 }
 
-/// Writes `value` as pretty JSON, replacing `path` atomically.
+/// Writes `value` as pretty JSON, replacing `path` atomically. The text is streamed into the
+/// file: the report of a file of 50,000 channels is about 50 MB of it.
 fn write_json(path: &Path, value: &impl Serialize) -> Result<(), arcbake::Error> {
-    let mut text = serde_json::to_string_pretty(value).expect("reports serialize");
-    text.push('\n');
-    arcbake::write_file(path, text.as_bytes())
-        .map_err(|e| arcbake::Error::new(path, ErrorKind::Write(e)))
+    arcbake::write_file_streamed(path, |w| {
+        serde_json::to_writer_pretty(&mut *w, value)?;
+        w.write_all(b"\n")
+    })
+    .map_err(|e| arcbake::Error::new(path, ErrorKind::Write(e)))
 }
 
 /// An `error:` line per failed file, the lines of the others (unless `-q`), then the summary.

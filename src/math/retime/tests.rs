@@ -261,14 +261,16 @@ fn a_lookup_from_a_hint_finds_what_a_search_finds() {
     source.times[5] = source.times[4];
     let (a, b) = (f64::from(source.times[0]), f64::from(source.times[8]));
     let mut next = crate::math::test_rng::uniform(0x9E37_79B9_7F4A_7C15);
-    let hint = std::cell::Cell::new(0);
+    let mut cursor = Cursor::default();
     let mut times: Vec<f64> = source.times.iter().map(|&t| f64::from(t)).collect();
     times.extend((0..400).map(|_| a - 0.5 + (b - a + 1.0) * next()));
     for (i, &t) in times.iter().enumerate() {
         if i % 7 == 0 {
-            hint.set((next() * 12.0) as usize);
+            cursor = Cursor::at((next() * 12.0) as usize);
         }
-        let near = source.at_near(t, ValueKind::Rotation, &hint);
-        assert_eq!(near, source.at(t, ValueKind::Rotation), "t = {t}");
+        // Bit for bit: the debug form tells -0.0 from 0.0.
+        let near = source.at_near(t, ValueKind::Rotation, &cursor);
+        let at = source.at(t, ValueKind::Rotation);
+        assert_eq!(format!("{near:?}"), format!("{at:?}"), "t = {t}");
     }
 }
