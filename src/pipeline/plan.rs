@@ -194,6 +194,7 @@ fn refuse_overwrites(options: &BatchOptions, jobs: &[Job]) -> Result<(), Error> 
         })
         .collect();
     if let Some(report) = &options.report {
+        refuse_report_folder(report)?;
         refuse_report_over_writes(report, &files, &extra)?;
         extra.push(overwrite::Write {
             path: report.clone(),
@@ -202,6 +203,26 @@ fn refuse_overwrites(options: &BatchOptions, jobs: &[Job]) -> Result<(), Error> 
     }
     overwrite::check_run(&files, &extra)
         .map_err(|(path, message)| Error::new(path, ErrorKind::Overwrite(message)))
+}
+
+/// Refuses a report whose folder can never be made: its nearest existing ancestor is not a
+/// folder (a missing folder is created when the report is written, as an output's is).
+fn refuse_report_folder(report: &Path) -> Result<(), Error> {
+    let folder = report.parent().filter(|p| !p.as_os_str().is_empty());
+    let existing = folder
+        .into_iter()
+        .flat_map(Path::ancestors)
+        .find(|a| !a.as_os_str().is_empty() && std::fs::symlink_metadata(a).is_ok());
+    match existing {
+        Some(a) if !a.is_dir() => Err(Error::new(
+            report,
+            ErrorKind::Usage(format!(
+                "the report's folder cannot be made: '{}' is not a folder",
+                a.display()
+            )),
+        )),
+        _ => Ok(()),
+    }
 }
 
 /// Refuses a report that would be written over a file the run writes (an output, its

@@ -730,3 +730,49 @@ fn a_picture_that_cannot_be_drawn_leaves_no_output() {
     assert!(tree(&out).is_empty(), "{:?}", tree(&out));
     assert_eq!(std::fs::read(&plots).unwrap(), b"a file, not a folder");
 }
+
+/// `--report` in a folder that does not exist yet makes it, as `-o` does; under a file, where no
+/// folder can be made, the run is refused before anything is written (it failed after the
+/// bake, naming a temporary file).
+#[test]
+fn a_report_makes_its_folder_or_is_refused_before_the_run() {
+    let dir = scratch("trust_report_folder");
+    write_gltf_with_buffer(&scene(), &dir, "a.gltf", "a.bin");
+    let input = dir.join("a.gltf");
+    let out = dir.join("out.gltf");
+    let report = dir.join("reports/today/run.json");
+    let r = run([
+        "bake",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    assert_eq!(v["totals"]["baked"], 1, "{v}");
+    std::fs::remove_file(&out).unwrap();
+    std::fs::remove_file(dir.join("out.bin")).unwrap();
+    std::fs::write(dir.join("notes"), "a file").unwrap();
+    for under in ["notes/run.json", "notes/deeper/run.json"] {
+        let r = run([
+            "bake",
+            input.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--report",
+            dir.join(under).to_str().unwrap(),
+        ]);
+        assert_eq!(r.code, 2, "{under}: {}", r.stderr);
+        assert!(
+            r.stderr.contains("the report's folder cannot be made")
+                && r.stderr.contains("is not a folder"),
+            "{under}: {}",
+            r.stderr
+        );
+        assert!(!out.exists(), "{under}: an output was written");
+        assert!(temporary_files(&dir).is_empty());
+    }
+}

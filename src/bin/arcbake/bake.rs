@@ -116,9 +116,15 @@ fn signal_exit_code(signal: usize) -> Option<ExitCode> {
     (signal != 0).then(|| ExitCode::from(u8::try_from(128 + signal).unwrap_or(u8::MAX)))
 }
 
-/// Writes `value` as pretty JSON, replacing `path` atomically. The text is streamed into the
-/// file: the report of a file of 50,000 channels is about 50 MB of it.
+/// Writes `value` as pretty JSON, replacing `path` atomically (its folder made when missing).
+/// The text is streamed into the file: the report of a file of 50,000 channels is about 50 MB
+/// of it.
 fn write_json(path: &Path, value: &impl Serialize) -> Result<(), arcbake::Error> {
+    // A missing folder is made, as an output's is (`--report reports/run.json`).
+    if let Some(folder) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(folder)
+            .map_err(|e| arcbake::Error::new(folder, ErrorKind::CreateFolder(e)))?;
+    }
     arcbake::write_file_streamed(path, |w| {
         serde_json::to_writer_pretty(&mut *w, value)?;
         w.write_all(b"\n")
