@@ -197,9 +197,7 @@ impl Keys {
 
     /// The value at `t` in key interval `k` (`times[k] ≤ t < times[k + 1]`).
     fn within(&self, k: usize, t: f64, kind: ValueKind) -> Value {
-        let (a, b) = (f64::from(self.times[k]), f64::from(self.times[k + 1]));
-        let h = b - a;
-        let x = (t - a) / h;
+        let x = self.fraction(k, t);
         match self.interpolation {
             Interpolation::Step => self.value(k),
             Interpolation::Linear => {
@@ -207,6 +205,7 @@ impl Keys {
                 lerp_or_slerp(&p, &q, x, kind)
             }
             Interpolation::CubicSpline => {
+                let h = f64::from(self.times[k + 1]) - f64::from(self.times[k]);
                 let (p0, m0) = (self.value(k), self.tangent(k, 2));
                 let (p1, m1) = (self.value(k + 1), self.tangent(k + 1, 0));
                 hermite(&p0, &m0, &p1, &m1, h, x)
