@@ -561,8 +561,7 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
     };
     let refine = options.keys == KeyMode::Grid;
     let straight = !refine || path.segments().iter().all(Cubic::is_line);
-    let (built, mut residual) = if options.interpolation == OutputInterpolation::Linear && straight
-    {
+    let (built, residual) = if options.interpolation == OutputInterpolation::Linear && straight {
         // Nothing to refine: the keys go straight into the track's lists.
         placed_linear(&motion, &keys, vertices)
     } else {
@@ -573,45 +572,57 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
         };
         (built, residual)
     };
+    let mut out = finish(built, residual, &table, length, n, source.corners.len())?;
+    if source.stats {
+        out.speed_after = out.track.speed_stats();
+    }
+    if source.warp {
+        out.warp = TimeWarp::new(
+            path.clone(),
+            table,
+            speed.clone(),
+            span.t0,
+            span.duration,
+            length,
+            (0..n).map(source.key_time).collect(),
+            1.0 / options.fps,
+        );
+    }
+    out.max_error = max_error;
+    Ok(out)
+}
+
+/// The result of a resampling from the track it built (with the residual of placing its keys,
+/// and of refining them when it did) along a path of `keys` keys and `corners` corners: refused
+/// when a value overflowed `f32` or every key collapsed into one time. No speeds, no warp and
+/// no `max_error` yet.
+#[allow(clippy::type_complexity, reason = "what linear_track returns")]
+fn finish(
+    built: Result<(Track, Option<f64>, Vec<f64>), TrackError>,
+    residual: f64,
+    table: &ArclenTable,
+    length: f64,
+    keys: usize,
+    corners: usize,
+) -> Result<Reparameterized, Skip> {
     // Keys are strictly increasing and counted per interpolation by construction; a value or
     // tangent can still overflow f32 on a path near the ends of its range.
-    let (new_track, refined, params) = built.map_err(|_| Skip::OutOfRange)?;
-    if let Some(r) = refined {
-        residual = residual.max(r);
-    }
-    if new_track.len() < 2 || new_track.start() == new_track.end() {
+    let (track, refined, params) = built.map_err(|_| Skip::OutOfRange)?;
+    let residual = refined.map_or(residual, |r| residual.max(r));
+    if track.len() < 2 || track.start() == track.end() {
         return Err(Skip::Collapsed);
     }
-    let key_lengths = (0..n).map(|k| table.arclen_at_key(k)).collect();
-    let arclen_error = (table.error() + residual) / length;
     Ok(Reparameterized {
-        speed_after: if source.stats {
-            new_track.speed_stats()
-        } else {
-            SpeedStats::default()
-        },
-        track: new_track,
+        track,
         length,
-        arclen_error,
-        corners: source.corners.len(),
+        arclen_error: (table.error() + residual) / length,
+        corners,
         speed_before: SpeedStats::default(),
-        key_lengths,
-        warp: if source.warp {
-            TimeWarp::new(
-                path.clone(),
-                table,
-                speed.clone(),
-                span.t0,
-                span.duration,
-                length,
-                (0..n).map(source.key_time).collect(),
-                1.0 / options.fps,
-            )
-        } else {
-            TimeWarp::default()
-        },
+        speed_after: SpeedStats::default(),
+        key_lengths: (0..keys).map(|k| table.arclen_at_key(k)).collect(),
+        warp: TimeWarp::default(),
         params,
-        max_error,
+        max_error: None,
     })
 }
 

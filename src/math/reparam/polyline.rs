@@ -13,15 +13,14 @@ use glam::Vec3;
 
 use super::motion::Pace;
 use super::{
-    KeyMode, OutputInterpolation, ReparamOptions, Reparameterized, Skip, Span, keys,
+    KeyMode, OutputInterpolation, ReparamOptions, Reparameterized, Skip, Span, finish, keys,
     placed_linear_along,
 };
 use crate::math::arclen::{ArclenTable, ChordTable, Method};
 use crate::math::curve::cubic::Cubic;
 use crate::math::curve::path::locate;
 use crate::math::speed::SpeedCurve;
-use crate::math::track::{Interpolation, SpeedStats, Track};
-use crate::math::warp::TimeWarp;
+use crate::math::track::{Interpolation, Track};
 
 /// The resampling of `track` when it and `options` are the default case above and no segment
 /// stands still (a hold, which the general resampling keeps as `options.holds` says); `None`
@@ -94,22 +93,7 @@ fn resample(
         line.eval(x).as_vec3()
     };
     let (built, residual) = placed_linear_along(pace, along, segments as f64, &keys, vertices);
-    let (new_track, _, params) = built.map_err(|_| Skip::OutOfRange)?;
-    if new_track.len() < 2 || new_track.start() == new_track.end() {
-        return Err(Skip::Collapsed);
-    }
-    Ok(Reparameterized {
-        speed_after: SpeedStats::default(),
-        track: new_track,
-        length,
-        arclen_error: (table.error() + residual) / length,
-        corners: corners.len(),
-        speed_before: SpeedStats::default(),
-        key_lengths: (0..n).map(|k| table.arclen_at_key(k)).collect(),
-        warp: TimeWarp::default(),
-        params,
-        max_error: None,
-    })
+    finish(built, residual, &table, length, n, corners.len())
 }
 
 #[cfg(test)]
