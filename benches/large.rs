@@ -5,7 +5,8 @@
 //! - `big.glb`: about 500 MB, nearly all of it one mesh's vertex data, with 4 animated nodes;
 //! - `crowd.glb`: 10,000 animated nodes with 300 LINEAR translation keys each;
 //! - `rigs.glb`: 1,000 characters of 52 joints, each root walking along 60 LINEAR keys and each
-//!   joint turning along 60 (52,000 channels re-timed by the bake);
+//!   joint turning along 60 (52,000 channels re-timed by the bake), baked as it is and again
+//!   under `--speed ease-in-out` with `--report` (`rigs eased`);
 //!
 //! and small files that ask for a lot (`tests/support/hostile.rs`), each baked and inspected:
 //!
@@ -67,19 +68,18 @@ fn big(path: &Path, megabytes: usize) {
     b.write_glb(path);
 }
 
-/// `(seconds, peak resident MB)` of one bake.
-fn measure(input: &Path, output: &Path) -> (f64, f64) {
+/// `(seconds, peak resident MB)` of one bake, with `extra` flags.
+fn measure(input: &Path, output: &Path, extra: &[&str]) -> (f64, f64) {
     let output = output.to_str().expect("a UTF-8 path");
-    run(
-        &[
-            "bake",
-            input.to_str().expect("a UTF-8 path"),
-            "-o",
-            output,
-            "-q",
-        ],
-        true,
-    )
+    let mut args = vec![
+        "bake",
+        input.to_str().expect("a UTF-8 path"),
+        "-o",
+        output,
+        "-q",
+    ];
+    args.extend_from_slice(extra);
+    run(&args, true)
 }
 
 /// `(seconds, peak resident MB)` of `arcbake ARGS`, which must succeed (or fail, with
@@ -141,23 +141,36 @@ fn main() {
             std::fs::copy(&input, Path::new(&keep).join(name)).expect("keep a copy of the input");
         }
         let size = std::fs::metadata(&input).map_or(0.0, |m| m.len() as f64 / 1_048_576.0);
-        let output = dir.path().join(format!("baked_{name}"));
-        let mut runs: Vec<(f64, f64)> = (0..3).map(|_| measure(&input, &output)).collect();
-        runs.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let secs = runs[1].0;
-        let peak_max = runs.iter().map(|r| r.1).fold(0.0, f64::max);
-        let out = std::fs::metadata(&output).map_or(0.0, |m| m.len() as f64 / 1_048_576.0);
-        let both = peak_max / (size + out);
-        println!(
-            "{:<12} {:>10.1} {:>10.2} {:>12.1} {:>12.2} {:>16.2}",
-            name,
-            size,
-            secs,
-            peak_max,
-            peak_max / size,
-            both
-        );
-        goals.push((name, both));
+        let report = dir.path().join("report.json");
+        let report = report.to_str().expect("a UTF-8 path");
+        // The rigs again under an eased curve (measured everywhere between keys, not only at
+        // them) with the report of their 53,000 channels, streamed into its file.
+        let eased = ["--speed", "ease-in-out", "--report", report];
+        let variants: &[(&str, &[&str])] = if name == "rigs.glb" {
+            &[(name, &[]), ("rigs eased", &eased)]
+        } else {
+            &[(name, &[])]
+        };
+        for &(label, extra) in variants {
+            let output = dir.path().join(format!("baked_{name}"));
+            let mut runs: Vec<(f64, f64)> =
+                (0..3).map(|_| measure(&input, &output, extra)).collect();
+            runs.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let secs = runs[1].0;
+            let peak_max = runs.iter().map(|r| r.1).fold(0.0, f64::max);
+            let out = std::fs::metadata(&output).map_or(0.0, |m| m.len() as f64 / 1_048_576.0);
+            let both = peak_max / (size + out);
+            println!(
+                "{:<12} {:>10.1} {:>10.2} {:>12.1} {:>12.2} {:>16.2}",
+                label,
+                size,
+                secs,
+                peak_max,
+                peak_max / size,
+                both
+            );
+            goals.push((label, both));
+        }
     }
     for (name, both) in goals {
         let met = if both < 1.5 { "met" } else { "not met" };
