@@ -4,8 +4,9 @@
 //! It is the general resampling's result to the bit, built without the track's [`Path`]: the
 //! arc-length table is the polyline's chords ([`ChordTable::polyline`]) and positions between
 //! vertices are evaluated from them with the arithmetic of the path's [`Cubic::line`]
-//! segments. For a file of many long LINEAR channels, building a path of cubic segments per
-//! channel (and its checks) was a fifth of the resampling's time.
+//! segments. For a file of many long LINEAR channels, building a path of cubic segments (96
+//! bytes a segment) for every channel, and the passes over it, were a large part of the
+//! resampling's time.
 //!
 //! [`Path`]: crate::math::curve::path::Path
 
