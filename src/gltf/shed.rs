@@ -41,7 +41,6 @@ pub(crate) fn shed(asset: &mut Asset) -> usize {
             }
         }
     }
-    drop(slices);
     // The file's bytes are most of what a bake lets go of, in one block that stays resident
     // otherwise (see `memory::return_freed`).
     if freed >= memory::WORTH_RETURNING {
