@@ -6,21 +6,28 @@
 //!   16 MB; `benches/support/uneven.rs`);
 //! - `crowd.glb`: 10,000 nodes × 300 LINEAR keys (about 50 MB; `benches/support/crowd.rs`).
 //!
-//! On `uneven.glb` it runs, interleaved (A B A B …, 7 rounds), the release binary's default
-//! bake `arcbake bake IN -o OUT` and native gltfpack's `gltfpack -i IN -o OUT -af 30` (which
-//! resamples every channel on a 30 Hz grid, no arc length), each under `/usr/bin/time`, and
-//! prints the median wall and processor times (user + system), their ratios, each one's
-//! largest peak resident memory, the file sizes, and arcbake's peak over (input + output).
-//! `/usr/bin/time` must be installed (`apt-get install time`). gltfpack is looked for at
-//! `ARCBAKE_GLTFPACK`, else `../shared/tools/gltfpack`; when it is missing, that comparison is
-//! skipped with a note. On `crowd.glb` it measures the peak memory of the default bake and of
-//! `--keys fit` (3 runs each). `ARCBAKE_BENCH_ROUNDS` changes the number of rounds;
+//! On `uneven.glb` it runs, interleaved (7 rounds), the release binary's default bake
+//! `arcbake bake IN -o OUT` and native gltfpack's `gltfpack -i IN -o OUT -af 30` (which
+//! resamples every channel on a 30 Hz grid, no arc length), each twice a round: once writing
+//! over its output of the round before (as a re-run of a pipeline does) and once to a new file
+//! (the old one removed first, untimed). It prints the median wall and processor times (user +
+//! system, from `wait4`; `benches/support/measured.rs`), their ratios for both cases, each
+//! one's largest peak resident memory, the file sizes, and arcbake's peak over (input +
+//! output). Replacing a file costs whatever the file system does to free the old one's blocks:
+//! on a file system mounted with `discard` and no journal, the discard of every block, in the
+//! rename (arcbake) or the truncation (gltfpack), which grows with the old file's size.
+//! gltfpack is looked for at `ARCBAKE_GLTFPACK`, else `../shared/tools/gltfpack`; when it is
+//! missing, that comparison is skipped with a note. On `crowd.glb` it measures the peak memory
+//! of the default bake and of `--keys fit` (3 runs each). `ARCBAKE_BENCH_ROUNDS` changes the
+//! number of rounds;
 //! `ARCBAKE_BENCH_KEEP=DIR` keeps a copy of the generated inputs.
 
 #[path = "../tests/support/builder.rs"]
 mod builder;
 #[path = "support/crowd.rs"]
 mod crowd;
+#[path = "support/measured.rs"]
+mod measured;
 #[path = "support/rng.rs"]
 mod rng;
 #[path = "support/uneven.rs"]
@@ -29,46 +36,7 @@ mod uneven;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// Wall seconds, processor seconds (user + system, all threads) and peak resident MB of one run.
-#[derive(Clone, Copy)]
-struct Run {
-    secs: f64,
-    cpu: f64,
-    peak_mb: f64,
-}
-
-/// Runs `program ARGS` under `/usr/bin/time`; it must succeed.
-fn timed(program: &Path, args: &[&str]) -> Run {
-    let out = Command::new("/usr/bin/time")
-        .args(["-f", "%e %U %S %M"])
-        .arg(program)
-        .args(args)
-        .output()
-        .expect("/usr/bin/time runs (apt-get install time)");
-    let text = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        out.status.success(),
-        "{} {}: {text}",
-        program.display(),
-        args.join(" ")
-    );
-    let last = text.lines().last().unwrap_or("");
-    let mut parts = last.split_whitespace();
-    let mut field = || {
-        parts
-            .next()
-            .and_then(|s| s.parse::<f64>().ok())
-            .unwrap_or(f64::NAN)
-    };
-    let secs = field();
-    let cpu = field() + field();
-    let kb = field();
-    Run {
-        secs,
-        cpu,
-        peak_mb: kb / 1024.0,
-    }
-}
+use measured::{Run, measured};
 
 fn median(runs: &[Run]) -> f64 {
     median_of(runs, |r| r.secs)
@@ -124,45 +92,66 @@ fn main() {
     keep(&input);
     let ours = dir.path().join("arcbake_uneven.glb");
     let theirs = dir.path().join("gltfpack_uneven.glb");
+    let (ours_new, theirs_new) = (
+        dir.path().join("arcbake_new.glb"),
+        dir.path().join("gltfpack_new.glb"),
+    );
     let pack = gltfpack();
-    let (mut a, mut b) = (Vec::new(), Vec::new());
+    let bake = |out: &Path| measured(arcbake, &["bake", text(&input), "-o", text(out)]);
+    let packed = |pack: &Path, out: &Path| {
+        measured(pack, &["-i", text(&input), "-o", text(out), "-af", "30"])
+    };
+    // Replacing: each run writes over the output of the round before, as a re-run of a
+    // pipeline does. New: the output is removed first (untimed), as on a clean checkout.
+    let (mut a, mut b, mut a_new, mut b_new) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for _ in 0..rounds {
-        a.push(timed(arcbake, &["bake", text(&input), "-o", text(&ours)]));
+        a.push(bake(&ours));
         if let Some(pack) = &pack {
-            b.push(timed(
-                pack,
-                &["-i", text(&input), "-o", text(&theirs), "-af", "30"],
-            ));
+            b.push(packed(pack, &theirs));
+        }
+        for old in [&ours_new, &theirs_new] {
+            let _ = std::fs::remove_file(old);
+        }
+        a_new.push(bake(&ours_new));
+        if let Some(pack) = &pack {
+            b_new.push(packed(pack, &theirs_new));
         }
     }
     let (size_in, size_out) = (megabytes(&input), megabytes(&ours));
     println!(
         "uneven.glb: 500 nodes × 2,000 LINEAR keys, {size_in:.1} MB; medians of {rounds} \
-         interleaved runs, largest peak RSS (/usr/bin/time)"
+         interleaved runs (wall clock, and the kernel's accounting of the child), largest peak RSS"
     );
     println!(
-        "{:<34} {:>8} {:>8} {:>9} {:>9} {:>14}",
-        "command", "time s", "cpu s", "out MB", "peak MB", "peak/(in+out)"
+        "{:<46} {:>8} {:>8} {:>9} {:>9} {:>14}",
+        "command", "time ms", "cpu ms", "out MB", "peak MB", "peak/(in+out)"
     );
     let row = |name: &str, runs: &[Run], out: f64| {
         println!(
-            "{:<34} {:>8.3} {:>8.2} {:>9.1} {:>9.1} {:>14.2}",
+            "{:<46} {:>8.1} {:>8.1} {:>9.1} {:>9.1} {:>14.2}",
             name,
-            median(runs),
-            median_of(runs, |r| r.cpu),
+            1e3 * median(runs),
+            1e3 * median_of(runs, |r| r.cpu),
             out,
             peak(runs),
             peak(runs) / (size_in + out)
         );
     };
-    row("arcbake bake IN -o OUT", &a, size_out);
+    row("arcbake bake IN -o OUT (replacing)", &a, size_out);
+    row("arcbake bake IN -o OUT (new file)", &a_new, size_out);
     if pack.is_some() {
-        row("gltfpack -i IN -o OUT -af 30", &b, megabytes(&theirs));
-        println!(
-            "ratio arcbake / gltfpack: wall time {:.2} (goal: at most 1), processor time {:.2}",
-            median(&a) / median(&b),
-            median_of(&a, |r| r.cpu) / median_of(&b, |r| r.cpu)
-        );
+        let size = megabytes(&theirs);
+        row("gltfpack -i IN -o OUT -af 30 (replacing)", &b, size);
+        row("gltfpack -i IN -o OUT -af 30 (new file)", &b_new, size);
+        for (what, ours, theirs) in [("replacing", &a, &b), ("new file", &a_new, &b_new)] {
+            let wall = median(ours) / median(theirs);
+            println!(
+                "ratio arcbake / gltfpack, {what}: wall time {wall:.2} (goal: at most 1: {}), \
+                 processor time {:.2}",
+                verdict(wall <= 1.0),
+                median_of(ours, |r| r.cpu) / median_of(theirs, |r| r.cpu)
+            );
+        }
     } else {
         println!(
             "NOTE: no native gltfpack at ../shared/tools/gltfpack (or ARCBAKE_GLTFPACK): \
@@ -198,7 +187,7 @@ fn main() {
         let fitted = !extra.is_empty();
         let mut args = vec!["bake", text(&input), "-o", text(&out)];
         args.extend(extra);
-        let runs: Vec<Run> = (0..3).map(|_| timed(arcbake, &args)).collect();
+        let runs: Vec<Run> = (0..3).map(|_| measured(arcbake, &args)).collect();
         let size_out = megabytes(&out);
         let (over_both, over_in) = (peak(&runs) / (size_in + size_out), peak(&runs) / size_in);
         println!(
