@@ -242,10 +242,6 @@ impl Staged {
     }
 
     /// Adds every file of `other`, after those already added.
-    #[cfg_attr(
-        not(feature = "plot"),
-        expect(dead_code, reason = "only pictures are staged beside a file's own")
-    )]
     pub(crate) fn append(&mut self, other: Staged) {
         self.files.extend(other.files);
     }

@@ -88,6 +88,10 @@ pub(crate) fn holds(track: &Track) -> Vec<(f64, f64)> {
 /// it has no hold, else over each moving stretch between its holds (as `--holds pin` and
 /// `keep` bake), from the fraction of the length reached at the stretch's start to the one at
 /// its end, flat across every hold.
+#[cfg_attr(
+    not(feature = "plot"),
+    expect(dead_code, reason = "only the pictures draw the target curve")
+)]
 pub(crate) fn target_of(speed: &SpeedCurve, track: &Track) -> Vec<(f64, f64)> {
     let (t0, t1) = (f64::from(track.start()), f64::from(track.end()));
     let held = holds(track);
@@ -122,6 +126,10 @@ pub(crate) fn target_of(speed: &SpeedCurve, track: &Track) -> Vec<(f64, f64)> {
 
 /// The plane that best fits `points` (least squares): its centre and two axes, the directions
 /// of largest and second-largest spread (Jacobi eigenvectors of the covariance).
+#[cfg_attr(
+    not(feature = "plot"),
+    expect(dead_code, reason = "only the pictures draw the path from above")
+)]
 pub(crate) fn best_plane(points: &[DVec3]) -> (DVec3, DVec3, DVec3) {
     let n = points.len().max(1) as f64;
     let c = points.iter().copied().sum::<DVec3>() / n;
@@ -174,6 +182,10 @@ pub(crate) fn best_plane(points: &[DVec3]) -> (DVec3, DVec3, DVec3) {
 }
 
 /// `p` in the plane's coordinates.
+#[cfg_attr(
+    not(feature = "plot"),
+    expect(dead_code, reason = "only the pictures draw the path from above")
+)]
 pub(crate) fn project(p: DVec3, plane: (DVec3, DVec3, DVec3)) -> DVec2 {
     let d = p - plane.0;
     DVec2::new(d.dot(plane.1), d.dot(plane.2))
