@@ -308,3 +308,61 @@ fn shallow_corners_are_measured_not_forced() {
     assert_eq!(out.track.len(), 20);
     assert_eq!(out.track.values(), source.values());
 }
+
+/// The grid reports its error too (whenever speeds are measured, as `reparameterize` does):
+/// what a dense measurement of the written track finds, to a few percent of it and the error
+/// of the bake's arc-length table (against which it measures); nil for a polyline at constant
+/// speed, whose keys at its corners make it exact.
+#[test]
+fn the_grid_reports_the_error_a_dense_measurement_finds() {
+    let sources = [
+        ("open polyline", polyline()),
+        ("closed square", square()),
+        ("open arc", arc(5, 0.6)),
+        ("closed loop", arc(7, 1.0)),
+    ];
+    for (name, source) in &sources {
+        for speed in ["constant", "ease-in-out", "cubic-bezier:0.3,0,0.2,1"] {
+            for interpolation in [OutputInterpolation::Linear, OutputInterpolation::Cubic] {
+                let options = ReparamOptions {
+                    speed: speed.parse().unwrap(),
+                    interpolation,
+                    ..ReparamOptions::default()
+                };
+                let out = reparameterize(source, &options).unwrap();
+                let label = format!("{name} {speed} {interpolation:?}");
+                let reported = out.max_error.expect("the grid reports its error");
+                let measured = dense_error(source, &out.track, &options.speed);
+                let straight = source.interpolation() == Interpolation::Linear;
+                if straight && speed == "constant" {
+                    assert_eq!(reported, 0.0, "{label}");
+                    assert!(measured <= QUANTUM, "{label}: {measured:e}");
+                    continue;
+                }
+                assert!(reported > 0.0, "{label}");
+                // The bake measures against its own table, whose error it reports.
+                let table = out.arclen_error * out.length;
+                assert!(
+                    (reported - measured).abs() <= 0.05 * measured + table + QUANTUM,
+                    "{label}: reported {reported:e}, measured {measured:e}, table {table:e}"
+                );
+            }
+        }
+    }
+}
+
+/// Without speed statistics (a bake with neither `--report` nor `-v`) the grid measures
+/// nothing, and writes the same track.
+#[test]
+fn the_grid_measures_its_error_only_with_the_speeds() {
+    let options = ReparamOptions {
+        speed: SpeedCurve::EaseInOut,
+        ..ReparamOptions::default()
+    };
+    let source = arc(5, 0.6);
+    let with = reparameterize_with(&source, &options, true, false).unwrap();
+    let without = reparameterize_with(&source, &options, false, false).unwrap();
+    assert!(with.max_error.is_some());
+    assert_eq!(without.max_error, None);
+    assert_eq!(format!("{:?}", with.track), format!("{:?}", without.track));
+}

@@ -16,8 +16,9 @@ use super::keys::{Kind, check_corners, dedupe, key_bound, merge_sorted, reach_ti
 use super::motion::Motion;
 use super::{DEFAULT_FIT_TOLERANCE, OutputInterpolation, ReparamOptions, Skip, Span};
 use crate::math::curve::cubic::Side;
-use crate::math::fit::{Exact, Marks, Played, fit};
+use crate::math::fit::{Exact, Marks, Played, fit, hermite};
 use crate::math::speed::SpeedCurve;
+use crate::math::track::{Interpolation, Track};
 
 /// The fitted keys of `motion` over `span`, with the sharp `corners` and the `reach` keys of its
 /// path (whose key positions are `vertices`) among them, and the largest error measured (scene
@@ -69,12 +70,7 @@ pub(super) fn fit_keys(
         .map(|(t, _)| f64::from(t as f32))
         .collect();
     kinks.sort_by(f64::total_cmp);
-    let segments = motion.path.segments();
-    let mut curved_before = Vec::with_capacity(segments.len() + 1);
-    curved_before.push(0usize);
-    for c in segments {
-        curved_before.push(curved_before.last().copied().unwrap_or(0) + usize::from(!c.is_line()));
-    }
+    let curved_before = curved_before(motion);
     let exact = FitMotion {
         motion,
         breaks: &breaks,
@@ -82,11 +78,9 @@ pub(super) fn fit_keys(
         curved_before: &curved_before,
         constant: *speed == SpeedCurve::Constant,
         hint: Cell::new(0),
+        near: Cell::new(0),
     };
-    let played = match options.interpolation {
-        OutputInterpolation::Linear => Played::Linear,
-        OutputInterpolation::Cubic => Played::Cubic,
-    };
+    let played = played(options.interpolation);
     let most = key_bound(span.duration, options.fps, vertices.len(), true).max(keys.len());
     let break_times: Vec<f64> = breaks.iter().map(|b| b.0).collect();
     let fitted = fit(
@@ -107,6 +101,86 @@ pub(super) fn fit_keys(
         fitted.times.iter().map(|&t| (t, Kind::Grid)).collect(),
     );
     Ok((dedupe(keys, 0.0), fitted.max_error))
+}
+
+/// The largest distance (scene units) between the exact `motion` and `track` (the grid's
+/// output, keyed by the schedule `keys`, whose corners are keys of their own at their source
+/// keys' positions) as a viewer plays it, at [`GRID_POINTS`] instants inside every key
+/// interval, from the written `f32` values and tangents. Intervals straight at constant speed
+/// are exact ([`Exact::exact_between`], as for a fit) and cost nothing.
+pub(super) fn grid_error(motion: &Motion<'_>, keys: &[(f64, Kind)], track: &Track) -> f64 {
+    let breaks: Vec<(f64, usize)> = keys
+        .iter()
+        .filter_map(|&(t, kind)| match kind {
+            Kind::Corner(k) => Some((f64::from(t as f32), k)),
+            _ => None,
+        })
+        .collect();
+    let curved_before = curved_before(motion);
+    let exact = FitMotion {
+        motion,
+        breaks: &breaks,
+        kinks: &[],
+        curved_before: &curved_before,
+        constant: *motion.speed == SpeedCurve::Constant,
+        hint: Cell::new(0),
+        near: Cell::new(0),
+    };
+    let (times, values) = (track.times(), track.values());
+    let cubic = track.interpolation() == Interpolation::CubicSpline;
+    let mut worst: f64 = 0.0;
+    for k in 0..times.len().saturating_sub(1) {
+        let (a, b) = (f64::from(times[k]), f64::from(times[k + 1]));
+        if exact.exact_between(a, b) {
+            continue;
+        }
+        let h = b - a;
+        let (pa, pb) = (values[k].as_dvec3(), values[k + 1].as_dvec3());
+        let (ma, mb) = if cubic {
+            (
+                track.out_tangents()[k].as_dvec3() * h,
+                track.in_tangents()[k + 1].as_dvec3() * h,
+            )
+        } else {
+            (DVec3::ZERO, DVec3::ZERO)
+        };
+        for i in 1..=GRID_POINTS {
+            let x = i as f64 / (GRID_POINTS + 1) as f64;
+            let shown = if cubic {
+                hermite(pa, ma, pb, mb, x)
+            } else {
+                pa.lerp(pb, x)
+            };
+            worst = worst.max(shown.distance(exact.position(a + x * h)));
+        }
+    }
+    worst
+}
+
+/// Instants inside every key interval of the grid at which [`grid_error`] measures: the
+/// quarters. A grid interval is a frame or less, over which the error of a chord or a Hermite
+/// curve of smooth motion is nearly symmetric, with its peak at the midpoint. (A fit's
+/// intervals are long, and verified at [`crate::math::fit::VERIFY_POINTS`].)
+pub(super) const GRID_POINTS: usize = 3;
+
+/// How `interpolation` is played between keys.
+fn played(interpolation: OutputInterpolation) -> Played {
+    match interpolation {
+        OutputInterpolation::Linear => Played::Linear,
+        OutputInterpolation::Cubic => Played::Cubic,
+    }
+}
+
+/// The number of curved segments of `motion`'s path before each segment index (and after
+/// the last).
+fn curved_before(motion: &Motion<'_>) -> Vec<usize> {
+    let segments = motion.path.segments();
+    let mut out = Vec::with_capacity(segments.len() + 1);
+    out.push(0usize);
+    for c in segments {
+        out.push(out.last().copied().unwrap_or(0) + usize::from(!c.is_line()));
+    }
+    out
 }
 
 /// How far vertex `k` lies from the chord of its neighbours: the most that leaving its key out
@@ -138,15 +212,45 @@ struct FitMotion<'a> {
     /// Whether the speed curve is constant.
     constant: bool,
     hint: Cell<usize>,
+    /// Where the last lookup of a break stopped ([`FitMotion::key_at`]).
+    near: Cell<usize>,
 }
 
 impl FitMotion<'_> {
     /// The source key a break at exactly `t` sits on.
+    ///
+    /// Searched from the break the last call stopped at, doubling the step away from it, then
+    /// halving: the instants measured mostly follow each other in time, so a lookup costs a
+    /// step or two instead of a search of every break. The same answer as a binary search
+    /// (the break times are strictly increasing).
     fn key_at(&self, t: f64) -> Option<usize> {
-        self.breaks
-            .binary_search_by(|b| b.0.total_cmp(&t))
-            .ok()
-            .map(|i| self.breaks[i].1)
+        let breaks = self.breaks;
+        let before = |i: usize| breaks[i].0.total_cmp(&t).is_lt();
+        // The first break not before `t` lies in `lo..=hi`.
+        let from = self.near.get().min(breaks.len());
+        let (mut lo, mut hi) = (from, from);
+        let mut step = 1;
+        if from < breaks.len() && before(from) {
+            lo = from + 1;
+            hi = (from + step).min(breaks.len());
+            while hi < breaks.len() && before(hi) {
+                lo = hi + 1;
+                step *= 2;
+                hi = (hi + step).min(breaks.len());
+            }
+        } else {
+            while lo > 0 && !before(lo - 1) {
+                hi = lo - 1;
+                lo = lo.saturating_sub(step);
+                step *= 2;
+            }
+        }
+        let first = lo + breaks[lo..hi].partition_point(|b| b.0.total_cmp(&t).is_lt());
+        self.near.set(first);
+        breaks
+            .get(first)
+            .filter(|b| b.0.total_cmp(&t).is_eq())
+            .map(|b| b.1)
     }
 
     /// The path parameter at `t`: the source key's own at a break, else by inversion.
@@ -189,5 +293,64 @@ impl Exact for FitMotion<'_> {
             (ub.ceil().max(0.0) as usize).min(n),
         );
         i <= j && self.curved_before[j] == self.curved_before[i]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::arclen::{ArclenTable, Method};
+    use crate::math::test_rng::uniform;
+
+    /// The lookup from the last break found gives what a binary search of every break gives,
+    /// for instants in order, jumping back and forth, on breaks and between them.
+    #[test]
+    fn a_break_is_found_from_the_last_as_a_search_finds_it() {
+        let source = Track::linear(vec![0.0, 1.0], vec![Vec3::ZERO, Vec3::X]).unwrap();
+        let path = source.path();
+        let table = ArclenTable::new(&path, Method::Gauss, 1e-9);
+        let motion = Motion {
+            path: &path,
+            table: &table,
+            speed: &SpeedCurve::Constant,
+            t0: 0.0,
+            duration: 1.0,
+            length: 1.0,
+        };
+        let mut next = uniform(0x0B5E_55ED);
+        for n in [0, 1, 2, 3, 17, 300] {
+            let mut t = 0.0;
+            let breaks: Vec<(f64, usize)> = (0..n)
+                .map(|k| {
+                    t += 1e-3 + next();
+                    (f64::from(t as f32), k + 1)
+                })
+                .collect();
+            let exact = FitMotion {
+                motion: &motion,
+                breaks: &breaks,
+                kinks: &[],
+                curved_before: &[0, 0],
+                constant: true,
+                hint: Cell::new(0),
+                near: Cell::new(0),
+            };
+            let searched = |t: f64| {
+                breaks
+                    .binary_search_by(|b| b.0.total_cmp(&t))
+                    .ok()
+                    .map(|i| breaks[i].1)
+            };
+            let end = breaks.last().map_or(1.0, |b| b.0 + 1.0);
+            for round in 0..2000 {
+                let t = match round % 5 {
+                    // On a break, at either end, before or after them all, or anywhere.
+                    0 | 1 if n > 0 => breaks[(next() * n as f64) as usize % n].0,
+                    2 => [-1.0, 0.0, end, f64::INFINITY][(next() * 4.0) as usize % 4],
+                    _ => next() * end,
+                };
+                assert_eq!(exact.key_at(t), searched(t), "{n} breaks, t = {t}");
+            }
+        }
     }
 }

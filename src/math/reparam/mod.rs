@@ -341,9 +341,11 @@ pub struct Reparameterized {
     /// The path parameter `u` of every key of the new track (exactly the integer `k` at the
     /// key of corner `k`), for what follows the motion (its orientation).
     pub params: Vec<f64>,
-    /// With [`KeyMode::Fit`]: the largest distance (scene units) between the motion as played and
-    /// the exact motion, measured at [`crate::math::fit::VERIFY_POINTS`] instants in every key
-    /// interval (before positions are rounded to `f32`). `None` for the grid.
+    /// The largest distance (scene units) between the motion as played and the exact motion,
+    /// with the key values rounded to `f32`: with [`KeyMode::Fit`] measured at
+    /// [`crate::math::fit::VERIFY_POINTS`] instants in every key interval; with the grid at its
+    /// quarters (its intervals are a frame or less), from the written values, and only when
+    /// speeds are measured (the report, `-v`: [`reparameterize`] always), else `None`.
     pub max_error: Option<f64>,
 }
 
@@ -576,6 +578,11 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
     if source.stats {
         out.speed_after = out.track.speed_stats();
     }
+    // The grid's error is measured for the report only, as the speeds are.
+    let max_error = match max_error {
+        None if source.stats => Some(fitted::grid_error(&motion, &keys, &out.track)),
+        fitted => fitted,
+    };
     if source.warp {
         out.warp = TimeWarp::new(
             path.clone(),

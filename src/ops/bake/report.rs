@@ -61,9 +61,11 @@ pub struct ChannelReport {
     pub arclen_error: Option<f64>,
     /// Corner keys added so the path is followed exactly.
     pub corner_keys: Option<usize>,
-    /// With `--keys fit`: the largest distance (scene units) between the written motion as a
-    /// viewer plays it and the exact arc-length motion, measured at 64 instants in every key
-    /// interval; within `--tolerance`.
+    /// The largest distance (scene units) between the written motion as a viewer plays it and
+    /// the exact arc-length motion, with the key values rounded to `f32`: with `--keys fit`
+    /// measured at 64 instants in every key interval, within `--tolerance`; with the grid at
+    /// the quarters of every interval (a frame or less), from the written values, only when the
+    /// report or `-v` measures speeds.
     pub max_error: Option<f64>,
     /// Name of the animation written (with `--keep-original`, the `.baked` copy).
     pub written_to: Option<String>,
@@ -111,7 +113,7 @@ pub struct Totals {
     pub keys_out: usize,
     /// Largest arc-length error estimate over the baked channels.
     pub max_arclen_error: f64,
-    /// With `--keys fit`: the largest [`ChannelReport::max_error`] over the baked channels.
+    /// The largest [`ChannelReport::max_error`] over the baked channels that have one.
     pub max_error: Option<f64>,
     /// Replaced accessors whose slots were reused.
     pub accessors_reused: usize,
