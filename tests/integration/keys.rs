@@ -124,7 +124,7 @@ fn fit_stays_within_its_tolerance_with_fewer_keys_than_the_grid() {
         for interpolation in ["linear", "cubic"] {
             let stem = format!("keys_fit_{speed}_{interpolation}");
             let common = ["--speed", speed, "--interpolation", interpolation];
-            let (_, grid) = bake(&input, &format!("{stem}_grid"), &common);
+            let (grid_out, grid) = bake(&input, &format!("{stem}_grid"), &common);
             let mut args = common.to_vec();
             args.extend(["--keys", "fit"]);
             let (out, fit) = bake(&input, &stem, &args);
@@ -135,7 +135,16 @@ fn fit_stays_within_its_tolerance_with_fewer_keys_than_the_grid() {
                 let tolerance = 1e-4 * length;
                 let reported = f["max_error"].as_f64().expect("max_error");
                 assert!(reported <= tolerance, "{stem} {node}: {reported}");
-                assert!(g["max_error"].is_null(), "the grid reports no fit error");
+                // The grid's error as reported is what a dense measurement of its output finds
+                // (to a few percent, and its table's error, against which the bake measures).
+                let grid_reported = g["max_error"].as_f64().expect("the grid reports its error");
+                let grid_measured =
+                    dense_error(&track(&input, node), &track(&grid_out, node), &curve);
+                let table = g["arclen_error"].as_f64().unwrap() * length;
+                assert!(
+                    (grid_reported - grid_measured).abs() <= 0.05 * grid_measured + table + 2e-6,
+                    "{stem} {node} grid: reported {grid_reported:e}, measured {grid_measured:e}"
+                );
                 let measured = dense_error(&track(&input, node), &track(&out, node), &curve);
                 assert!(
                     measured <= tolerance + 2e-6,
