@@ -22,6 +22,10 @@ pub(crate) struct Run {
 
 /// Runs `program ARGS` (its output discarded) under `/usr/bin/time` and measures it; it must
 /// succeed. `/usr/bin/time` must be installed (`apt-get install time`).
+#[expect(
+    clippy::zombie_processes,
+    reason = "the child is reaped by wait4, which also gives its usage"
+)]
 pub(crate) fn measured(program: &Path, args: &[&str]) -> Run {
     let report = tempfile::NamedTempFile::new().expect("a temporary file");
     let start = Instant::now();
