@@ -85,6 +85,16 @@ fn dense_error(source: &Track, baked: &Track, speed: &SpeedCurve) -> f64 {
     worst
 }
 
+/// The four sources the tolerance tests run on: open and closed, LINEAR and CUBICSPLINE.
+fn sources() -> [(&'static str, Track); 4] {
+    [
+        ("open polyline", polyline()),
+        ("closed square", square()),
+        ("open arc", arc(5, 0.6)),
+        ("closed loop", arc(7, 1.0)),
+    ]
+}
+
 /// The `f32` rounding of positions of magnitude about 2 (a few ulps).
 const QUANTUM: f64 = 1e-6;
 
@@ -104,12 +114,7 @@ fn fitted(
 
 #[test]
 fn fit_stays_within_the_tolerance_between_keys() {
-    let sources = [
-        ("open polyline", polyline()),
-        ("closed square", square()),
-        ("open arc", arc(5, 0.6)),
-        ("closed loop", arc(7, 1.0)),
-    ];
+    let sources = sources();
     for (name, source) in &sources {
         for speed in ["constant", "ease-in-out", "cubic-bezier:0.3,0,0.2,1"] {
             for interpolation in [OutputInterpolation::Linear, OutputInterpolation::Cubic] {
@@ -315,12 +320,7 @@ fn shallow_corners_are_measured_not_forced() {
 /// speed, whose keys at its corners make it exact.
 #[test]
 fn the_grid_reports_the_error_a_dense_measurement_finds() {
-    let sources = [
-        ("open polyline", polyline()),
-        ("closed square", square()),
-        ("open arc", arc(5, 0.6)),
-        ("closed loop", arc(7, 1.0)),
-    ];
+    let sources = sources();
     for (name, source) in &sources {
         for speed in ["constant", "ease-in-out", "cubic-bezier:0.3,0,0.2,1"] {
             for interpolation in [OutputInterpolation::Linear, OutputInterpolation::Cubic] {

@@ -58,13 +58,7 @@ pub(super) fn fit_keys(
     merge_sorted(&mut keys, extra);
     let keys = dedupe(keys, 0.0);
     check_corners(&keys, corner_times, table, length)?;
-    let breaks: Vec<(f64, usize)> = keys
-        .iter()
-        .filter_map(|&(t, kind)| match kind {
-            Kind::Corner(k) => Some((f64::from(t as f32), k)),
-            _ => None,
-        })
-        .collect();
+    let breaks = corner_breaks(&keys);
     let mut kinks: Vec<f64> = reach_times(&shallow, span.t0, span.duration, table, length, speed)
         .into_iter()
         .map(|(t, _)| f64::from(t as f32))
@@ -109,13 +103,7 @@ pub(super) fn fit_keys(
 /// interval, from the written `f32` values and tangents. Intervals straight at constant speed
 /// are exact ([`Exact::exact_between`], as for a fit) and cost nothing.
 pub(super) fn grid_error(motion: &Motion<'_>, keys: &[(f64, Kind)], track: &Track) -> f64 {
-    let breaks: Vec<(f64, usize)> = keys
-        .iter()
-        .filter_map(|&(t, kind)| match kind {
-            Kind::Corner(k) => Some((f64::from(t as f32), k)),
-            _ => None,
-        })
-        .collect();
+    let breaks = corner_breaks(keys);
     let curved_before = curved_before(motion);
     let exact = FitMotion {
         motion,
@@ -155,6 +143,17 @@ pub(super) fn grid_error(motion: &Motion<'_>, keys: &[(f64, Kind)], track: &Trac
         }
     }
     worst
+}
+
+/// The `f32` times of the corner keys among `keys`, with their source keys: the breaks of the
+/// exact motion, where it sits on a source key's own position.
+fn corner_breaks(keys: &[(f64, Kind)]) -> Vec<(f64, usize)> {
+    keys.iter()
+        .filter_map(|&(t, kind)| match kind {
+            Kind::Corner(k) => Some((f64::from(t as f32), k)),
+            _ => None,
+        })
+        .collect()
 }
 
 /// Instants inside every key interval of the grid at which [`grid_error`] measures: the
