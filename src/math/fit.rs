@@ -38,6 +38,18 @@ pub enum Played {
     Cubic,
 }
 
+impl Played {
+    /// The point at `s ∈ [0, 1]` of an interval from `p0` to `p1` as it is played: the straight
+    /// line, or the cubic Hermite curve with end derivatives (with respect to `s`) `m0` and
+    /// `m1`, which the straight line ignores.
+    pub fn between(self, p0: DVec3, m0: DVec3, p1: DVec3, m1: DVec3, s: f64) -> DVec3 {
+        match self {
+            Played::Linear => p0.lerp(p1, s),
+            Played::Cubic => hermite(p0, m0, p1, m1, s),
+        }
+    }
+}
+
 /// The exact motion a fit follows, as a function of time (seconds).
 ///
 /// A closure `Fn(t, side) -> (position, velocity)` is one (its [`Exact::exact_between`] is
@@ -198,10 +210,7 @@ impl<M: Exact> Probe<'_, M> {
             ),
         };
         let at = |s: f64| {
-            let shown = match self.played {
-                Played::Linear => pa.lerp(pb, s),
-                Played::Cubic => hermite(pa, va, pb, vb, s),
-            };
+            let shown = self.played.between(pa, va, pb, vb, s);
             shown.distance(m.position(a + s * h))
         };
         let lo = self.kinks.partition_point(|&k| k <= a);

@@ -11,7 +11,7 @@ use serde_json::{Value, json};
 
 use crate::builder::Builder;
 use crate::fleet;
-use crate::util::{out_dir, run, run_ok, scratch};
+use crate::util::{file_report, out_dir, run, run_ok, scratch};
 
 /// A file with one LINEAR translation channel that bakes (its speed is uneven).
 fn scene() -> Builder {
@@ -750,8 +750,7 @@ fn a_report_makes_its_folder_or_is_refused_before_the_run() {
         report.to_str().unwrap(),
     ]);
     assert_eq!(r.code, 0, "{}", r.stderr);
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    let v = file_report(&report);
     assert_eq!(v["totals"]["baked"], 1, "{v}");
     std::fs::remove_file(&out).unwrap();
     std::fs::remove_file(dir.join("out.bin")).unwrap();

@@ -16,7 +16,7 @@ use super::keys::{Kind, check_corners, dedupe, key_bound, merge_sorted, reach_ti
 use super::motion::Motion;
 use super::{DEFAULT_FIT_TOLERANCE, OutputInterpolation, ReparamOptions, Skip, Span};
 use crate::math::curve::cubic::Side;
-use crate::math::fit::{Exact, Marks, Played, fit, hermite};
+use crate::math::fit::{Exact, Marks, Played, fit};
 use crate::math::speed::SpeedCurve;
 use crate::math::track::{Interpolation, Track};
 
@@ -116,6 +116,7 @@ pub(super) fn grid_error(motion: &Motion<'_>, keys: &[(f64, Kind)], track: &Trac
     };
     let (times, values) = (track.times(), track.values());
     let cubic = track.interpolation() == Interpolation::CubicSpline;
+    let played = if cubic { Played::Cubic } else { Played::Linear };
     let mut worst: f64 = 0.0;
     for k in 0..times.len().saturating_sub(1) {
         let (a, b) = (f64::from(times[k]), f64::from(times[k + 1]));
@@ -134,11 +135,7 @@ pub(super) fn grid_error(motion: &Motion<'_>, keys: &[(f64, Kind)], track: &Trac
         };
         for i in 1..=GRID_POINTS {
             let x = i as f64 / (GRID_POINTS + 1) as f64;
-            let shown = if cubic {
-                hermite(pa, ma, pb, mb, x)
-            } else {
-                pa.lerp(pb, x)
-            };
+            let shown = played.between(pa, ma, pb, mb, x);
             worst = worst.max(shown.distance(exact.position(a + x * h)));
         }
     }

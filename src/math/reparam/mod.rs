@@ -579,9 +579,10 @@ fn resample(source: &Source<'_>, options: &ReparamOptions) -> Result<Reparameter
         out.speed_after = out.track.speed_stats();
     }
     // The grid's error is measured for the report only, as the speeds are.
-    let max_error = match max_error {
-        None if source.stats => Some(fitted::grid_error(&motion, &keys, &out.track)),
-        fitted => fitted,
+    let max_error = if options.keys == KeyMode::Grid && source.stats {
+        Some(fitted::grid_error(&motion, &keys, &out.track))
+    } else {
+        max_error
     };
     if source.warp {
         out.warp = TimeWarp::new(
